@@ -1,0 +1,67 @@
+//! `biped-codegen`: writes the generated Rust of any model file and reports its size and timing.
+//!
+//! ```text
+//! cargo run --release -p biped-codegen -- --model models/paper.toml --out paper.rs --stats
+//! ```
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use biped_codegen::{Model, generate, optimize::Settings, write};
+use clap::Parser;
+
+/// Derive, optimise and emit the Kane equations, task kinematics and ZMP coefficients of a biped
+/// model file as flat Rust.
+#[derive(Parser, Debug)]
+#[command(version, about)]
+struct Args {
+    /// The model file (TOML), e.g. models/paper.toml.
+    #[arg(long)]
+    model: PathBuf,
+    /// Where to write the generated Rust; without it, the source goes to standard output.
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Print per-function operation counts and the derive/optimise/emit times to standard error.
+    #[arg(long)]
+    stats: bool,
+    /// Horner-scheme iterations of Symbolica's optimiser.
+    #[arg(long, default_value_t = 10)]
+    horner_iterations: usize,
+}
+
+fn main() -> ExitCode {
+    let args = Args::parse();
+    biped_codegen::hide_banner();
+    let result = Model::from_path(&args.model)
+        .map_err(biped_codegen::CodegenError::from)
+        .and_then(|model| {
+            let settings = Settings {
+                horner_iterations: args.horner_iterations,
+                ..Settings::default()
+            };
+            generate(&model, &settings)
+        });
+    let generated = match result {
+        Ok(g) => g,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::FAILURE;
+        }
+    };
+    if args.stats {
+        eprint!("{}", generated.report());
+    }
+    match &args.out {
+        Some(path) => {
+            if let Err(e) = write(path, &generated.source) {
+                eprintln!("error: {e}");
+                return ExitCode::FAILURE;
+            }
+            if args.stats {
+                eprintln!("wrote {}", path.display());
+            }
+        }
+        None => print!("{}", generated.source),
+    }
+    ExitCode::SUCCESS
+}

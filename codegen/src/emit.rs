@@ -1,0 +1,363 @@
+//! Emission: optimised programs → Rust tokens (quote / proc-macro2) → a syntax tree (syn) →
+//! pretty-printed source (prettyplease).
+//!
+//! Every instruction becomes one `let`; an instruction is a flat sum, a flat product, a negation
+//! or an integer power of operands that are names or literals, so no operator precedence is ever
+//! guessed. Constants are checked to be finite before they become literals (proc-macro2 panics on
+//! non-finite floats); negative literals are parenthesised.
+
+use proc_macro2::{Ident, Literal, TokenStream};
+use quote::{format_ident, quote};
+
+use crate::error::CodegenError;
+use crate::ir::symbols::DOF;
+use crate::ir::{FunctionIr, Layout};
+use crate::model::Model;
+use crate::optimize::{Op, OpCount, Operand, Program};
+
+/// The Rust path of the runtime crate's module holding `Trig`, `TickTerms`, … (as seen from the
+/// generated code).
+pub const RUNTIME: &str = "crate::model";
+
+/// Name of parameter `i` of [`crate::ir::symbols::Symbols::parameters`].
+fn param_name(i: usize) -> Ident {
+    let (kind, k) = (i / DOF, i % DOF + 1);
+    let prefix = ["s", "c", "a", "r"][kind];
+    format_ident!("{}{}", prefix, k)
+}
+
+fn literal(v: f64) -> TokenStream {
+    // `v` is finite: checked by `optimize::constant`.
+    let lit = Literal::f64_suffixed(v.abs());
+    if v.is_sign_negative() {
+        quote!((-#lit))
+    } else {
+        quote!(#lit)
+    }
+}
+
+fn operand(o: &Operand) -> TokenStream {
+    match *o {
+        Operand::Param(i) => {
+            let n = param_name(i);
+            quote!(#n)
+        }
+        Operand::Const(v) => literal(v),
+        Operand::Temp(i) => {
+            let n = format_ident!("t{}", i);
+            quote!(#n)
+        }
+        Operand::Out(i) => {
+            let n = format_ident!("o{}", i);
+            quote!(#n)
+        }
+    }
+}
+
+fn destination(o: &Operand) -> Result<Ident, String> {
+    match *o {
+        Operand::Temp(i) => Ok(format_ident!("t{}", i)),
+        Operand::Out(i) => Ok(format_ident!("o{}", i)),
+        other => Err(format!("an instruction writing to {other:?}")),
+    }
+}
+
+fn statement(op: &Op) -> Result<TokenStream, String> {
+    Ok(match op {
+        Op::Add(d, args) => {
+            let d = destination(d)?;
+            let sum = join(args.iter().map(operand), quote!(+));
+            quote!(let #d = #sum;)
+        }
+        Op::Mul(d, args) => {
+            let d = destination(d)?;
+            if args.is_empty() {
+                quote!(let #d = 1.0f64;)
+            } else {
+                let product = join(args.iter().map(operand), quote!(*));
+                quote!(let #d = #product;)
+            }
+        }
+        Op::Neg(d, a) => {
+            let d = destination(d)?;
+            let a = operand(a);
+            quote!(let #d = -#a;)
+        }
+        Op::Pow(d, b, e) => {
+            let d = destination(d)?;
+            let b = operand(b);
+            let n = e.unsigned_abs() as usize;
+            let product = if n == 0 {
+                quote!(1.0f64)
+            } else {
+                join(std::iter::repeat_n(b, n), quote!(*))
+            };
+            if *e < 0 {
+                quote!(let #d = 1.0f64 / (#product);)
+            } else {
+                quote!(let #d = #product;)
+            }
+        }
+        Op::Assign(d, a) => {
+            let d = destination(d)?;
+            let a = operand(a);
+            quote!(let #d = #a;)
+        }
+    })
+}
+
+/// `a0 op a1 op …`: operands joined by one binary operator (flat, so precedence never matters).
+fn join(operands: impl Iterator<Item = TokenStream>, op: TokenStream) -> TokenStream {
+    let mut out = TokenStream::new();
+    for (i, a) in operands.enumerate() {
+        if i > 0 {
+            out.extend(op.clone());
+        }
+        out.extend(a);
+    }
+    out
+}
+
+fn layout_value(layout: &Layout, runtime: &TokenStream) -> TokenStream {
+    match layout {
+        Layout::Value(i) => {
+            let n = format_ident!("o{}", i);
+            quote!(#n)
+        }
+        Layout::Array(items) => {
+            let items = items.iter().map(|l| layout_value(l, runtime));
+            quote!([#(#items),*])
+        }
+        Layout::Struct(name, fields) => {
+            let ty = format_ident!("{}", name);
+            let fields = fields.iter().map(|(f, l)| {
+                let f = format_ident!("{}", f);
+                let v = layout_value(l, runtime);
+                quote!(#f: #v)
+            });
+            quote!(#runtime::#ty { #(#fields),* })
+        }
+    }
+}
+
+fn layout_type(layout: &Layout, runtime: &TokenStream) -> TokenStream {
+    match layout {
+        Layout::Value(_) => quote!(f64),
+        Layout::Array(items) => {
+            let n = Literal::usize_unsuffixed(items.len());
+            let inner = items
+                .first()
+                .map(|l| layout_type(l, runtime))
+                .unwrap_or(quote!(f64));
+            quote!([#inner; #n])
+        }
+        Layout::Struct(name, _) => {
+            let ty = format_ident!("{}", name);
+            quote!(#runtime::#ty)
+        }
+    }
+}
+
+/// Statistics of one emitted function.
+#[derive(Debug, Clone)]
+pub struct FunctionStats {
+    /// The function's name.
+    pub name: &'static str,
+    /// Number of output values.
+    pub outputs: usize,
+    /// Operation counts, including the prefix sums of the joint rates.
+    pub ops: OpCount,
+}
+
+/// Emits one function; returns its tokens and statistics.
+pub fn function(
+    model: &str,
+    f: &FunctionIr,
+    program: &Program,
+) -> Result<(TokenStream, FunctionStats), CodegenError> {
+    let runtime: TokenStream = RUNTIME.parse().expect("a valid path");
+    let err = |what: String| CodegenError::Emit {
+        model: model.into(),
+        function: f.name.into(),
+        what,
+    };
+    let name = format_ident!("{}", f.name);
+    let mut ops = program.count();
+
+    // Bind the parameters that the program reads.
+    let mut prelude = Vec::new();
+    for (kind, field) in ["sin", "cos", "angle"].iter().enumerate() {
+        let field = format_ident!("{}", field);
+        for k in 0..DOF {
+            let i = kind * DOF + k;
+            if program.reads_param(i) {
+                let n = param_name(i);
+                let k = Literal::usize_unsuffixed(k);
+                prelude.push(quote!(let #n = trig.#field[#k];));
+            }
+        }
+    }
+    // Absolute rates: r_k = ω_1 + … + ω_k, as prefix sums up to the highest one read.
+    let highest_rate = (0..DOF).rev().find(|&k| program.reads_param(3 * DOF + k));
+    if let Some(top) = highest_rate {
+        for k in 0..=top {
+            let n = param_name(3 * DOF + k);
+            if k == 0 {
+                prelude.push(quote!(let #n = w[0];));
+            } else {
+                let prev = param_name(3 * DOF + k - 1);
+                let k = Literal::usize_unsuffixed(k);
+                prelude.push(quote!(let #n = #prev + w[#k];));
+                ops.adds += 1;
+            }
+        }
+    }
+    let body = program
+        .ops
+        .iter()
+        .map(statement)
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(err)?;
+    let value = layout_value(&f.layout, &runtime);
+    let ret = layout_type(&f.layout, &runtime);
+    let doc = format!(" {}", f.doc);
+    let inputs_doc = if f.uses_rates {
+        " Inputs: `trig`, the sines, cosines and values of the absolute angles θ_k = q_1 + … + q_k \
+         (k = 1..6, see `Trig`); `w`, the joint rates ω_1..ω_6 in rad/s."
+    } else {
+        " Input: `trig`, the sines, cosines and values of the absolute angles θ_k = q_1 + … + q_k \
+         (k = 1..6, see `Trig`)."
+    };
+    let counts = format!(
+        " Generated: {} additions, {} multiplications, {} divisions, no trigonometric calls.",
+        ops.adds, ops.muls, ops.divs
+    );
+    let signature = if f.uses_rates {
+        quote!(pub fn #name(trig: &#runtime::Trig, w: &[f64; 6]) -> #ret)
+    } else {
+        quote!(pub fn #name(trig: &#runtime::Trig) -> #ret)
+    };
+    let tokens = quote! {
+        #[doc = #doc]
+        #[doc = ""]
+        #[doc = #inputs_doc]
+        #[doc = ""]
+        #[doc = #counts]
+        #[inline]
+        #[must_use]
+        #[allow(clippy::all, clippy::pedantic, unused_parens)]
+        #signature {
+            #(#prelude)*
+            #(#body)*
+            #value
+        }
+    };
+    Ok((
+        tokens,
+        FunctionStats {
+            name: f.name,
+            outputs: program.outputs,
+            ops,
+        },
+    ))
+}
+
+/// Emits the model's parameter constant and its type implementing the runtime's `BipedModel`.
+pub fn model_items(model: &Model, functions: &[&FunctionIr]) -> TokenStream {
+    let runtime: TokenStream = RUNTIME.parse().expect("a valid path");
+    let type_name = format_ident!("{}", camel(&model.name));
+    let name = &model.name;
+    let f = |x: f64| literal(x);
+    let segment = |s: &crate::model::Segment| {
+        let (m, l, c, i) = (f(s.mass), f(s.length), f(s.com), f(s.inertia));
+        quote!(#runtime::SegmentParameters { mass: #m, length: #l, com: #c, inertia: #i })
+    };
+    let (shank, thigh, trunk) = (
+        segment(&model.shank),
+        segment(&model.thigh),
+        segment(&model.trunk),
+    );
+    let (fm, fx, fy, fi) = (
+        f(model.foot.mass),
+        f(model.foot.com_x),
+        f(model.foot.com_y),
+        f(model.foot.inertia),
+    );
+    let (g, xmin, xmax, total) = (
+        f(model.gravity),
+        f(model.footprint_min),
+        f(model.footprint_max),
+        f(model.total_mass()),
+    );
+    let source = model
+        .source
+        .as_ref()
+        .and_then(|p| p.file_name())
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let hash = &model.source_hash;
+    let methods = functions.iter().map(|func| {
+        let n = format_ident!("{}", func.name);
+        let ret = layout_type(&func.layout, &runtime);
+        if func.uses_rates {
+            quote!(fn #n(&self, trig: &#runtime::Trig, w: &[f64; 6]) -> #ret { #n(trig, w) })
+        } else {
+            quote!(fn #n(&self, trig: &#runtime::Trig) -> #ret { #n(trig) })
+        }
+    });
+    let type_doc = format!(
+        " The `{name}` biped of `models/{source}`, as a `BipedModel`: every method calls the \
+         generated function of the same name in this module."
+    );
+    quote! {
+        /// The body parameters this module was generated from (SI units).
+        pub const PARAMETERS: #runtime::ModelParameters = #runtime::ModelParameters {
+            name: #name,
+            source: #source,
+            source_sha256: #hash,
+            gravity: #g,
+            shank: #shank,
+            thigh: #thigh,
+            trunk: #trunk,
+            foot: #runtime::FootParameters { mass: #fm, com_x: #fx, com_y: #fy, inertia: #fi },
+            footprint_min: #xmin,
+            footprint_max: #xmax,
+            total_mass: #total,
+        };
+
+        #[doc = #type_doc]
+        #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+        pub struct #type_name;
+
+        impl #runtime::BipedModel for #type_name {
+            fn parameters(&self) -> &'static #runtime::ModelParameters { &PARAMETERS }
+            #(#methods)*
+        }
+    }
+}
+
+/// `paper_v2` → `PaperV2`.
+pub fn camel(name: &str) -> String {
+    name.split('_')
+        .filter(|p| !p.is_empty())
+        .map(|p| {
+            let mut c = p.chars();
+            c.next()
+                .map(|f| f.to_ascii_uppercase().to_string() + c.as_str())
+                .unwrap_or_default()
+        })
+        .collect()
+}
+
+/// Parses emitted tokens with syn and pretty-prints them.
+pub fn pretty(model: &str, tokens: TokenStream) -> Result<String, CodegenError> {
+    let file: syn::File = syn::parse2(tokens.clone()).map_err(|e| CodegenError::Parse {
+        model: model.into(),
+        message: format!("{e} near {:?}", context(&tokens, e.span())),
+    })?;
+    Ok(prettyplease::unparse(&file))
+}
+
+fn context(tokens: &TokenStream, _span: proc_macro2::Span) -> String {
+    tokens.to_string().chars().take(400).collect()
+}

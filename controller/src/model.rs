@@ -1,0 +1,255 @@
+//! The interface between the generated model functions and the controller.
+//!
+//! `build.rs` generates, for every file of `models/`, a module of [`crate::models`] with flat
+//! functions and a unit type implementing [`BipedModel`]. The controller and the simulated robot
+//! only see this trait, so the controller's nominal model and the simulated "real robot" can be
+//! different models.
+//!
+//! Conventions (the same as the generated code's header): origin at the stance ankle O on the
+//! floor, +x forward, +y up, angles counter-clockwise positive, SI units; q = 0 is the upright
+//! biped with straight legs and level feet. Joint order q1..q6: stance ankle, stance knee, stance
+//! hip, swing hip, swing knee, swing ankle (relative angles). Body k = 1..6 (stance shank, stance
+//! thigh, trunk, swing thigh, swing shank, swing foot) has the absolute angle θ_k = q1 + … + qk.
+
+/// Number of joints (generalized coordinates).
+pub const DOF: usize = 6;
+
+/// Sines, cosines and values of the six absolute body angles θ_k = q_1 + … + q_k, rad.
+///
+/// Computed once per control tick ([`Trig::new`], six `sin_cos` calls) and passed to every
+/// generated function, which are then plain arithmetic.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Trig {
+    /// sin θ_k, k = 1..6.
+    pub sin: [f64; DOF],
+    /// cos θ_k, k = 1..6.
+    pub cos: [f64; DOF],
+    /// θ_k, rad, k = 1..6.
+    pub angle: [f64; DOF],
+}
+
+impl Trig {
+    /// Computes the absolute angles of joint angles `q` (rad, order q1..q6) and their sines and
+    /// cosines.
+    #[inline]
+    pub fn new(q: &[f64; DOF]) -> Trig {
+        let angle = absolute(q);
+        let mut sin = [0.0; DOF];
+        let mut cos = [0.0; DOF];
+        for k in 0..DOF {
+            (sin[k], cos[k]) = angle[k].sin_cos();
+        }
+        Trig { sin, cos, angle }
+    }
+}
+
+/// Prefix sums: absolute angles (or rates) of relative joint angles (or rates).
+#[inline]
+pub fn absolute(q: &[f64; DOF]) -> [f64; DOF] {
+    let mut a = [0.0; DOF];
+    let mut sum = 0.0;
+    for k in 0..DOF {
+        sum += q[k];
+        a[k] = sum;
+    }
+    a
+}
+
+/// Differences: relative joint angles (or rates) of absolute angles (or rates).
+#[inline]
+pub fn relative(a: &[f64; DOF]) -> [f64; DOF] {
+    let mut q = [0.0; DOF];
+    let mut prev = 0.0;
+    for k in 0..DOF {
+        q[k] = a[k] - prev;
+        prev = a[k];
+    }
+    q
+}
+
+/// The ground reaction on the stance foot as affine functions of the joint accelerations ω̇.
+///
+/// Moment about the stance ankle O: M_O = moment·ω̇ + moment0 (N m); vertical force
+/// F_y = vertical·ω̇ + vertical0 (N); horizontal force F_x = horizontal·ω̇ + horizontal0 (N).
+/// The zero-moment point is x_zmp = M_O / F_y (m, relative to O).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ZmpCoefficients {
+    /// ∂M_O/∂ω̇_j, N m s².
+    pub moment: [f64; DOF],
+    /// M_O at ω̇ = 0, N m.
+    pub moment0: f64,
+    /// ∂F_y/∂ω̇_j, N s².
+    pub vertical: [f64; DOF],
+    /// F_y at ω̇ = 0, N.
+    pub vertical0: f64,
+    /// ∂F_x/∂ω̇_j, N s².
+    pub horizontal: [f64; DOF],
+    /// F_x at ω̇ = 0, N.
+    pub horizontal0: f64,
+}
+
+impl ZmpCoefficients {
+    /// The moment about O, N m, for accelerations `dw` (rad/s²).
+    #[inline]
+    pub fn moment_at(&self, dw: &[f64; DOF]) -> f64 {
+        dot(&self.moment, dw) + self.moment0
+    }
+
+    /// The vertical ground reaction F_y, N, for accelerations `dw`.
+    #[inline]
+    pub fn vertical_at(&self, dw: &[f64; DOF]) -> f64 {
+        dot(&self.vertical, dw) + self.vertical0
+    }
+
+    /// The horizontal ground reaction F_x, N, for accelerations `dw`.
+    #[inline]
+    pub fn horizontal_at(&self, dw: &[f64; DOF]) -> f64 {
+        dot(&self.horizontal, dw) + self.horizontal0
+    }
+
+    /// x of the zero-moment point, m relative to O, or `None` when F_y ≤ 0 (the foot would lift).
+    #[inline]
+    pub fn zmp_at(&self, dw: &[f64; DOF]) -> Option<f64> {
+        let fy = self.vertical_at(dw);
+        (fy > 0.0).then(|| self.moment_at(dw) / fy)
+    }
+}
+
+/// Dot product of two 6-vectors.
+#[inline]
+pub fn dot(a: &[f64; DOF], b: &[f64; DOF]) -> f64 {
+    let mut s = 0.0;
+    for k in 0..DOF {
+        s += a[k] * b[k];
+    }
+    s
+}
+
+/// Centre of mass of the seven bodies relative to O.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct CentreOfMass {
+    /// (x, y), m.
+    pub position: [f64; 2],
+    /// (vx, vy), m/s.
+    pub velocity: [f64; 2],
+}
+
+/// Kinetic and potential energy, J (potential zero at floor height).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Energy {
+    /// ½ Σ (m v² + I θ̇²), J.
+    pub kinetic: f64,
+    /// Σ m g y, J.
+    pub potential: f64,
+}
+
+/// Every model term of one control tick (the output of [`BipedModel::tick_terms`]).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct TickTerms {
+    /// Task coordinates p: pelvis x, pelvis y (m), trunk θ3 (rad), swing ankle x, y (m),
+    /// swing foot θ6 (rad), relative to O.
+    pub task: [f64; DOF],
+    /// J = ∂p/∂q, row = task coordinate, column = joint.
+    pub jacobian: [[f64; DOF]; DOF],
+    /// J̇ω, task accelerations at ω̇ = 0 (m/s², rad/s²).
+    pub task_bias: [f64; DOF],
+    /// M(q) of eq. (1), kg m².
+    pub mass: [[f64; DOF]; DOF],
+    /// f(q, ω) of eq. (1), N m.
+    pub forces: [f64; DOF],
+    /// Ground-reaction coefficients.
+    pub zmp: ZmpCoefficients,
+    /// Centre of mass.
+    pub com: CentreOfMass,
+}
+
+/// Mass and geometry of one straight segment, as generated from the model file.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SegmentParameters {
+    /// kg.
+    pub mass: f64,
+    /// Joint to joint (trunk: hip to top), m.
+    pub length: f64,
+    /// Centre of mass from the proximal joint (ankle, knee, hip), m.
+    pub com: f64,
+    /// About the centre of mass, kg m².
+    pub inertia: f64,
+}
+
+/// Mass and geometry of a foot.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FootParameters {
+    /// kg.
+    pub mass: f64,
+    /// Centre of mass in the foot frame from the ankle, m.
+    pub com_x: f64,
+    /// Centre of mass in the foot frame from the ankle, m.
+    pub com_y: f64,
+    /// About the centre of mass, kg m².
+    pub inertia: f64,
+}
+
+/// The body parameters a model was generated from.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ModelParameters {
+    /// The model's name (its file name in `models/`).
+    pub name: &'static str,
+    /// The model file's name.
+    pub source: &'static str,
+    /// SHA-256 of the model file.
+    pub source_sha256: &'static str,
+    /// m/s², along -y.
+    pub gravity: f64,
+    /// Lower legs.
+    pub shank: SegmentParameters,
+    /// Upper legs.
+    pub thigh: SegmentParameters,
+    /// Trunk.
+    pub trunk: SegmentParameters,
+    /// Feet.
+    pub foot: FootParameters,
+    /// Rear footprint edge, m in the foot frame (paper's x_min).
+    pub footprint_min: f64,
+    /// Front footprint edge, m in the foot frame (paper's x_max).
+    pub footprint_max: f64,
+    /// Sum of the seven masses, kg.
+    pub total_mass: f64,
+}
+
+impl ModelParameters {
+    /// Ankle-to-hip length of a straight leg, m.
+    pub fn leg_length(&self) -> f64 {
+        self.shank.length + self.thigh.length
+    }
+}
+
+/// A generated biped model: the symbolic derivation of `models/NAME.toml`, as flat functions.
+///
+/// Every method is implemented by generated straight-line code (see the `@generated` modules
+/// of [`crate::models`]); none allocates, loops or calls trigonometric functions.
+pub trait BipedModel: Sync {
+    /// The parameters the model was generated from.
+    fn parameters(&self) -> &'static ModelParameters;
+    /// Task coordinates p(q): pelvis x, y (m), trunk θ3 (rad), swing ankle x, y (m), swing foot
+    /// θ6 (rad), relative to O.
+    fn task_coordinates(&self, trig: &Trig) -> [f64; DOF];
+    /// Task Jacobian J = ∂p/∂q (row: task coordinate, column: joint).
+    fn task_jacobian(&self, trig: &Trig) -> [[f64; DOF]; DOF];
+    /// J̇ω: task accelerations at ω̇ = 0 for joint rates `w` (rad/s).
+    fn task_bias(&self, trig: &Trig, w: &[f64; DOF]) -> [f64; DOF];
+    /// M(q) of eq. (1), kg m².
+    fn mass_matrix(&self, trig: &Trig) -> [[f64; DOF]; DOF];
+    /// f(q, ω) of eq. (1), N m: M ω̇ = f + T.
+    fn forces(&self, trig: &Trig, w: &[f64; DOF]) -> [f64; DOF];
+    /// Ground-reaction (ZMP) coefficients.
+    fn zmp_coefficients(&self, trig: &Trig, w: &[f64; DOF]) -> ZmpCoefficients;
+    /// Centre of mass, relative to O.
+    fn centre_of_mass(&self, trig: &Trig, w: &[f64; DOF]) -> CentreOfMass;
+    /// Kinetic and potential energy, J.
+    fn energy(&self, trig: &Trig, w: &[f64; DOF]) -> Energy;
+    /// Stick-figure points relative to O, m: stance knee, hip, trunk top, swing knee, swing
+    /// ankle, swing heel, swing toe, swing-foot centre of mass.
+    fn body_points(&self, trig: &Trig) -> [[f64; 2]; 8];
+    /// Everything of one control tick, with subexpressions shared.
+    fn tick_terms(&self, trig: &Trig, w: &[f64; DOF]) -> TickTerms;
+}

@@ -3,8 +3,18 @@
 //! The walking controller of Kondak & Hommel, "Control Algorithm for Stable Walking of Biped
 //! Robots" (Fig. 2), on model functions generated at build time from `models/*.toml`, and the
 //! simulated robot.
+//!
+//! Data flow: `models/*.toml` → `build.rs` (biped-codegen, Symbolica) → [`models`] (generated
+//! functions behind [`model::BipedModel`]) → [`blocks`] (one file per block of Fig. 2) →
+//! [`controller::Controller`] (one tick) → [`robot`] (the simulated biped) →
+//! [`simulation`] (scenario, run, summary).
 
 #![deny(missing_docs)]
 
+pub mod blocks;
+pub mod controller;
+pub mod error;
 pub mod model;
 pub mod models;
+pub mod robot;
+pub mod simulation;

@@ -253,3 +253,9 @@ pub trait BipedModel: Sync {
     /// Everything of one control tick, with subexpressions shared.
     fn tick_terms(&self, trig: &Trig, w: &[f64; DOF]) -> TickTerms;
 }
+
+impl core::fmt::Debug for dyn BipedModel {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        write!(f, "BipedModel({})", self.parameters().name)
+    }
+}

@@ -1,0 +1,11 @@
+//! The blocks of the paper's Fig. 2, one file each, in the order the signal flows:
+//! task parameters → [`geometric_parameters`] → [`ctrl`] (eq. 5) → [`inverse_kinematics`]
+//! (accelerations) → [`nonlinear_ctrl`] (ZMP check and projection, sec. 4) →
+//! [`inverse_dynamics`] (eq. 1) → robot; [`forward_kinematics`] closes the loop.
+
+pub mod ctrl;
+pub mod forward_kinematics;
+pub mod geometric_parameters;
+pub mod inverse_dynamics;
+pub mod inverse_kinematics;
+pub mod nonlinear_ctrl;

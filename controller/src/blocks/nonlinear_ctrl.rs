@@ -1,0 +1,180 @@
+//! Block *non-linear ctrl* (paper sec. 4): keep the zero-moment point inside the footprint.
+//!
+//! The ground reaction is affine in ω̇ (see [`crate::model::ZmpCoefficients`]): M_O = A·ω̇ + A0,
+//! F_y = C·ω̇ + C0, x_zmp = M_O / F_y. For a fixed x the accelerations giving x_zmp = x form the
+//! *ZMP-plane* n·ω̇ = b with n = A - x C, b = x C0 - A0 (the paper's eq. 7, exact: the vertical
+//! accelerations in F_y are kept).
+//!
+//! The algorithm of sec. 4: compute x*_zmp of ω̇; if it is outside [x_min, x_max] (eq. 6), set it
+//! to the violated margin and replace ω̇ by projection(ω̇) on that plane, otherwise keep ω̇.
+//! The three operators of Fig. 3:
+//! - [`Projection::Scale`]: ω̇*₁ = s ω̇, the length changed so that the tip lies in the plane;
+//! - [`Projection::Perpendicular`] (default, "the best movement performance"): ω̇*₂ = the foot B
+//!   of the perpendicular from the tip A, ω̇ - n (n·ω̇ - b) / |n|²;
+//! - [`Projection::Single`]: ω̇*₃, five coordinates unchanged and one adjusted; we adjust the
+//!   coordinate k with the largest |n_k| — the one with the most leverage on the ZMP, so the
+//!   smallest change, and never a division by a vanishing coefficient.
+//!
+//! The check also reports F_y: with F_y ≤ 0 the foot would lift off and no ZMP exists.
+
+use crate::model::{DOF, ZmpCoefficients, dot};
+
+/// The projection operator of Fig. 3.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Projection {
+    /// Transfer function 1: no check, no projection (the study of sec. 5).
+    Off,
+    /// ω̇*₁: scale the whole vector.
+    Scale,
+    /// ω̇*₂: perpendicular projection (default).
+    #[default]
+    Perpendicular,
+    /// ω̇*₃: change only the coordinate with the largest plane coefficient.
+    Single,
+}
+
+impl Projection {
+    /// The code written to `trajectory.csv`'s `projection` column when this operator acted.
+    pub fn code(self) -> u8 {
+        match self {
+            Projection::Off => 0,
+            Projection::Scale => 1,
+            Projection::Perpendicular => 2,
+            Projection::Single => 3,
+        }
+    }
+
+    /// The name used on the command line and in scenario files.
+    pub fn name(self) -> &'static str {
+        match self {
+            Projection::Off => "off",
+            Projection::Scale => "scale",
+            Projection::Perpendicular => "perpendicular",
+            Projection::Single => "single",
+        }
+    }
+
+    /// Parses a name of [`Projection::name`].
+    pub fn from_name(name: &str) -> Option<Projection> {
+        [
+            Projection::Off,
+            Projection::Scale,
+            Projection::Perpendicular,
+            Projection::Single,
+        ]
+        .into_iter()
+        .find(|p| p.name() == name)
+    }
+}
+
+/// What the block did.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ZmpControl {
+    /// ω̇*, rad/s², to be realised by inverse dynamics.
+    pub dw: [f64; DOF],
+    /// x*_zmp of the unmodified ω̇, m (NaN when F_y ≤ 0 there).
+    pub zmp_requested: f64,
+    /// x_zmp of ω̇*, m (NaN when F_y ≤ 0).
+    pub zmp: f64,
+    /// F_y of ω̇*, N.
+    pub vertical: f64,
+    /// The operator that acted, or `None` when the check passed (or was off).
+    pub active: Option<Projection>,
+    /// Whether the ZMP of ω̇* is outside the footprint or F_y ≤ 0 (no operator could help).
+    pub infeasible: bool,
+}
+
+/// The algorithm of sec. 4 with footprint `[x_min, x_max]` (m, relative to the stance ankle).
+///
+/// Allocation-free; never divides by zero (a degenerate plane falls back to the perpendicular
+/// operator, and a plane with n = 0 leaves ω̇ unchanged and reports `infeasible`).
+pub fn nonlinear_ctrl(
+    coefficients: &ZmpCoefficients,
+    dw: &[f64; DOF],
+    x_min: f64,
+    x_max: f64,
+    projection: Projection,
+) -> ZmpControl {
+    let zmp_of = |v: &[f64; DOF]| -> (f64, f64) {
+        let fy = coefficients.vertical_at(v);
+        let zmp = if fy > 0.0 {
+            coefficients.moment_at(v) / fy
+        } else {
+            f64::NAN
+        };
+        (zmp, fy)
+    };
+    let (requested, fy) = zmp_of(dw);
+    let mut out = ZmpControl {
+        dw: *dw,
+        zmp_requested: requested,
+        zmp: requested,
+        vertical: fy,
+        active: None,
+        infeasible: false,
+    };
+    if projection == Projection::Off {
+        out.infeasible = !(fy > 0.0 && requested >= x_min && requested <= x_max);
+        return out;
+    }
+    // With F_y ≤ 0 the ZMP is undefined; project onto the plane of the nearer margin, which,
+    // where feasible, also restores a positive F_y.
+    let target = if !(fy > 0.0) {
+        if coefficients.moment_at(dw) >= 0.0 {
+            x_max
+        } else {
+            x_min
+        }
+    } else if requested < x_min {
+        x_min
+    } else if requested > x_max {
+        x_max
+    } else {
+        return out;
+    };
+    let mut n = [0.0; DOF];
+    for k in 0..DOF {
+        n[k] = coefficients.moment[k] - target * coefficients.vertical[k];
+    }
+    let b = target * coefficients.vertical0 - coefficients.moment0;
+    let nn = dot(&n, &n);
+    let residual = dot(&n, dw) - b;
+    if !(nn > 0.0) {
+        out.infeasible = true;
+        return out;
+    }
+    let perpendicular = |v: &mut [f64; DOF]| {
+        let s = residual / nn;
+        for k in 0..DOF {
+            v[k] -= s * n[k];
+        }
+    };
+    let mut new = *dw;
+    let nd = residual + b; // n·ω̇
+    match projection {
+        Projection::Scale if nd.abs() > 1e-9 * nn.sqrt() * (1.0 + dot(dw, dw).sqrt()) => {
+            let s = b / nd;
+            for v in &mut new {
+                *v *= s;
+            }
+        }
+        Projection::Single => {
+            let mut k = 0;
+            for i in 1..DOF {
+                if n[i].abs() > n[k].abs() {
+                    k = i;
+                }
+            }
+            new[k] -= residual / n[k];
+        }
+        // Perpendicular, and Scale when ω̇ is (nearly) parallel to the plane
+        _ => perpendicular(&mut new),
+    }
+    let (zmp, fy) = zmp_of(&new);
+    out.dw = new;
+    out.zmp = zmp;
+    out.vertical = fy;
+    out.active = Some(projection);
+    out.infeasible = !(fy > 0.0);
+    out
+}

@@ -1,0 +1,231 @@
+//! The control algorithm of Fig. 2, composed from the blocks of [`crate::blocks`].
+//!
+//! One control tick ([`Controller::tick`]) maps the measured state (q, ω) and the time t to the
+//! six joint torques: forward kinematics → eq. (5) per task coordinate → acceleration inverse
+//! kinematics → ZMP check and projection → inverse dynamics. It allocates nothing and calls the
+//! generated model once ([`BipedModel::tick_terms`]).
+//!
+//! Between ticks the controller keeps the plan of the current step (start, end, targets). The
+//! step ends at its planned end time: the caller (the robot or the simulation) swaps the legs and
+//! calls [`Controller::begin_step`], which takes the task parameters last given to
+//! [`Controller::set_task`] — so task parameters may change at any moment and take effect at the
+//! next step.
+
+use crate::blocks::ctrl::{DT_MIN, time_law};
+use crate::blocks::forward_kinematics::{TaskState, forward_kinematics};
+use crate::blocks::geometric_parameters::{
+    GaitTargets, TaskParameters, TrunkRule, equilibrium_trunk_angle, geometric_parameters,
+};
+use crate::blocks::inverse_dynamics::inverse_dynamics;
+use crate::blocks::inverse_kinematics::{EPSILON, joint_accelerations};
+use crate::blocks::nonlinear_ctrl::{Projection, ZmpControl, nonlinear_ctrl};
+use crate::model::{BipedModel, DOF, TickTerms, Trig};
+
+/// Settings of the controller.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ControllerConfig {
+    /// The projection operator of sec. 4 ([`Projection::Off`]: the block's transfer function 1).
+    pub projection: Projection,
+    /// Floor of the remaining time in eq. (5), s (paper: 0.01).
+    pub dt_min: f64,
+    /// Singular-value threshold of the acceleration inverse kinematics, m.
+    pub ik_epsilon: f64,
+    /// The footprint used by the ZMP check is shrunk by this much at both edges, m (a guard for
+    /// the drift of the ZMP while a torque is held between two ticks).
+    pub zmp_margin: f64,
+    /// How the trunk's end orientation is chosen.
+    pub trunk: TrunkRule,
+}
+
+impl Default for ControllerConfig {
+    fn default() -> Self {
+        ControllerConfig {
+            projection: Projection::Perpendicular,
+            dt_min: DT_MIN,
+            ik_epsilon: EPSILON,
+            zmp_margin: 0.002,
+            trunk: TrunkRule::Equilibrium,
+        }
+    }
+}
+
+/// The plan of the current step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepPlan {
+    /// Number of the step, from 0.
+    pub index: usize,
+    /// Start time, s.
+    pub start: f64,
+    /// Planned end (touch-down) time, s.
+    pub end: f64,
+    /// The task parameters of this step.
+    pub task: TaskParameters,
+    /// The end-of-step targets (sec. 5).
+    pub targets: GaitTargets,
+    /// Whether the biped stands: the step size was 0 twice in a row; the targets are held and
+    /// no more steps begin.
+    pub standing: bool,
+}
+
+/// What one tick computed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Tick {
+    /// Joint torques T, N m, q1..q6.
+    pub torques: [f64; DOF],
+    /// The model terms at the measured state.
+    pub terms: TickTerms,
+    /// Actual task coordinates and rates (block *forward kinematics*).
+    pub task: TaskState,
+    /// Task accelerations commanded by eq. (5), m/s² and rad/s².
+    pub task_acceleration: [f64; DOF],
+    /// Result of the ZMP block (ω̇* in `zmp.dw`).
+    pub zmp: ZmpControl,
+    /// Whether the acceleration solve was damped (a knee nearly straight).
+    pub ik_damped: bool,
+    /// Smallest singular values of the stance and swing leg blocks, m.
+    pub sigma_min: [f64; 2],
+}
+
+/// The walking controller of Fig. 2 on model `M`.
+#[derive(Debug, Clone)]
+pub struct Controller<'m, M: BipedModel + ?Sized> {
+    model: &'m M,
+    config: ControllerConfig,
+    plan: StepPlan,
+    next_task: TaskParameters,
+}
+
+impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
+    /// A controller whose first step, with `task`, starts at time `t`.
+    pub fn new(model: &'m M, config: ControllerConfig, task: TaskParameters, t: f64) -> Self {
+        let mut c = Controller {
+            model,
+            config,
+            plan: StepPlan {
+                index: 0,
+                start: t,
+                end: t,
+                task,
+                targets: geometric_parameters(&task, 0.0, 1.0),
+                standing: false,
+            },
+            next_task: task,
+        };
+        c.plan_step(t, 0, false);
+        c
+    }
+
+    /// The controller's settings.
+    pub fn config(&self) -> &ControllerConfig {
+        &self.config
+    }
+
+    /// The plan of the current step.
+    pub fn plan(&self) -> &StepPlan {
+        &self.plan
+    }
+
+    /// The nominal model.
+    pub fn model(&self) -> &'m M {
+        self.model
+    }
+
+    /// Sets the task parameters of the next step (they take effect at [`Self::begin_step`]).
+    pub fn set_task(&mut self, task: TaskParameters) {
+        self.next_task = task;
+    }
+
+    /// The trunk end angle for pelvis height `h`: the equilibrium angle or the fixed one.
+    pub fn trunk_angle(&self, pelvis_height: f64) -> f64 {
+        match self.config.trunk {
+            TrunkRule::Fixed(a) => a,
+            TrunkRule::Equilibrium => {
+                equilibrium_trunk_angle(self.model, pelvis_height).unwrap_or(0.0)
+            }
+        }
+    }
+
+    /// Whether the current step has reached its end at time `t` (the legs should swap now).
+    pub fn step_due(&self, t: f64) -> bool {
+        !self.plan.standing && t >= self.plan.end - 1e-9
+    }
+
+    /// Begins the next step at time `t`, after the legs have been swapped.
+    pub fn begin_step(&mut self, t: f64) {
+        let stopped = self.plan.task.step_size == 0.0;
+        self.plan_step(t, self.plan.index + 1, stopped);
+    }
+
+    fn plan_step(&mut self, t: f64, index: usize, previous_was_stop: bool) {
+        let task = self.next_task;
+        let trunk = self.trunk_angle(task.pelvis_height);
+        let last = self.plan.targets.duration;
+        let targets = geometric_parameters(&task, trunk, last);
+        let standing = previous_was_stop && task.step_size == 0.0;
+        self.plan = StepPlan {
+            index,
+            start: t,
+            end: t + targets.duration,
+            task,
+            targets,
+            standing,
+        };
+    }
+
+    /// The target (x1, v1) of task coordinate `i` and the remaining time to reach it, at `t`.
+    #[inline]
+    fn target(&self, i: usize, t: f64) -> (f64, f64, f64) {
+        let p = &self.plan;
+        let g = &p.targets;
+        if i == 4 && g.swing_height > 0.0 && !p.standing {
+            let mid = 0.5 * (p.start + p.end);
+            if t < mid {
+                return (g.swing_height, 0.0, mid - t);
+            }
+        }
+        (g.position[i], g.velocity[i], p.end - t)
+    }
+
+    /// One control tick at time `t` (s) for joint angles `q` (rad) and rates `w` (rad/s).
+    ///
+    /// Allocation-free. On finite input the torques are finite: the acceleration solve is
+    /// damped near singular legs and the projection never divides by zero.
+    pub fn tick(&self, t: f64, q: &[f64; DOF], w: &[f64; DOF]) -> Tick {
+        let trig = Trig::new(q);
+        let terms = self.model.tick_terms(&trig, w);
+        let task = forward_kinematics(&terms, w);
+        let mut task_acceleration = [0.0; DOF];
+        let mut rhs = [0.0; DOF];
+        for i in 0..DOF {
+            let (x1, v1, dt) = self.target(i, t);
+            task_acceleration[i] = time_law(
+                task.position[i],
+                task.velocity[i],
+                x1,
+                v1,
+                dt,
+                self.config.dt_min,
+            );
+            rhs[i] = task_acceleration[i] - terms.task_bias[i];
+        }
+        let ik = joint_accelerations(&terms.jacobian, &rhs, self.config.ik_epsilon);
+        let p = self.model.parameters();
+        let zmp = nonlinear_ctrl(
+            &terms.zmp,
+            &ik.dw,
+            p.footprint_min + self.config.zmp_margin,
+            p.footprint_max - self.config.zmp_margin,
+            self.config.projection,
+        );
+        let torques = inverse_dynamics(&terms.mass, &terms.forces, &zmp.dw);
+        Tick {
+            torques,
+            terms,
+            task,
+            task_acceleration,
+            zmp,
+            ik_damped: ik.damped,
+            sigma_min: ik.sigma_min,
+        }
+    }
+}

@@ -22,6 +22,8 @@
 //! the restriction.
 
 #![deny(missing_docs)]
+// Index loops read like the matrix formulas they implement.
+#![allow(clippy::needless_range_loop)]
 
 pub mod emit;
 pub mod error;

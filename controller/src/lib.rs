@@ -10,6 +10,10 @@
 //! [`simulation`] (scenario, run, summary).
 
 #![deny(missing_docs)]
+// Index loops read like the matrix formulas they implement.
+#![allow(clippy::needless_range_loop)]
+// `!(x > 0.0)` is meant: it is true for NaN, which must count as "not positive".
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod blocks;
 pub mod controller;

@@ -45,7 +45,7 @@ impl KaneEquations {
                     let vl = &motion.partial[l];
                     let mut term = &m * &(&vj[0] * &vl[0] + &vj[1] * &vl[1]);
                     if turns(body.angle, j) && turns(body.angle, l) {
-                        term = term + &inertia;
+                        term += &inertia;
                     }
                     mass[j][l] = &mass[j][l] + &term;
                 }

@@ -89,7 +89,7 @@ impl Symbols {
     pub fn d_joint(&self, e: &Atom, j: usize) -> Atom {
         let mut sum = Atom::num(0);
         for k in j..DOF {
-            sum = sum + self.d_angle(e, k);
+            sum += self.d_angle(e, k);
         }
         sum.expand()
     }
@@ -99,7 +99,7 @@ impl Symbols {
     pub fn d_time(&self, e: &Atom) -> Atom {
         let mut sum = Atom::num(0);
         for k in 0..DOF {
-            sum = sum + self.d_angle(e, k) * self.rate(k);
+            sum += self.d_angle(e, k) * self.rate(k);
         }
         sum.expand()
     }

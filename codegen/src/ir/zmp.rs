@@ -53,16 +53,16 @@ impl GroundReaction {
                 let v = &motion.partial[j];
                 let mut a = &m * &(x * &v[1] - y * &v[0]);
                 if turns(body.angle, j) {
-                    a = a + number(body.inertia);
+                    a += number(body.inertia);
                 }
                 moment[j] = &moment[j] + &a;
                 vertical[j] = &vertical[j] + &(&m * &v[1]);
                 horizontal[j] = &horizontal[j] + &(&m * &v[0]);
             }
             let [bx, by] = &motion.bias;
-            moment0 = moment0 + &m * &(x * &(by + &g) - y * bx);
-            vertical0 = vertical0 + &m * &(by + &g);
-            horizontal0 = horizontal0 + &m * bx;
+            moment0 += &m * &(x * &(by + &g) - y * bx);
+            vertical0 += &m * &(by + &g);
+            horizontal0 += &m * bx;
             let share = number(body.mass / model.total_mass());
             com[0] = &com[0] + &(&share * x);
             com[1] = &com[1] + &(&share * y);
@@ -155,11 +155,11 @@ pub fn energy_fn(model: &Model, chain: &Chain, motions: &[BodyMotion]) -> Functi
     for (body, motion) in chain.bodies.iter().zip(motions) {
         let m = number(body.mass);
         let [vx, vy] = &motion.velocity;
-        kinetic = kinetic + &half * &m * &(vx * vx + vy * vy);
+        kinetic += &half * &m * &(vx * vx + vy * vy);
         if let Some(k) = body.angle {
-            kinetic = kinetic + &half * &number(body.inertia) * &sym.rate(k) * &sym.rate(k);
+            kinetic += &half * &number(body.inertia) * &sym.rate(k) * &sym.rate(k);
         }
-        potential = potential + &m * &g * &body.com[1];
+        potential += &m * &g * &body.com[1];
     }
     let mut out = Outputs::default();
     let layout = Layout::Struct(

@@ -30,20 +30,21 @@ pub fn time_law(x0: f64, v0: f64, x1: f64, v1: f64, dt: f64, dt_min: f64) -> f64
 mod tests {
     use super::*;
 
-    /// Integrating eq. (5) in closed loop (exact zero-order hold over 10 µs) reaches (x1, v1)
+    /// Integrating eq. (5) in closed loop (exact zero-order hold over 1 µs) reaches (x1, v1)
     /// at t1: the analytic property of the minimum-energy control.
     #[test]
     fn reaches_end_state_at_end_time() {
         for &(x0, v0, x1, v1, t1) in &[
+            (0.0f64, 0.0f64, 1.0f64, 0.0f64, 1.0f64),
             (0.0, 0.0, 1.0, 0.0, 1.0),
             (-0.2, 0.6, 0.2, 0.6, 1.0),
             (0.3, -1.0, -0.4, 2.0, 0.7),
         ] {
-            let h = 1e-5;
-            let (mut x, mut v) = (x0, v0);
+            let h: f64 = 1e-6;
+            let (mut x, mut v): (f64, f64) = (x0, v0);
             let steps = (t1 / h).round() as usize;
             for k in 0..steps {
-                let u = time_law(x, v, x1, v1, t1 - k as f64 * h, 1e-3);
+                let u = time_law(x, v, x1, v1, t1 - k as f64 * h, 1e-4);
                 x += v * h + 0.5 * u * h * h;
                 v += u * h;
             }

@@ -255,15 +255,14 @@ impl Scenario {
                     "the first phase must start at 0".into(),
                 ));
             }
-            if let Some(prev) = phases.last().map(|p: &Phase| p.start) {
-                if start <= prev {
+            if let Some(prev) = phases.last().map(|p: &Phase| p.start)
+                && start <= prev {
                     return Err(invalid(
                         &f("start"),
                         start.to_string(),
                         format!("phases must be in increasing order of start (previous: {prev})"),
                     ));
                 }
-            }
             let speed = number(
                 &f("speed"),
                 p.speed,

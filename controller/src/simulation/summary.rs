@@ -66,6 +66,9 @@ pub struct Summary {
     /// Trunk end angle used by the controller at the first phase's pelvis height, rad (the paper
     /// reports 0.23 for its figure).
     pub trunk_angle: f64,
+    /// Sec. 5's static-equilibrium trunk angle of the controller's model at the first phase's
+    /// pelvis height, rad (pelvis above the ankle, feet side by side, CM above the ankle).
+    pub equilibrium_trunk_angle: Option<f64>,
     /// Per phase.
     pub phases: Vec<PhaseSummary>,
     /// Number of touch-downs.
@@ -170,6 +173,10 @@ impl Summary {
                 0.0,
             )
             .trunk_angle(scenario.phases[0].task.pelvis_height),
+            equilibrium_trunk_angle: crate::blocks::geometric_parameters::equilibrium_trunk_angle(
+                scenario.model,
+                scenario.phases[0].task.pelvis_height,
+            ),
             phases,
             touch_downs: tds.len(),
             max_touch_down_speed: tds.iter().map(|t| t.touch_down.speed()).fold(0.0, f64::max),
@@ -195,8 +202,11 @@ impl Summary {
             self.scenario, self.model, self.plant, self.projection, self.rate, self.simulated_time
         );
         s += &format!(
-            "trunk end angle {:.4} rad (paper's figure: 0.23 rad)\n",
-            self.trunk_angle
+            "trunk end angle {:.4} rad; this model's static-equilibrium angle (sec. 5) {} rad; \
+             the paper's: 0.23 rad\n",
+            self.trunk_angle,
+            self.equilibrium_trunk_angle
+                .map_or("none".into(), |a| format!("{a:.4}"))
         );
         for p in &self.phases {
             let f = |v: Option<f64>| v.map_or("  —  ".into(), |v| format!("{v:.3}"));

@@ -1,0 +1,3 @@
+//! What `walk` writes.
+
+pub mod csv;

@@ -1,0 +1,116 @@
+#![allow(clippy::needless_range_loop)]
+//! Unit checks of the blocks of Fig. 2 on the generated model.
+
+mod common;
+
+use common::{Rng, models};
+use controller::blocks::inverse_dynamics::inverse_dynamics;
+use controller::blocks::inverse_kinematics::joint_accelerations;
+use controller::blocks::nonlinear_ctrl::{Projection, nonlinear_ctrl};
+use controller::model::{DOF, Trig};
+use controller::robot::plant::{JointState, forward_dynamics};
+
+/// Each projection operator lands exactly on the ZMP-plane of the violated margin.
+#[test]
+fn each_projection_lands_on_the_zmp_plane() {
+    let mut rng = Rng(23);
+    for model in models() {
+        let p = model.parameters();
+        let mut hits = 0;
+        for _ in 0..2000 {
+            let q = rng.six(-0.5, 0.5);
+            let w = rng.six(-1.0, 1.0);
+            let dw = rng.six(-3.0, 3.0);
+            let z = model.zmp_coefficients(&Trig::new(&q), &w);
+            for op in [Projection::Scale, Projection::Perpendicular, Projection::Single] {
+                let out = nonlinear_ctrl(&z, &dw, p.footprint_min, p.footprint_max, op);
+                if out.active.is_none() || out.infeasible {
+                    continue;
+                }
+                hits += 1;
+                let target = if out.zmp_requested < p.footprint_min || !(out.zmp_requested.is_finite()) && out.zmp < 0.0 {
+                    p.footprint_min
+                } else if out.zmp_requested > p.footprint_max {
+                    p.footprint_max
+                } else {
+                    out.zmp
+                };
+                let zmp = z.zmp_at(&out.dw).unwrap();
+                assert!((zmp - target).abs() < 1e-9, "{op:?}: zmp {zmp} vs margin {target}");
+                if op == Projection::Single {
+                    assert!(dw.iter().zip(&out.dw).filter(|(a, b)| a != b).count() <= 1);
+                }
+                if op == Projection::Perpendicular {
+                    // ω̇ - ω̇* is normal to the plane: parallel to n = A - x C
+                    let n: [f64; DOF] = std::array::from_fn(|k| z.moment[k] - target * z.vertical[k]);
+                    let d: [f64; DOF] = std::array::from_fn(|k| dw[k] - out.dw[k]);
+                    let nn: f64 = n.iter().map(|v| v * v).sum::<f64>().sqrt();
+                    let dd: f64 = d.iter().map(|v| v * v).sum::<f64>().sqrt();
+                    let cos: f64 = n.iter().zip(&d).map(|(a, b)| a * b).sum::<f64>() / (nn * dd);
+                    assert!((cos.abs() - 1.0).abs() < 1e-9);
+                }
+            }
+        }
+        assert!(hits > 100, "too few active projections to test: {hits}");
+    }
+}
+
+/// Inverse dynamics followed by forward dynamics returns ω̇*.
+#[test]
+fn inverse_then_forward_dynamics_is_the_identity() {
+    let mut rng = Rng(29);
+    for model in models() {
+        for _ in 0..200 {
+            let state = JointState { q: rng.six(-1.0, 1.0), w: rng.six(-2.0, 2.0) };
+            let dw = rng.six(-10.0, 10.0);
+            let trig = Trig::new(&state.q);
+            let t = inverse_dynamics(&model.mass_matrix(&trig), &model.forces(&trig, &state.w), &dw);
+            let back = forward_dynamics(model, &state, &t).unwrap();
+            for k in 0..DOF {
+                assert!((back[k] - dw[k]).abs() < 1e-9 * (1.0 + dw[k].abs()), "{back:?} vs {dw:?}");
+            }
+        }
+    }
+}
+
+/// The structured acceleration solve equals J⁻¹ b where the legs are well-conditioned, and
+/// stays finite and bounded at a straight knee.
+#[test]
+fn acceleration_inverse_kinematics_solves_and_stays_bounded_at_singularity() {
+    let mut rng = Rng(31);
+    for model in models() {
+        for _ in 0..200 {
+            let mut q = rng.six(-0.8, 0.8);
+            q[1] = rng.uniform(0.3, 1.2); // stance knee bent
+            q[4] = -rng.uniform(0.3, 1.2); // swing knee bent
+            let j = model.task_jacobian(&Trig::new(&q));
+            let b = rng.six(-5.0, 5.0);
+            let ik = joint_accelerations(&j, &b, 1e-3);
+            assert!(!ik.damped);
+            for r in 0..DOF {
+                let jr: f64 = (0..DOF).map(|c| j[r][c] * ik.dw[c]).sum();
+                assert!((jr - b[r]).abs() < 1e-9, "row {r}: {jr} vs {}", b[r]);
+            }
+        }
+        // straight knees: J singular
+        let q = [0.1, 0.0, -0.1, 0.2, 0.0, -0.2];
+        let j = model.task_jacobian(&Trig::new(&q));
+        let ik = joint_accelerations(&j, &[1.0, 1.0, 0.0, 1.0, 1.0, 0.0], 0.02);
+        assert!(ik.damped);
+        assert!(ik.dw.iter().all(|v| v.is_finite() && v.abs() < 1e3), "{:?}", ik.dw);
+    }
+}
+
+/// Regression: the trunk equilibrium angle of sec. 5 balances the standing biped (x_cm = 0).
+#[test]
+fn equilibrium_trunk_angle_balances_the_standing_biped() {
+    use controller::blocks::geometric_parameters::{equilibrium_trunk_angle, standing_pose};
+    for model in models() {
+        let a = equilibrium_trunk_angle(model, 0.9).unwrap();
+        let q = standing_pose(model, [0.0, 0.9], a, 0.0).unwrap();
+        let cm = model.centre_of_mass(&Trig::new(&q), &[0.0; DOF]).position[0];
+        assert!(cm.abs() < 1e-12, "{}: x_cm = {cm} at θ3 = {a}", model.parameters().name);
+        let pose = model.task_coordinates(&Trig::new(&q));
+        assert!(pose[0].abs() < 1e-12 && (pose[1] - 0.9).abs() < 1e-12 && pose[3].abs() < 1e-12);
+    }
+}

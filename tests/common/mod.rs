@@ -1,0 +1,100 @@
+//! Independent numeric reference of the biped's geometry, written plainly from the conventions
+//! (no generated code): used as an oracle by the tests.
+#![allow(dead_code)]
+
+use controller::model::{BipedModel, DOF, ModelParameters};
+
+/// Unit vector of a segment at absolute angle `a`: from its lower to its upper joint at a = 0.
+fn e(a: f64) -> [f64; 2] {
+    [-a.sin(), a.cos()]
+}
+
+/// Per body: (mass, inertia, centre of mass [x, y], absolute angle or None) at joint angles q.
+pub fn bodies(p: &ModelParameters, q: &[f64; DOF]) -> Vec<(f64, f64, [f64; 2], Option<f64>)> {
+    let mut th = [0.0; DOF];
+    let mut s = 0.0;
+    for k in 0..DOF {
+        s += q[k];
+        th[k] = s;
+    }
+    let add = |a: [f64; 2], b: [f64; 2], k: f64| [a[0] + k * b[0], a[1] + k * b[1]];
+    let (sh, tg, tr, ft) = (p.shank, p.thigh, p.trunk, p.foot);
+    let knee = add([0.0, 0.0], e(th[0]), sh.length);
+    let hip = add(knee, e(th[1]), tg.length);
+    let knee2 = add(hip, e(th[3]), -tg.length);
+    let ankle2 = add(knee2, e(th[4]), -sh.length);
+    let (c6, s6) = (th[5].cos(), th[5].sin());
+    let foot2 = [
+        ankle2[0] + ft.com_x * c6 - ft.com_y * s6,
+        ankle2[1] + ft.com_x * s6 + ft.com_y * c6,
+    ];
+    vec![
+        (ft.mass, ft.inertia, [ft.com_x, ft.com_y], None),
+        (sh.mass, sh.inertia, add([0.0, 0.0], e(th[0]), sh.com), Some(th[0])),
+        (tg.mass, tg.inertia, add(knee, e(th[1]), tg.com), Some(th[1])),
+        (tr.mass, tr.inertia, add(hip, e(th[2]), tr.com), Some(th[2])),
+        (tg.mass, tg.inertia, add(hip, e(th[3]), -(tg.length - tg.com)), Some(th[3])),
+        (sh.mass, sh.inertia, add(knee2, e(th[4]), -(sh.length - sh.com)), Some(th[4])),
+        (ft.mass, ft.inertia, foot2, Some(th[5])),
+    ]
+}
+
+/// Task coordinates: hip x, y, trunk angle, swing ankle x, y, swing foot angle.
+pub fn task(p: &ModelParameters, q: &[f64; DOF]) -> [f64; DOF] {
+    let th: Vec<f64> = (0..DOF).map(|k| q[..=k].iter().sum()).collect();
+    let hip = [
+        -p.shank.length * th[0].sin() - p.thigh.length * th[1].sin(),
+        p.shank.length * th[0].cos() + p.thigh.length * th[1].cos(),
+    ];
+    let ankle = [
+        hip[0] + p.thigh.length * th[3].sin() + p.shank.length * th[4].sin(),
+        hip[1] - p.thigh.length * th[3].cos() - p.shank.length * th[4].cos(),
+    ];
+    [hip[0], hip[1], th[2], ankle[0], ankle[1], th[5]]
+}
+
+/// Kinetic energy by finite differences of positions in time (central, step h), body by body.
+pub fn kinetic(p: &ModelParameters, q: &[f64; DOF], w: &[f64; DOF]) -> f64 {
+    let h = 1e-6;
+    let qp: [f64; DOF] = std::array::from_fn(|i| q[i] + h * w[i]);
+    let qm: [f64; DOF] = std::array::from_fn(|i| q[i] - h * w[i]);
+    let (bp, bm) = (bodies(p, &qp), bodies(p, &qm));
+    let mut ke = 0.0;
+    for (a, b) in bp.iter().zip(&bm) {
+        let v = [(a.2[0] - b.2[0]) / (2.0 * h), (a.2[1] - b.2[1]) / (2.0 * h)];
+        ke += 0.5 * a.0 * (v[0] * v[0] + v[1] * v[1]);
+        if let (Some(x), Some(y)) = (a.3, b.3) {
+            let r = (x - y) / (2.0 * h);
+            ke += 0.5 * a.1 * r * r;
+        }
+    }
+    ke
+}
+
+/// Potential energy Σ m g y, body by body.
+pub fn potential(p: &ModelParameters, q: &[f64; DOF]) -> f64 {
+    bodies(p, q).iter().map(|b| b.0 * p.gravity * b.2[1]).sum()
+}
+
+/// A deterministic pseudo-random generator (xorshift), for reproducible random states.
+pub struct Rng(pub u64);
+
+impl Rng {
+    /// Uniform in [lo, hi).
+    pub fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        lo + (hi - lo) * ((self.0 >> 11) as f64 / (1u64 << 53) as f64)
+    }
+
+    /// Six values uniform in [lo, hi).
+    pub fn six(&mut self, lo: f64, hi: f64) -> [f64; DOF] {
+        std::array::from_fn(|_| self.uniform(lo, hi))
+    }
+}
+
+/// Both generated models.
+pub fn models() -> Vec<&'static dyn BipedModel> {
+    controller::models::ALL.to_vec()
+}

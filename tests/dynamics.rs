@@ -1,0 +1,241 @@
+#![allow(clippy::needless_range_loop)]
+//! The generated dynamics against independent computations: a plain numeric forward kinematics
+//! (tests/common), finite differences, the Lagrangian and energy conservation.
+
+mod common;
+
+use common::{Rng, bodies, kinetic, models, potential, task};
+use controller::model::{DOF, Trig};
+use controller::robot::plant::{JointState, rk4_step};
+
+fn random_state(rng: &mut Rng) -> ([f64; DOF], [f64; DOF]) {
+    (rng.six(-1.2, 1.2), rng.six(-2.0, 2.0))
+}
+
+#[test]
+fn mass_matrix_is_symmetric_positive_definite() {
+    let mut rng = Rng(7);
+    for model in models() {
+        for _ in 0..200 {
+            let (q, _) = random_state(&mut rng);
+            let m = model.mass_matrix(&Trig::new(&q));
+            for i in 0..DOF {
+                for j in 0..DOF {
+                    assert_eq!(m[i][j], m[j][i]);
+                }
+            }
+            let mm = nalgebra::SMatrix::<f64, 6, 6>::from_fn(|i, j| m[i][j]);
+            let eig = mm.symmetric_eigenvalues();
+            assert!(eig.min() > 0.0, "{}: eigenvalues {eig}", model.parameters().name);
+        }
+    }
+}
+
+/// M is the Hessian of the kinetic energy in ω; the kinetic energy here is summed body by body
+/// from finite-difference velocities of an independent forward kinematics.
+#[test]
+fn mass_matrix_is_the_hessian_of_kinetic_energy() {
+    let mut rng = Rng(11);
+    for model in models() {
+        let p = model.parameters();
+        for _ in 0..20 {
+            let (q, _) = random_state(&mut rng);
+            let m = model.mass_matrix(&Trig::new(&q));
+            let unit = |i: usize| -> [f64; DOF] { std::array::from_fn(|k| (k == i) as u8 as f64) };
+            for i in 0..DOF {
+                for j in 0..DOF {
+                    let both: [f64; DOF] = std::array::from_fn(|k| unit(i)[k] + unit(j)[k]);
+                    let hij = if i == j {
+                        2.0 * kinetic(p, &q, &unit(i))
+                    } else {
+                        kinetic(p, &q, &both) - kinetic(p, &q, &unit(i)) - kinetic(p, &q, &unit(j))
+                    };
+                    assert!(
+                        (m[i][j] - hij).abs() < 1e-7 * (1.0 + m[i][i].abs()),
+                        "{} M[{i}][{j}] = {} vs Hessian {hij}",
+                        p.name,
+                        m[i][j]
+                    );
+                }
+            }
+        }
+    }
+}
+
+/// Kinetic energy ½ ωᵀ M ω and the generated energy against the body-by-body sum.
+#[test]
+fn kinetic_energy_matches_body_by_body_sum() {
+    let mut rng = Rng(5);
+    for model in models() {
+        let p = model.parameters();
+        for _ in 0..100 {
+            let (q, w) = random_state(&mut rng);
+            let trig = Trig::new(&q);
+            let m = model.mass_matrix(&trig);
+            let mut quad = 0.0;
+            for i in 0..DOF {
+                for j in 0..DOF {
+                    quad += 0.5 * w[i] * m[i][j] * w[j];
+                }
+            }
+            let reference = kinetic(p, &q, &w);
+            let e = model.energy(&trig, &w);
+            assert!((quad - reference).abs() < 1e-6 * (1.0 + reference), "{quad} vs {reference}");
+            assert!((e.kinetic - quad).abs() < 1e-9 * (1.0 + quad));
+            assert!((e.potential - potential(p, &q)).abs() < 1e-9 * (1.0 + e.potential.abs()));
+        }
+    }
+}
+
+/// f = ∂L/∂q - Ṁω (Lagrange): with L = T - V, M ω̇ + Ṁ ω - ∂T/∂q + ∂V/∂q = τ, so
+/// f = ∂T/∂q - ∂V/∂q - Ṁ ω, each term by central differences of independent energies.
+#[test]
+fn forces_match_the_lagrangian_by_finite_differences() {
+    let mut rng = Rng(3);
+    for model in models() {
+        let p = model.parameters();
+        for _ in 0..20 {
+            let (q, w) = random_state(&mut rng);
+            let f = model.forces(&Trig::new(&q), &w);
+            let h = 1e-5;
+            let shifted = |i: usize, d: f64| -> [f64; DOF] {
+                std::array::from_fn(|k| q[k] + if k == i { d } else { 0.0 })
+            };
+            // Ṁ ω from the generated M along q + t ω (M itself is checked independently above)
+            let qp: [f64; DOF] = std::array::from_fn(|k| q[k] + h * w[k]);
+            let qm: [f64; DOF] = std::array::from_fn(|k| q[k] - h * w[k]);
+            let (mp, mm) = (model.mass_matrix(&Trig::new(&qp)), model.mass_matrix(&Trig::new(&qm)));
+            for i in 0..DOF {
+                let dt_dq = (kinetic_exact(model, &shifted(i, h), &w)
+                    - kinetic_exact(model, &shifted(i, -h), &w))
+                    / (2.0 * h);
+                let dv_dq = (potential(p, &shifted(i, h)) - potential(p, &shifted(i, -h))) / (2.0 * h);
+                let mdot_w: f64 = (0..DOF).map(|k| (mp[i][k] - mm[i][k]) / (2.0 * h) * w[k]).sum();
+                let reference = dt_dq - dv_dq - mdot_w;
+                assert!(
+                    (f[i] - reference).abs() < 1e-5 * (1.0 + reference.abs()),
+                    "{} f[{i}] = {} vs Lagrangian {reference}",
+                    p.name,
+                    f[i]
+                );
+            }
+        }
+    }
+}
+
+fn kinetic_exact(model: &dyn controller::model::BipedModel, q: &[f64; DOF], w: &[f64; DOF]) -> f64 {
+    let m = model.mass_matrix(&Trig::new(q));
+    (0..DOF).map(|i| (0..DOF).map(|j| 0.5 * w[i] * m[i][j] * w[j]).sum::<f64>()).sum()
+}
+
+#[test]
+fn jacobian_and_bias_match_finite_differences() {
+    let mut rng = Rng(13);
+    for model in models() {
+        let p = model.parameters();
+        for _ in 0..50 {
+            let (q, w) = random_state(&mut rng);
+            let trig = Trig::new(&q);
+            let pos = model.task_coordinates(&trig);
+            let reference = task(p, &q);
+            for i in 0..DOF {
+                assert!((pos[i] - reference[i]).abs() < 1e-12);
+            }
+            let j = model.task_jacobian(&trig);
+            let h = 1e-6;
+            for c in 0..DOF {
+                let qp: [f64; DOF] = std::array::from_fn(|k| q[k] + if k == c { h } else { 0.0 });
+                let qm: [f64; DOF] = std::array::from_fn(|k| q[k] - if k == c { h } else { 0.0 });
+                let (a, b) = (task(p, &qp), task(p, &qm));
+                for r in 0..DOF {
+                    let fd = (a[r] - b[r]) / (2.0 * h);
+                    assert!((j[r][c] - fd).abs() < 1e-8, "J[{r}][{c}] = {} vs {fd}", j[r][c]);
+                }
+            }
+            // J̇ω = d²p/dt² along q(t) = q + t ω (ω̇ = 0)
+            let bias = model.task_bias(&trig, &w);
+            let hh = 1e-4;
+            let at = |t: f64| task(p, &std::array::from_fn(|k| q[k] + t * w[k]));
+            let (a, b, c) = (at(hh), at(0.0), at(-hh));
+            for r in 0..DOF {
+                let fd = (a[r] - 2.0 * b[r] + c[r]) / (hh * hh);
+                assert!((bias[r] - fd).abs() < 1e-5 * (1.0 + fd.abs()), "J̇ω[{r}] = {} vs {fd}", bias[r]);
+            }
+        }
+    }
+}
+
+/// With T = 0 the chain is conservative: total energy is constant over 2 s of RK4 (h = 0.1 ms).
+#[test]
+fn energy_is_conserved_without_torques() {
+    for model in models() {
+        let mut s = JointState { q: [0.1, 0.3, -0.4, 0.5, -0.6, 0.2], w: [0.5, -0.3, 0.2, 0.0, 0.4, -0.1] };
+        let energy = |s: &JointState| {
+            let e = model.energy(&Trig::new(&s.q), &s.w);
+            e.kinetic + e.potential
+        };
+        let e0 = energy(&s);
+        let mut worst: f64 = 0.0;
+        for _ in 0..20_000 {
+            s = rk4_step(model, &s, &[0.0; DOF], 1e-4).expect("finite");
+            worst = worst.max((energy(&s) - e0).abs());
+        }
+        assert!(worst < 1e-6 * e0.abs().max(1.0), "{}: energy drift {worst} J of {e0} J", model.parameters().name);
+    }
+}
+
+/// A standing, motionless biped (ω = 0, ω̇ = 0) has its ZMP under its centre of mass.
+#[test]
+fn zmp_of_a_motionless_biped_is_under_the_centre_of_mass() {
+    let mut rng = Rng(17);
+    for model in models() {
+        for _ in 0..50 {
+            let (q, _) = random_state(&mut rng);
+            let trig = Trig::new(&q);
+            let zmp = model.zmp_coefficients(&trig, &[0.0; DOF]).zmp_at(&[0.0; DOF]).unwrap();
+            let p = model.parameters();
+            let cm: f64 = bodies(p, &q).iter().map(|b| b.0 * b.2[0]).sum::<f64>() / p.total_mass;
+            assert!((zmp - cm).abs() < 1e-12, "zmp {zmp} vs cm {cm}");
+            let com = model.centre_of_mass(&trig, &[0.0; DOF]);
+            assert!((com.position[0] - cm).abs() < 1e-12);
+        }
+    }
+}
+
+/// The ZMP coefficients against Newton–Euler summed body by body from finite-difference
+/// accelerations of the independent kinematics.
+#[test]
+fn zmp_coefficients_match_newton_euler() {
+    let mut rng = Rng(19);
+    for model in models() {
+        let p = model.parameters();
+        for _ in 0..20 {
+            let (q, w) = random_state(&mut rng);
+            let dw = rng.six(-5.0, 5.0);
+            let z = model.zmp_coefficients(&Trig::new(&q), &w);
+            let h = 1e-4;
+            // q(t) = q + ω t + ω̇ t²/2
+            let at = |t: f64| bodies(p, &std::array::from_fn(|k| q[k] + w[k] * t + 0.5 * dw[k] * t * t));
+            let (a, b, c) = (at(h), at(0.0), at(-h));
+            let (mut moment, mut fy, mut fx) = (0.0, 0.0, 0.0);
+            for i in 0..b.len() {
+                let acc = [
+                    (a[i].2[0] - 2.0 * b[i].2[0] + c[i].2[0]) / (h * h),
+                    (a[i].2[1] - 2.0 * b[i].2[1] + c[i].2[1]) / (h * h),
+                ];
+                let m = b[i].0;
+                let (x, y) = (b[i].2[0], b[i].2[1]);
+                moment += m * (x * (acc[1] + p.gravity) - y * acc[0]);
+                if let (Some(ta), Some(tb), Some(tc)) = (a[i].3, b[i].3, c[i].3) {
+                    moment += b[i].1 * (ta - 2.0 * tb + tc) / (h * h);
+                }
+                fy += m * (acc[1] + p.gravity);
+                fx += m * acc[0];
+            }
+            let tol = |v: f64| 1e-4 * (1.0 + v.abs());
+            assert!((z.moment_at(&dw) - moment).abs() < tol(moment), "{} vs {moment}", z.moment_at(&dw));
+            assert!((z.vertical_at(&dw) - fy).abs() < tol(fy));
+            assert!((z.horizontal_at(&dw) - fx).abs() < tol(fx));
+        }
+    }
+}

@@ -41,7 +41,11 @@ fn six(name: &str, v: &[f64]) -> Result<[f64; DOF], String> {
         .try_into()
         .map_err(|_| format!("--{name}: needs 6 values, got {}", v.len()))?;
     match a.iter().position(|x| !x.is_finite()) {
-        Some(i) => Err(format!("--{name}: value {} ({}) is not finite", i + 1, a[i])),
+        Some(i) => Err(format!(
+            "--{name}: value {} ({}) is not finite",
+            i + 1,
+            a[i]
+        )),
         None => Ok(a),
     }
 }
@@ -59,15 +63,18 @@ pub fn run(args: &EvalArgs) -> Result<(), String> {
         Some(path) => {
             let text = std::fs::read_to_string(path)
                 .map_err(|e| format!("{}: cannot read: {e}", path.display()))?;
-            let s: StateFile = serde_json::from_str(&text)
-                .map_err(|e| format!("{}: {e}", path.display()))?;
+            let s: StateFile =
+                serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
             for (name, v) in [("q", &s.q), ("w", &s.w)] {
                 six(&format!("{}: field `{name}`", path.display()), v)?;
             }
             (s.q, s.w, s.dw)
         }
         None => {
-            let q = args.q.as_deref().ok_or("give --state FILE or --q and --w")?;
+            let q = args
+                .q
+                .as_deref()
+                .ok_or("give --state FILE or --q and --w")?;
             let w = args.w.as_deref().ok_or("give --w together with --q")?;
             let dw = args.dw.as_deref().map(|d| six("dw", d)).transpose()?;
             (six("q", q)?, six("w", w)?, dw)
@@ -98,6 +105,9 @@ pub fn run(args: &EvalArgs) -> Result<(), String> {
         out["vertical_reaction"] = json!(z.vertical_at(&dw));
         out["torques"] = json!(inverse_dynamics(&t.mass, &t.forces, &dw));
     }
-    println!("{}", serde_json::to_string_pretty(&out).map_err(|e| e.to_string())?);
+    println!(
+        "{}",
+        serde_json::to_string_pretty(&out).map_err(|e| e.to_string())?
+    );
     Ok(())
 }

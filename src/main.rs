@@ -99,14 +99,14 @@ fn walk(
     };
     if let Some(name) = projection {
         s.controller.projection = Projection::from_name(name).ok_or_else(|| {
-            format!(
-                "--projection {name:?}: must be one of perpendicular, scale, single, off"
-            )
+            format!("--projection {name:?}: must be one of perpendicular, scale, single, off")
         })?;
     }
     if let Some(hz) = rate {
         if !(hz.is_finite() && (50.0..=1e6).contains(&hz)) {
-            return Err(format!("--rate {hz}: must be a rate in Hz between 50 and 1e6"));
+            return Err(format!(
+                "--rate {hz}: must be a rate in Hz between 50 and 1e6"
+            ));
         }
         s.rate = hz;
     }

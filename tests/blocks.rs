@@ -6,7 +6,7 @@ mod common;
 use common::{Rng, models};
 use controller::blocks::inverse_dynamics::inverse_dynamics;
 use controller::blocks::inverse_kinematics::joint_accelerations;
-use controller::blocks::nonlinear_ctrl::{Projection, nonlinear_ctrl};
+use controller::blocks::nonlinear_ctrl::{Projection, nonlinear_ctrl_with_jacobian};
 use controller::model::{DOF, Trig};
 use controller::robot::plant::{JointState, forward_dynamics};
 
@@ -22,13 +22,28 @@ fn each_projection_lands_on_the_zmp_plane() {
             let w = rng.six(-1.0, 1.0);
             let dw = rng.six(-3.0, 3.0);
             let z = model.zmp_coefficients(&Trig::new(&q), &w);
-            for op in [Projection::Scale, Projection::Perpendicular, Projection::Single] {
-                let out = nonlinear_ctrl(&z, &dw, p.footprint_min, p.footprint_max, op);
+            let jac = model.task_jacobian(&Trig::new(&q));
+            for op in [
+                Projection::Scale,
+                Projection::Perpendicular,
+                Projection::Single,
+                Projection::SwingProtected,
+            ] {
+                let out = nonlinear_ctrl_with_jacobian(
+                    &z,
+                    &dw,
+                    p.footprint_min,
+                    p.footprint_max,
+                    op,
+                    Some(&jac),
+                );
                 if out.active.is_none() || out.infeasible {
                     continue;
                 }
                 hits += 1;
-                let target = if out.zmp_requested < p.footprint_min || !(out.zmp_requested.is_finite()) && out.zmp < 0.0 {
+                let target = if out.zmp_requested < p.footprint_min
+                    || !(out.zmp_requested.is_finite()) && out.zmp < 0.0
+                {
                     p.footprint_min
                 } else if out.zmp_requested > p.footprint_max {
                     p.footprint_max
@@ -36,13 +51,27 @@ fn each_projection_lands_on_the_zmp_plane() {
                     out.zmp
                 };
                 let zmp = z.zmp_at(&out.dw).unwrap();
-                assert!((zmp - target).abs() < 1e-9, "{op:?}: zmp {zmp} vs margin {target}");
+                assert!(
+                    (zmp - target).abs() < 1e-9,
+                    "{op:?}: zmp {zmp} vs margin {target}"
+                );
                 if op == Projection::Single {
                     assert!(dw.iter().zip(&out.dw).filter(|(a, b)| a != b).count() <= 1);
                 }
+                if op == Projection::SwingProtected {
+                    // the swing-foot rows of J see no change of acceleration
+                    for r in 3..DOF {
+                        let d: f64 = (0..DOF).map(|c| jac[r][c] * (out.dw[c] - dw[c])).sum();
+                        assert!(
+                            d.abs() < 1e-9 * (1.0 + dw.iter().map(|v| v.abs()).sum::<f64>()),
+                            "row {r}: {d}"
+                        );
+                    }
+                }
                 if op == Projection::Perpendicular {
                     // ω̇ - ω̇* is normal to the plane: parallel to n = A - x C
-                    let n: [f64; DOF] = std::array::from_fn(|k| z.moment[k] - target * z.vertical[k]);
+                    let n: [f64; DOF] =
+                        std::array::from_fn(|k| z.moment[k] - target * z.vertical[k]);
                     let d: [f64; DOF] = std::array::from_fn(|k| dw[k] - out.dw[k]);
                     let nn: f64 = n.iter().map(|v| v * v).sum::<f64>().sqrt();
                     let dd: f64 = d.iter().map(|v| v * v).sum::<f64>().sqrt();
@@ -61,13 +90,23 @@ fn inverse_then_forward_dynamics_is_the_identity() {
     let mut rng = Rng(29);
     for model in models() {
         for _ in 0..200 {
-            let state = JointState { q: rng.six(-1.0, 1.0), w: rng.six(-2.0, 2.0) };
+            let state = JointState {
+                q: rng.six(-1.0, 1.0),
+                w: rng.six(-2.0, 2.0),
+            };
             let dw = rng.six(-10.0, 10.0);
             let trig = Trig::new(&state.q);
-            let t = inverse_dynamics(&model.mass_matrix(&trig), &model.forces(&trig, &state.w), &dw);
+            let t = inverse_dynamics(
+                &model.mass_matrix(&trig),
+                &model.forces(&trig, &state.w),
+                &dw,
+            );
             let back = forward_dynamics(model, &state, &t).unwrap();
             for k in 0..DOF {
-                assert!((back[k] - dw[k]).abs() < 1e-9 * (1.0 + dw[k].abs()), "{back:?} vs {dw:?}");
+                assert!(
+                    (back[k] - dw[k]).abs() < 1e-9 * (1.0 + dw[k].abs()),
+                    "{back:?} vs {dw:?}"
+                );
             }
         }
     }
@@ -97,7 +136,11 @@ fn acceleration_inverse_kinematics_solves_and_stays_bounded_at_singularity() {
         let j = model.task_jacobian(&Trig::new(&q));
         let ik = joint_accelerations(&j, &[1.0, 1.0, 0.0, 1.0, 1.0, 0.0], 0.02);
         assert!(ik.damped);
-        assert!(ik.dw.iter().all(|v| v.is_finite() && v.abs() < 1e3), "{:?}", ik.dw);
+        assert!(
+            ik.dw.iter().all(|v| v.is_finite() && v.abs() < 1e3),
+            "{:?}",
+            ik.dw
+        );
     }
 }
 
@@ -109,8 +152,45 @@ fn equilibrium_trunk_angle_balances_the_standing_biped() {
         let a = equilibrium_trunk_angle(model, 0.9).unwrap();
         let q = standing_pose(model, [0.0, 0.9], a, 0.0).unwrap();
         let cm = model.centre_of_mass(&Trig::new(&q), &[0.0; DOF]).position[0];
-        assert!(cm.abs() < 1e-12, "{}: x_cm = {cm} at θ3 = {a}", model.parameters().name);
+        assert!(
+            cm.abs() < 1e-12,
+            "{}: x_cm = {cm} at θ3 = {a}",
+            model.parameters().name
+        );
         let pose = model.task_coordinates(&Trig::new(&q));
         assert!(pose[0].abs() < 1e-12 && (pose[1] - 0.9).abs() < 1e-12 && pose[3].abs() < 1e-12);
+    }
+}
+
+/// Swapped-leg symmetry: when the swing foot lands at rest, exchanging the legs describes the
+/// same bodies in the same places with the same kinetic energy.
+#[test]
+fn leg_exchange_preserves_geometry_and_energy() {
+    use controller::blocks::geometric_parameters::standing_pose;
+    use controller::robot::touch_down::touch_down;
+    for model in models() {
+        let q = standing_pose(model, [0.1, 0.88], -0.1, 0.3).unwrap();
+        // a motion with the swing foot at rest: rates in the null space of its Jacobian rows
+        let j = model.task_jacobian(&Trig::new(&q));
+        let jc = nalgebra::SMatrix::<f64, 3, 6>::from_fn(|r, c| j[3 + r][c]);
+        let z = nalgebra::SVector::<f64, 6>::from_column_slice(&[0.3, -0.2, 0.4, 0.1, -0.5, 0.2]);
+        let g = (jc * jc.transpose()).try_inverse().unwrap();
+        let wz = z - jc.transpose() * (g * (jc * z));
+        let w: [f64; DOF] = std::array::from_fn(|k| wz[k]);
+        let before = JointState { q, w };
+        let td = touch_down(model, &before).unwrap();
+        assert!(td.speed() < 1e-12 && td.energy_loss.abs() < 1e-9, "{td:?}");
+        let e0 = model.energy(&Trig::new(&q), &w).kinetic;
+        let e1 = model.energy(&Trig::new(&td.state.q), &td.state.w).kinetic;
+        assert!((e0 - e1).abs() < 1e-9 * (1.0 + e0));
+        // the hip, seen from the new stance ankle, is where it was
+        let old = model.task_coordinates(&Trig::new(&q));
+        let new = model.task_coordinates(&Trig::new(&td.state.q));
+        assert!(
+            (new[0] - (old[0] - old[3])).abs() < 1e-12
+                && (new[1] - (old[1] - old[4])).abs() < 1e-12
+        );
+        // the new swing ankle is the old stance ankle
+        assert!((new[3] + old[3]).abs() < 1e-12 && (new[4] + old[4]).abs() < 1e-12);
     }
 }

@@ -26,7 +26,11 @@ fn mass_matrix_is_symmetric_positive_definite() {
             }
             let mm = nalgebra::SMatrix::<f64, 6, 6>::from_fn(|i, j| m[i][j]);
             let eig = mm.symmetric_eigenvalues();
-            assert!(eig.min() > 0.0, "{}: eigenvalues {eig}", model.parameters().name);
+            assert!(
+                eig.min() > 0.0,
+                "{}: eigenvalues {eig}",
+                model.parameters().name
+            );
         }
     }
 }
@@ -80,7 +84,10 @@ fn kinetic_energy_matches_body_by_body_sum() {
             }
             let reference = kinetic(p, &q, &w);
             let e = model.energy(&trig, &w);
-            assert!((quad - reference).abs() < 1e-6 * (1.0 + reference), "{quad} vs {reference}");
+            assert!(
+                (quad - reference).abs() < 1e-6 * (1.0 + reference),
+                "{quad} vs {reference}"
+            );
             assert!((e.kinetic - quad).abs() < 1e-9 * (1.0 + quad));
             assert!((e.potential - potential(p, &q)).abs() < 1e-9 * (1.0 + e.potential.abs()));
         }
@@ -104,13 +111,19 @@ fn forces_match_the_lagrangian_by_finite_differences() {
             // Ṁ ω from the generated M along q + t ω (M itself is checked independently above)
             let qp: [f64; DOF] = std::array::from_fn(|k| q[k] + h * w[k]);
             let qm: [f64; DOF] = std::array::from_fn(|k| q[k] - h * w[k]);
-            let (mp, mm) = (model.mass_matrix(&Trig::new(&qp)), model.mass_matrix(&Trig::new(&qm)));
+            let (mp, mm) = (
+                model.mass_matrix(&Trig::new(&qp)),
+                model.mass_matrix(&Trig::new(&qm)),
+            );
             for i in 0..DOF {
                 let dt_dq = (kinetic_exact(model, &shifted(i, h), &w)
                     - kinetic_exact(model, &shifted(i, -h), &w))
                     / (2.0 * h);
-                let dv_dq = (potential(p, &shifted(i, h)) - potential(p, &shifted(i, -h))) / (2.0 * h);
-                let mdot_w: f64 = (0..DOF).map(|k| (mp[i][k] - mm[i][k]) / (2.0 * h) * w[k]).sum();
+                let dv_dq =
+                    (potential(p, &shifted(i, h)) - potential(p, &shifted(i, -h))) / (2.0 * h);
+                let mdot_w: f64 = (0..DOF)
+                    .map(|k| (mp[i][k] - mm[i][k]) / (2.0 * h) * w[k])
+                    .sum();
                 let reference = dt_dq - dv_dq - mdot_w;
                 assert!(
                     (f[i] - reference).abs() < 1e-5 * (1.0 + reference.abs()),
@@ -125,7 +138,9 @@ fn forces_match_the_lagrangian_by_finite_differences() {
 
 fn kinetic_exact(model: &dyn controller::model::BipedModel, q: &[f64; DOF], w: &[f64; DOF]) -> f64 {
     let m = model.mass_matrix(&Trig::new(q));
-    (0..DOF).map(|i| (0..DOF).map(|j| 0.5 * w[i] * m[i][j] * w[j]).sum::<f64>()).sum()
+    (0..DOF)
+        .map(|i| (0..DOF).map(|j| 0.5 * w[i] * m[i][j] * w[j]).sum::<f64>())
+        .sum()
 }
 
 #[test]
@@ -149,7 +164,11 @@ fn jacobian_and_bias_match_finite_differences() {
                 let (a, b) = (task(p, &qp), task(p, &qm));
                 for r in 0..DOF {
                     let fd = (a[r] - b[r]) / (2.0 * h);
-                    assert!((j[r][c] - fd).abs() < 1e-8, "J[{r}][{c}] = {} vs {fd}", j[r][c]);
+                    assert!(
+                        (j[r][c] - fd).abs() < 1e-8,
+                        "J[{r}][{c}] = {} vs {fd}",
+                        j[r][c]
+                    );
                 }
             }
             // J̇ω = d²p/dt² along q(t) = q + t ω (ω̇ = 0)
@@ -159,7 +178,11 @@ fn jacobian_and_bias_match_finite_differences() {
             let (a, b, c) = (at(hh), at(0.0), at(-hh));
             for r in 0..DOF {
                 let fd = (a[r] - 2.0 * b[r] + c[r]) / (hh * hh);
-                assert!((bias[r] - fd).abs() < 1e-5 * (1.0 + fd.abs()), "J̇ω[{r}] = {} vs {fd}", bias[r]);
+                assert!(
+                    (bias[r] - fd).abs() < 1e-5 * (1.0 + fd.abs()),
+                    "J̇ω[{r}] = {} vs {fd}",
+                    bias[r]
+                );
             }
         }
     }
@@ -169,7 +192,10 @@ fn jacobian_and_bias_match_finite_differences() {
 #[test]
 fn energy_is_conserved_without_torques() {
     for model in models() {
-        let mut s = JointState { q: [0.1, 0.3, -0.4, 0.5, -0.6, 0.2], w: [0.5, -0.3, 0.2, 0.0, 0.4, -0.1] };
+        let mut s = JointState {
+            q: [0.1, 0.3, -0.4, 0.5, -0.6, 0.2],
+            w: [0.5, -0.3, 0.2, 0.0, 0.4, -0.1],
+        };
         let energy = |s: &JointState| {
             let e = model.energy(&Trig::new(&s.q), &s.w);
             e.kinetic + e.potential
@@ -180,7 +206,11 @@ fn energy_is_conserved_without_torques() {
             s = rk4_step(model, &s, &[0.0; DOF], 1e-4).expect("finite");
             worst = worst.max((energy(&s) - e0).abs());
         }
-        assert!(worst < 1e-6 * e0.abs().max(1.0), "{}: energy drift {worst} J of {e0} J", model.parameters().name);
+        assert!(
+            worst < 1e-6 * e0.abs().max(1.0),
+            "{}: energy drift {worst} J of {e0} J",
+            model.parameters().name
+        );
     }
 }
 
@@ -192,7 +222,10 @@ fn zmp_of_a_motionless_biped_is_under_the_centre_of_mass() {
         for _ in 0..50 {
             let (q, _) = random_state(&mut rng);
             let trig = Trig::new(&q);
-            let zmp = model.zmp_coefficients(&trig, &[0.0; DOF]).zmp_at(&[0.0; DOF]).unwrap();
+            let zmp = model
+                .zmp_coefficients(&trig, &[0.0; DOF])
+                .zmp_at(&[0.0; DOF])
+                .unwrap();
             let p = model.parameters();
             let cm: f64 = bodies(p, &q).iter().map(|b| b.0 * b.2[0]).sum::<f64>() / p.total_mass;
             assert!((zmp - cm).abs() < 1e-12, "zmp {zmp} vs cm {cm}");
@@ -215,7 +248,12 @@ fn zmp_coefficients_match_newton_euler() {
             let z = model.zmp_coefficients(&Trig::new(&q), &w);
             let h = 1e-4;
             // q(t) = q + ω t + ω̇ t²/2
-            let at = |t: f64| bodies(p, &std::array::from_fn(|k| q[k] + w[k] * t + 0.5 * dw[k] * t * t));
+            let at = |t: f64| {
+                bodies(
+                    p,
+                    &std::array::from_fn(|k| q[k] + w[k] * t + 0.5 * dw[k] * t * t),
+                )
+            };
             let (a, b, c) = (at(h), at(0.0), at(-h));
             let (mut moment, mut fy, mut fx) = (0.0, 0.0, 0.0);
             for i in 0..b.len() {
@@ -233,7 +271,11 @@ fn zmp_coefficients_match_newton_euler() {
                 fx += m * acc[0];
             }
             let tol = |v: f64| 1e-4 * (1.0 + v.abs());
-            assert!((z.moment_at(&dw) - moment).abs() < tol(moment), "{} vs {moment}", z.moment_at(&dw));
+            assert!(
+                (z.moment_at(&dw) - moment).abs() < tol(moment),
+                "{} vs {moment}",
+                z.moment_at(&dw)
+            );
             assert!((z.vertical_at(&dw) - fy).abs() < tol(fy));
             assert!((z.horizontal_at(&dw) - fx).abs() < tol(fx));
         }

@@ -14,7 +14,12 @@ fn paper_experiment_walks_stops_and_stands() {
 
     // the ZMP stays in the footprint [-0.05, 0.2] at every tick
     for r in &run.records {
-        assert!(r.zmp_x >= -0.05 && r.zmp_x <= 0.2, "t = {}: zmp_x = {}", r.t, r.zmp_x);
+        assert!(
+            r.zmp_x >= -0.05 && r.zmp_x <= 0.2,
+            "t = {}: zmp_x = {}",
+            r.t,
+            r.zmp_x
+        );
     }
     let summary = Summary::new(&scenario, &run);
     // after the settling step of each walking phase, the mean speeds are within 3 %
@@ -22,14 +27,25 @@ fn paper_experiment_walks_stops_and_stands() {
         let p = &summary.phases[phase];
         for (what, v) in [("pelvis", p.mean_pelvis_vx), ("CM", p.mean_cm_vx)] {
             let v = v.expect("whole steps after the first");
-            assert!((v - speed).abs() < 0.03 * speed, "phase {phase}: mean {what} vx {v} vs {speed}");
+            assert!(
+                (v - speed).abs() < 0.03 * speed,
+                "phase {phase}: mean {what} vx {v} vs {speed}"
+            );
         }
     }
     // 5 + 5 steps of 1 s and the stop step
     assert_eq!(run.touch_downs.len(), 11);
     // at the end at rest: ω, ω̇ ≈ 0 and the ZMP under the CM (the paper's Fig. 5 after 11 s)
-    assert!(summary.final_max_abs_w < 1e-6, "{}", summary.final_max_abs_w);
-    assert!(summary.final_max_abs_dw < 1e-4, "{}", summary.final_max_abs_dw);
+    assert!(
+        summary.final_max_abs_w < 1e-6,
+        "{}",
+        summary.final_max_abs_w
+    );
+    assert!(
+        summary.final_max_abs_dw < 1e-4,
+        "{}",
+        summary.final_max_abs_dw
+    );
     assert!(summary.final_zmp_cm_distance < 1e-3);
 }
 
@@ -42,8 +58,19 @@ fn projection_keeps_the_zmp_inside_where_the_free_gait_leaves_it() {
         .replace("assume_no_tipping = false", "assume_no_tipping = true");
     let off = Scenario::from_toml(&text, std::path::Path::new("off.toml")).unwrap();
     let free = simulate(&off, |_| {});
-    let outside = free.records.iter().filter(|r| !(r.zmp_x >= -0.05 && r.zmp_x <= 0.2)).count();
-    assert!(outside > 0, "the free gait should leave the footprint in this scenario");
+    let outside = free
+        .records
+        .iter()
+        .filter(|r| !(r.zmp_x >= -0.05 && r.zmp_x <= 0.2))
+        .count();
+    assert!(
+        outside > 0,
+        "the free gait should leave the footprint in this scenario"
+    );
     let on = simulate(&Scenario::paper(), |_| {});
-    assert!(on.records.iter().all(|r| r.zmp_x >= -0.05 && r.zmp_x <= 0.2));
+    assert!(
+        on.records
+            .iter()
+            .all(|r| r.zmp_x >= -0.05 && r.zmp_x <= 0.2)
+    );
 }

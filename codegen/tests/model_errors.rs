@@ -25,21 +25,60 @@ fn the_paper_model_is_valid() {
 #[test]
 fn bad_model_files_are_named_in_the_message() {
     let cases: &[(&str, &str, &[&str])] = &[
-        ("mass = 5.0\nlength = 0.5\nradius = 0.05", "mass = -5.0\nlength = 0.5\nradius = 0.05", &["shank.mass", "-5", "greater than zero"]),
-        ("mass = 5.0\nlength = 0.5\nradius = 0.05", "mass = 5.0\nlength = 0.0\nradius = 0.05", &["shank.length", "greater than zero"]),
-        ("mass = 5.0\nlength = 0.5\nradius = 0.05", "mass = 5.0\nlength = 0.5\nradius = 0.05\nmas = 1.0", &["unknown field", "mas"]),
-        ("mass = 5.0\nlength = 0.5\nradius = 0.05", "mass = 5.0\nlength = 0.5", &["shank.radius", "inertia"]),
-        ("mass = 5.0\nlength = 0.5\nradius = 0.05", "mass = nan\nlength = 0.5\nradius = 0.05", &["shank.mass", "finite"]),
-        ("mass = 5.0\nlength = 0.5\nradius = 0.05", "mass = 5.0\nlength = 0.5\nradius = 0.05\ncom = 0.7", &["shank.com", "between 0 and"]),
-        ("x_min = -0.05\nx_max = 0.2", "x_min = 0.3\nx_max = 0.2", &["footprint", "x_min must be smaller"]),
+        (
+            "mass = 5.0\nlength = 0.5\nradius = 0.05",
+            "mass = -5.0\nlength = 0.5\nradius = 0.05",
+            &["shank.mass", "-5", "greater than zero"],
+        ),
+        (
+            "mass = 5.0\nlength = 0.5\nradius = 0.05",
+            "mass = 5.0\nlength = 0.0\nradius = 0.05",
+            &["shank.length", "greater than zero"],
+        ),
+        (
+            "mass = 5.0\nlength = 0.5\nradius = 0.05",
+            "mass = 5.0\nlength = 0.5\nradius = 0.05\nmas = 1.0",
+            &["unknown field", "mas"],
+        ),
+        (
+            "mass = 5.0\nlength = 0.5\nradius = 0.05",
+            "mass = 5.0\nlength = 0.5",
+            &["shank.radius", "inertia"],
+        ),
+        (
+            "mass = 5.0\nlength = 0.5\nradius = 0.05",
+            "mass = nan\nlength = 0.5\nradius = 0.05",
+            &["shank.mass", "finite"],
+        ),
+        (
+            "mass = 5.0\nlength = 0.5\nradius = 0.05",
+            "mass = 5.0\nlength = 0.5\nradius = 0.05\ncom = 0.7",
+            &["shank.com", "between 0 and"],
+        ),
+        (
+            "x_min = -0.05\nx_max = 0.2",
+            "x_min = 0.3\nx_max = 0.2",
+            &["footprint", "x_min must be smaller"],
+        ),
         ("gravity = 9.81", "gravity = inf", &["gravity", "finite"]),
         ("gravity = 9.81", "gravity = 9.81 9", &["line", "column"]),
-        ("name = \"paper\"", "name = \"Paper Model\"", &["name", "identifier"]),
-        ("inertia = 0.0010833333333333333", "inertia = -1.0", &["foot.inertia"]),
+        (
+            "name = \"paper\"",
+            "name = \"Paper Model\"",
+            &["name", "identifier"],
+        ),
+        (
+            "inertia = 0.0010833333333333333",
+            "inertia = -1.0",
+            &["foot.inertia"],
+        ),
     ];
     for (from, to, expect) in cases {
         assert!(GOOD.contains(from), "case text {from:?} not in the model");
         check(&GOOD.replacen(from, to, 1), expect);
     }
-    check(&GOOD.replace("[trunk]", "[torso]"), &["unknown field", "torso"]);
+    check(
+        &GOOD.replace("[trunk]", "[torso]"),
+        &["unknown field", "torso"],
+    );
 }

@@ -40,7 +40,8 @@ fn interpret(p: &Program, params: &[f64]) -> Vec<f64> {
 fn optimised_programs_equal_symbolica_evaluation() {
     biped_codegen::hide_banner();
     for file in ["paper", "heavy"] {
-        let path = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(format!("../models/{file}.toml"));
+        let path = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+            .join(format!("../models/{file}.toml"));
         let model = Model::from_path(&path).unwrap();
         let derivation = derive(&model);
         let params = Symbols::new().parameters();
@@ -65,14 +66,22 @@ fn optimised_programs_equal_symbolica_evaluation() {
                 reference.evaluate(&x, &mut want);
                 let got = interpret(&program, &x);
                 for (i, (a, b)) in got.iter().zip(&want).enumerate() {
-                    assert!((a - b).abs() <= 1e-9 * (1.0 + b.abs()), "{}: output {i}: {a} vs {b}", f.name);
+                    assert!(
+                        (a - b).abs() <= 1e-9 * (1.0 + b.abs()),
+                        "{}: output {i}: {a} vs {b}",
+                        f.name
+                    );
                 }
             }
         }
         // and the whole pipeline emits parseable code with the expected size
         let g = generate(&model, &Settings::default()).unwrap();
         let tick = g.functions.iter().find(|s| s.name == "tick_terms").unwrap();
-        assert!(tick.ops.total() < 1000, "tick_terms has {} operations", tick.ops.total());
+        assert!(
+            tick.ops.total() < 1000,
+            "tick_terms has {} operations",
+            tick.ops.total()
+        );
         assert!(g.source.starts_with("// @generated"));
     }
 }

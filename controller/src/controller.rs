@@ -18,7 +18,7 @@ use crate::blocks::geometric_parameters::{
 };
 use crate::blocks::inverse_dynamics::inverse_dynamics;
 use crate::blocks::inverse_kinematics::{EPSILON, joint_accelerations};
-use crate::blocks::nonlinear_ctrl::{Projection, ZmpControl, nonlinear_ctrl};
+use crate::blocks::nonlinear_ctrl::{Projection, ZmpControl, nonlinear_ctrl_with_jacobian};
 use crate::model::{BipedModel, DOF, TickTerms, Trig};
 
 /// Settings of the controller.
@@ -210,12 +210,13 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
         }
         let ik = joint_accelerations(&terms.jacobian, &rhs, self.config.ik_epsilon);
         let p = self.model.parameters();
-        let zmp = nonlinear_ctrl(
+        let zmp = nonlinear_ctrl_with_jacobian(
             &terms.zmp,
             &ik.dw,
             p.footprint_min + self.config.zmp_margin,
             p.footprint_max - self.config.zmp_margin,
             self.config.projection,
+            Some(&terms.jacobian),
         );
         let torques = inverse_dynamics(&terms.mass, &terms.forces, &zmp.dw);
         Tick {

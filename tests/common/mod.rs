@@ -30,11 +30,31 @@ pub fn bodies(p: &ModelParameters, q: &[f64; DOF]) -> Vec<(f64, f64, [f64; 2], O
     ];
     vec![
         (ft.mass, ft.inertia, [ft.com_x, ft.com_y], None),
-        (sh.mass, sh.inertia, add([0.0, 0.0], e(th[0]), sh.com), Some(th[0])),
-        (tg.mass, tg.inertia, add(knee, e(th[1]), tg.com), Some(th[1])),
+        (
+            sh.mass,
+            sh.inertia,
+            add([0.0, 0.0], e(th[0]), sh.com),
+            Some(th[0]),
+        ),
+        (
+            tg.mass,
+            tg.inertia,
+            add(knee, e(th[1]), tg.com),
+            Some(th[1]),
+        ),
         (tr.mass, tr.inertia, add(hip, e(th[2]), tr.com), Some(th[2])),
-        (tg.mass, tg.inertia, add(hip, e(th[3]), -(tg.length - tg.com)), Some(th[3])),
-        (sh.mass, sh.inertia, add(knee2, e(th[4]), -(sh.length - sh.com)), Some(th[4])),
+        (
+            tg.mass,
+            tg.inertia,
+            add(hip, e(th[3]), -(tg.length - tg.com)),
+            Some(th[3]),
+        ),
+        (
+            sh.mass,
+            sh.inertia,
+            add(knee2, e(th[4]), -(sh.length - sh.com)),
+            Some(th[4]),
+        ),
         (ft.mass, ft.inertia, foot2, Some(th[5])),
     ]
 }

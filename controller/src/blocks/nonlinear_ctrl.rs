@@ -31,6 +31,11 @@ pub enum Projection {
     Perpendicular,
     /// ω̇*₃: change only the coordinate with the largest plane coefficient.
     Single,
+    /// Our addition: the perpendicular projection restricted to the accelerations that leave
+    /// the swing foot's acceleration unchanged (Δω̇ in the null space of the swing-foot rows of
+    /// J), so that balancing never disturbs the landing foot. Needs the Jacobian
+    /// ([`nonlinear_ctrl_with_jacobian`]).
+    SwingProtected,
 }
 
 impl Projection {
@@ -41,6 +46,7 @@ impl Projection {
             Projection::Scale => 1,
             Projection::Perpendicular => 2,
             Projection::Single => 3,
+            Projection::SwingProtected => 4,
         }
     }
 
@@ -51,6 +57,7 @@ impl Projection {
             Projection::Scale => "scale",
             Projection::Perpendicular => "perpendicular",
             Projection::Single => "single",
+            Projection::SwingProtected => "swing-protected",
         }
     }
 
@@ -61,6 +68,7 @@ impl Projection {
             Projection::Scale,
             Projection::Perpendicular,
             Projection::Single,
+            Projection::SwingProtected,
         ]
         .into_iter()
         .find(|p| p.name() == name)
@@ -94,6 +102,19 @@ pub fn nonlinear_ctrl(
     x_min: f64,
     x_max: f64,
     projection: Projection,
+) -> ZmpControl {
+    nonlinear_ctrl_with_jacobian(coefficients, dw, x_min, x_max, projection, None)
+}
+
+/// [`nonlinear_ctrl`] with the task Jacobian, which [`Projection::SwingProtected`] needs (without
+/// it, that operator falls back to the perpendicular one).
+pub fn nonlinear_ctrl_with_jacobian(
+    coefficients: &ZmpCoefficients,
+    dw: &[f64; DOF],
+    x_min: f64,
+    x_max: f64,
+    projection: Projection,
+    jacobian: Option<&[[f64; DOF]; DOF]>,
 ) -> ZmpControl {
     let zmp_of = |v: &[f64; DOF]| -> (f64, f64) {
         let fy = coefficients.vertical_at(v);
@@ -156,6 +177,28 @@ pub fn nonlinear_ctrl(
             let s = b / nd;
             for v in &mut new {
                 *v *= s;
+            }
+        }
+        Projection::SwingProtected if jacobian.is_some() => {
+            let j = jacobian.unwrap_or(&[[0.0; DOF]; DOF]);
+            // P n with P = I - Jcᵀ (Jc Jcᵀ)⁻¹ Jc, Jc = rows 3..6 (swing ankle x, y, foot angle)
+            let jc = nalgebra::SMatrix::<f64, 3, DOF>::from_fn(|r, c| j[3 + r][c]);
+            let nv = nalgebra::SVector::<f64, DOF>::from_column_slice(&n);
+            let g = jc * jc.transpose();
+            match g.try_inverse() {
+                Some(gi) => {
+                    let pn = nv - jc.transpose() * (gi * (jc * nv));
+                    let npn = nv.dot(&pn);
+                    if npn > 1e-12 * nn {
+                        let s = residual / npn;
+                        for k in 0..DOF {
+                            new[k] -= s * pn[k];
+                        }
+                    } else {
+                        perpendicular(&mut new);
+                    }
+                }
+                None => perpendicular(&mut new),
             }
         }
         Projection::Single => {

@@ -178,7 +178,7 @@ impl Scenario {
                 invalid(
                     "projection",
                     format!("{name:?}"),
-                    "must be one of \"perpendicular\", \"scale\", \"single\", \"off\"".into(),
+                    "must be one of \"perpendicular\", \"scale\", \"single\", \"swing-protected\", \"off\"".into(),
                 )
             })?,
         };
@@ -256,13 +256,14 @@ impl Scenario {
                 ));
             }
             if let Some(prev) = phases.last().map(|p: &Phase| p.start)
-                && start <= prev {
-                    return Err(invalid(
-                        &f("start"),
-                        start.to_string(),
-                        format!("phases must be in increasing order of start (previous: {prev})"),
-                    ));
-                }
+                && start <= prev
+            {
+                return Err(invalid(
+                    &f("start"),
+                    start.to_string(),
+                    format!("phases must be in increasing order of start (previous: {prev})"),
+                ));
+            }
             let speed = number(
                 &f("speed"),
                 p.speed,

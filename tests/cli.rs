@@ -1,0 +1,128 @@
+//! The `biped` command line: outputs and error messages.
+
+use std::process::Command;
+
+fn biped(args: &[&str]) -> (bool, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_biped"))
+        .args(args)
+        .output()
+        .expect("run biped");
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn eval_prints_the_model_terms_of_both_models() {
+    for model in ["paper", "heavy"] {
+        let (ok, out, err) = biped(&[
+            "eval",
+            "--model",
+            model,
+            "--q",
+            "0.1,0.3,-0.2,0.4,-0.5,0.1",
+            "--w",
+            "0.2,0,0,0,0,0",
+            "--dw",
+            "0,0,0,0,0,0",
+        ]);
+        assert!(ok, "{err}");
+        let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+        assert_eq!(v["model"], model);
+        assert_eq!(v["mass_matrix"].as_array().unwrap().len(), 6);
+        assert!(v["zmp_x"].as_f64().unwrap().is_finite());
+        assert_eq!(v["torques"].as_array().unwrap().len(), 6);
+    }
+}
+
+#[test]
+fn the_default_scenario_printed_is_a_valid_scenario() {
+    let (ok, out, _) = biped(&["scenario", "--print-default"]);
+    assert!(ok);
+    controller::simulation::scenario::Scenario::from_toml(
+        &out,
+        std::path::Path::new("printed.toml"),
+    )
+    .unwrap();
+}
+
+#[test]
+fn bad_input_ends_in_a_message_naming_the_problem() {
+    let dir = std::env::temp_dir().join(format!("biped-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let paper = controller::simulation::scenario::PAPER;
+    let cases: Vec<(&str, String, Vec<&str>)> = vec![
+        (
+            "unknown-model",
+            paper.replace("model = \"paper\"", "model = \"robot\""),
+            vec!["model", "robot", "paper"],
+        ),
+        (
+            "long-steps",
+            paper.replace("step = 0.8", "step = 1.5"),
+            vec!["phase[1].step", "cannot reach"],
+        ),
+        (
+            "negative-speed",
+            paper.replace("speed = 0.4", "speed = -0.4"),
+            vec!["phase[0].speed"],
+        ),
+        (
+            "typo",
+            paper.replace("duration = 13.0", "duraton = 13.0"),
+            vec!["duraton"],
+        ),
+        (
+            "order",
+            paper.replace("start = 5.0", "start = 12.0"),
+            vec!["phase[2].start", "increasing"],
+        ),
+        (
+            "rate",
+            paper.replace("rate = 1000.0", "rate = 0.0"),
+            vec!["rate"],
+        ),
+        (
+            "syntax",
+            paper.replace("duration = 13.0", "duration = = 13"),
+            vec!["line", "column"],
+        ),
+        (
+            "height",
+            paper.replace("pelvis_height = 0.9", "pelvis_height = 1.2"),
+            vec!["pelvis_height"],
+        ),
+    ];
+    for (name, text, expect) in cases {
+        let path = dir.join(format!("{name}.toml"));
+        std::fs::write(&path, text).unwrap();
+        let (ok, _, err) = biped(&[
+            "walk",
+            "--scenario",
+            path.to_str().unwrap(),
+            "--out",
+            dir.join("o").to_str().unwrap(),
+        ]);
+        assert!(!ok, "{name}: should fail");
+        assert!(err.contains(path.to_str().unwrap()), "{name}: {err}");
+        for e in expect {
+            assert!(err.contains(e), "{name}: {err:?} should mention {e:?}");
+        }
+    }
+    let (ok, _, err) = biped(&["walk", "--scenario", "/nonexistent/s.toml"]);
+    assert!(!ok && err.contains("/nonexistent/s.toml"), "{err}");
+    let (ok, _, err) = biped(&[
+        "eval",
+        "--model",
+        "nope",
+        "--q",
+        "0,0,0,0,0,0",
+        "--w",
+        "0,0,0,0,0,0",
+    ]);
+    assert!(!ok && err.contains("nope"), "{err}");
+    let (ok, _, err) = biped(&["walk", "--bogus"]);
+    assert!(!ok && err.contains("--bogus"), "{err}");
+}

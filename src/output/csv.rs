@@ -28,6 +28,8 @@ pub fn header() -> String {
             "projection",
             "fy",
             "ik_damped",
+            "sigma_stance",
+            "sigma_swing",
             "energy",
         ]
         .into_iter()
@@ -64,8 +66,8 @@ pub fn write(run: &Run, out: &mut impl Write) -> std::io::Result<()> {
         }
         writeln!(
             out,
-            ",{},{:.6},{},{:.6}",
-            r.projection, r.fy, r.ik_damped as u8, r.energy
+            ",{},{:.6},{},{:.6},{:.6},{:.6}",
+            r.projection, r.fy, r.ik_damped as u8, r.sigma_min[0], r.sigma_min[1], r.energy
         )?;
     }
     Ok(())

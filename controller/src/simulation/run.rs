@@ -48,6 +48,8 @@ pub struct Record {
     pub projection: u8,
     /// Whether the acceleration inverse kinematics was damped.
     pub ik_damped: bool,
+    /// Smallest singular values of the stance-leg and swing-leg Jacobian blocks, m.
+    pub sigma_min: [f64; 2],
     /// Total energy of the plant, J.
     pub energy: f64,
 }
@@ -182,6 +184,7 @@ pub fn simulate(scenario: &Scenario, mut progress: impl FnMut(f64)) -> Run {
             foot: [task.position[3], task.position[4]],
             projection: tick.zmp.active.map_or(0, Projection::code),
             ik_damped: tick.ik_damped,
+            sigma_min: tick.sigma_min,
             energy: energy.kinetic + energy.potential,
         });
         if !(fy > 0.0) {

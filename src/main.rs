@@ -28,8 +28,9 @@ struct Cli {
 
 #[derive(Subcommand, Debug)]
 enum Command {
-    /// Simulate a scenario (default: the paper's experiment) and write trajectory.csv and
-    /// summary.json into the output folder (existing files there are overwritten).
+    /// Simulate a scenario (default: the paper's experiment) and write trajectory.csv,
+    /// summary.json, the figures fig4..fig7 (SVG, PNG) and walk.html into the output folder
+    /// (existing files there are overwritten).
     Walk {
         /// The scenario file (TOML). Default: the bundled scenarios/paper.toml.
         #[arg(long)]
@@ -43,7 +44,7 @@ enum Command {
         /// Override the scenario's controller rate, Hz.
         #[arg(long)]
         rate: Option<f64>,
-        /// Do not draw figures (accepted for compatibility; figures are not drawn yet).
+        /// Do not draw the figures and walk.html.
         #[arg(long)]
         no_figures: bool,
     },
@@ -66,8 +67,14 @@ fn main() -> ExitCode {
             out,
             projection,
             rate,
-            no_figures: _,
-        } => walk(scenario.as_deref(), &out, projection.as_deref(), rate),
+            no_figures,
+        } => walk(
+            scenario.as_deref(),
+            &out,
+            projection.as_deref(),
+            rate,
+            !no_figures,
+        ),
         Command::Eval(args) => eval::run(&args),
         Command::Scenario { print_default } => {
             if print_default {
@@ -92,6 +99,7 @@ fn walk(
     out: &Path,
     projection: Option<&str>,
     rate: Option<f64>,
+    figures: bool,
 ) -> Result<(), String> {
     let mut s = match scenario {
         Some(path) => Scenario::from_path(path).map_err(|e| e.to_string())?,
@@ -127,5 +135,14 @@ fn walk(
         .map_err(|e| format!("{}: cannot write: {e}", json_path.display()))?;
     print!("{}", summary.text());
     println!("wrote {} and {}", csv_path.display(), json_path.display());
+    if figures {
+        let files = output::figures::write(&s, &run, out)?;
+        let html = output::animation::write(&s, &run, out, 0.02)?;
+        println!(
+            "wrote {} figure files (fig4..fig7, SVG and PNG) and {}",
+            files.len(),
+            html.display()
+        );
+    }
     Ok(())
 }

@@ -1,0 +1,67 @@
+//! `walk.html`: one self-contained page (no network) that animates the stick figure over time,
+//! with play/pause and a time slider, the footprint and the ZMP under the stance foot.
+//!
+//! Opened with `#selftest` appended to its URL, the page checks itself — it draws frames while
+//! playing, and moving the slider moves the figure — and writes the result into
+//! `<pre id="selftest">`, which the browser test reads.
+
+use std::path::{Path, PathBuf};
+
+use controller::simulation::run::Run;
+use controller::simulation::scenario::Scenario;
+
+use super::figures::stick;
+
+const TEMPLATE: &str = include_str!("walk.html");
+
+/// Writes `walk.html` into `dir`, with one frame every `frame_dt` s of the run.
+pub fn write(scenario: &Scenario, run: &Run, dir: &Path, frame_dt: f64) -> Result<PathBuf, String> {
+    let recs = &run.records;
+    let dt = recs.get(1).map_or(1e-3, |r| r.t - recs[0].t).max(1e-6);
+    let every = ((frame_dt / dt).round() as usize).max(1);
+    let p = scenario.plant.parameters();
+    let mut frames = String::from("[");
+    for (i, r) in recs.iter().step_by(every).enumerate() {
+        if i > 0 {
+            frames.push(',');
+        }
+        let lines: Vec<String> = stick(scenario, r)
+            .iter()
+            .map(|line| {
+                let pts: Vec<String> = line
+                    .iter()
+                    .map(|(x, y)| format!("[{:.4},{:.4}]", x, y))
+                    .collect();
+                format!("[{}]", pts.join(","))
+            })
+            .collect();
+        let zmp = if r.zmp_x.is_finite() {
+            format!("{:.4}", r.stance_x + r.zmp_x)
+        } else {
+            "null".into()
+        };
+        frames.push_str(&format!(
+            "{{\"t\":{:.3},\"s\":{:.4},\"z\":{},\"c\":{:.4},\"p\":{},\"l\":[{}]}}",
+            r.t,
+            r.stance_x,
+            zmp,
+            r.stance_x + r.cm[0],
+            r.projection,
+            lines.join(",")
+        ));
+    }
+    frames.push(']');
+    let meta = format!(
+        "{{\"footprint\":[{},{}],\"scenario\":{:?},\"model\":{:?}}}",
+        p.footprint_min,
+        p.footprint_max,
+        scenario.source.display().to_string(),
+        p.name
+    );
+    let html = TEMPLATE
+        .replace("/*FRAMES*/[]", &frames)
+        .replace("/*META*/{}", &meta);
+    let path = dir.join("walk.html");
+    std::fs::write(&path, html).map_err(|e| format!("{}: cannot write: {e}", path.display()))?;
+    Ok(path)
+}

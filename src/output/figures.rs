@@ -1,0 +1,312 @@
+//! The four figures of the paper's sec. 6 from one run, as SVG and PNG: fig4_walk (stick
+//! diagram), fig5_zmp_cm, fig6_velocities, fig7_torques. Text is drawn with the bundled DejaVu
+//! Sans (assets/fonts), so PNGs render on a machine without system fonts.
+
+use std::path::{Path, PathBuf};
+
+use controller::model::Trig;
+use controller::simulation::run::{Record, Run};
+use controller::simulation::scenario::Scenario;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::FontStyle;
+
+const FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
+
+/// Registers the bundled font as "sans-serif" (once per process).
+fn register_font() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, FONT);
+    });
+}
+
+/// A time series of a figure.
+struct Series {
+    name: String,
+    color: RGBColor,
+    points: Vec<(f64, f64)>,
+    dashed: bool,
+}
+
+/// A line chart over time.
+struct Chart {
+    title: String,
+    y_label: String,
+    series: Vec<Series>,
+    /// Horizontal reference lines: (y, label).
+    levels: Vec<(f64, String)>,
+    /// Phase changes: vertical lines at these times.
+    phase_changes: Vec<f64>,
+}
+
+/// Writes `stem.svg` and `stem.png` into `dir`, running the drawing expression on both backends.
+macro_rules! both {
+    ($dir:expr, $stem:expr, $size:expr, |$root:ident| $draw:expr) => {{
+        let svg = $dir.join(format!("{}.svg", $stem));
+        let png = $dir.join(format!("{}.png", $stem));
+        {
+            let $root = SVGBackend::new(&svg, $size).into_drawing_area();
+            $draw?;
+            $root
+                .present()
+                .map_err(|e| format!("{}: cannot write: {e}", svg.display()))?;
+        }
+        {
+            let $root = BitMapBackend::new(&png, $size).into_drawing_area();
+            $draw?;
+            $root
+                .present()
+                .map_err(|e| format!("{}: cannot write: {e}", png.display()))?;
+        }
+        vec![svg, png]
+    }};
+}
+
+fn err<E: std::fmt::Debug>(e: E) -> String {
+    format!("drawing failed: {e:?}")
+}
+
+fn draw_chart<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    chart: &Chart,
+) -> Result<(), String> {
+    root.fill(&WHITE).map_err(err)?;
+    let t_max = chart
+        .series
+        .iter()
+        .flat_map(|s| s.points.last().map(|p| p.0))
+        .fold(0.0f64, f64::max);
+    let values = chart
+        .series
+        .iter()
+        .flat_map(|s| s.points.iter().map(|p| p.1))
+        .chain(chart.levels.iter().map(|l| l.0))
+        .filter(|v| v.is_finite());
+    let (lo, hi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+        (a.min(v), b.max(v))
+    });
+    let pad = ((hi - lo) * 0.08).max(1e-3);
+    let mut c = ChartBuilder::on(root)
+        .caption(&chart.title, ("sans-serif", 26))
+        .margin(16)
+        .x_label_area_size(46)
+        .y_label_area_size(70)
+        .build_cartesian_2d(0.0..t_max.max(1e-3), (lo - pad)..(hi + pad))
+        .map_err(err)?;
+    c.configure_mesh()
+        .x_desc("time t (s)")
+        .y_desc(chart.y_label.as_str())
+        .label_style(("sans-serif", 16))
+        .axis_desc_style(("sans-serif", 18))
+        .light_line_style(RGBColor(235, 235, 235))
+        .draw()
+        .map_err(err)?;
+    for &t in &chart.phase_changes {
+        c.draw_series(std::iter::once(PathElement::new(
+            vec![(t, lo - pad), (t, hi + pad)],
+            RGBColor(150, 150, 150).stroke_width(1),
+        )))
+        .map_err(err)?;
+    }
+    for (y, label) in &chart.levels {
+        c.draw_series(std::iter::once(PathElement::new(
+            vec![(0.0, *y), (t_max, *y)],
+            RGBColor(200, 60, 60).stroke_width(1),
+        )))
+        .map_err(err)?
+        .label(label.as_str())
+        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RGBColor(200, 60, 60)));
+    }
+    for s in &chart.series {
+        let style = s.color.stroke_width(if s.dashed { 1 } else { 2 });
+        c.draw_series(LineSeries::new(s.points.iter().copied(), style))
+            .map_err(err)?
+            .label(s.name.as_str())
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
+    }
+    c.configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 16))
+        .position(SeriesLabelPosition::UpperRight)
+        .draw()
+        .map_err(err)?;
+    Ok(())
+}
+
+fn series(run: &Run, name: &str, color: RGBColor, f: impl Fn(&Record) -> f64) -> Series {
+    let every = (run.records.len() / 4000).max(1);
+    Series {
+        name: name.into(),
+        color,
+        points: run
+            .records
+            .iter()
+            .step_by(every)
+            .map(|r| (r.t, f(r)))
+            .filter(|p| p.1.is_finite())
+            .collect(),
+        dashed: false,
+    }
+}
+
+/// The times at which a new phase's parameters took effect (at a step start).
+fn phase_changes(run: &Run) -> Vec<f64> {
+    run.records
+        .windows(2)
+        .filter(|w| w[0].phase != w[1].phase)
+        .map(|w| w[1].t)
+        .collect()
+}
+
+/// The joints of the stick figure in the absolute floor frame, as polylines.
+pub fn stick(scenario: &Scenario, r: &Record) -> Vec<Vec<(f64, f64)>> {
+    let p = scenario.plant.parameters();
+    let pts = scenario.plant.body_points(&Trig::new(&r.q));
+    let x0 = r.stance_x;
+    let a = |v: [f64; 2]| (v[0] + x0, v[1]);
+    vec![
+        vec![(x0 + p.footprint_min, 0.0), (x0 + p.footprint_max, 0.0)],
+        vec![(x0, 0.0), a(pts[0]), a(pts[1]), a(pts[2])],
+        vec![a(pts[1]), a(pts[3]), a(pts[4])],
+        vec![a(pts[5]), a(pts[6])],
+    ]
+}
+
+fn draw_walk<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    scenario: &Scenario,
+    run: &Run,
+) -> Result<(), String> {
+    root.fill(&WHITE).map_err(err)?;
+    let recs = &run.records;
+    let x_min = recs
+        .iter()
+        .map(|r| r.stance_x)
+        .fold(f64::INFINITY, f64::min)
+        - 0.6;
+    let x_max = recs
+        .iter()
+        .map(|r| r.stance_x)
+        .fold(f64::NEG_INFINITY, f64::max)
+        + 0.9;
+    let mut c = ChartBuilder::on(root)
+        .caption(
+            "Fig. 4 — the walk: every 0.1 s; start, stance changes and end in bold",
+            ("sans-serif", 26),
+        )
+        .margin(16)
+        .x_label_area_size(46)
+        .y_label_area_size(60)
+        .build_cartesian_2d(x_min..x_max, -0.05..2.05)
+        .map_err(err)?;
+    c.configure_mesh()
+        .x_desc("floor position x (m)")
+        .y_desc("height y (m)")
+        .label_style(("sans-serif", 16))
+        .axis_desc_style(("sans-serif", 18))
+        .light_line_style(RGBColor(240, 240, 240))
+        .draw()
+        .map_err(err)?;
+    c.draw_series(std::iter::once(PathElement::new(
+        vec![(x_min, 0.0), (x_max, 0.0)],
+        RGBColor(120, 90, 60).stroke_width(2),
+    )))
+    .map_err(err)?;
+    let dt = recs.get(1).map_or(1e-3, |r| r.t - recs[0].t).max(1e-6);
+    let every = ((0.1 / dt).round() as usize).max(1);
+    let thin = RGBColor(170, 170, 200).stroke_width(1);
+    for r in recs.iter().step_by(every) {
+        for line in stick(scenario, r) {
+            c.draw_series(std::iter::once(PathElement::new(line, thin)))
+                .map_err(err)?;
+        }
+    }
+    let mut bold: Vec<&Record> = vec![&recs[0]];
+    for w in recs.windows(2) {
+        if w[0].step != w[1].step {
+            bold.push(&w[1]);
+        }
+    }
+    bold.extend(recs.last());
+    for r in bold {
+        for line in stick(scenario, r) {
+            c.draw_series(std::iter::once(PathElement::new(
+                line,
+                BLACK.stroke_width(3),
+            )))
+            .map_err(err)?;
+        }
+    }
+    Ok(())
+}
+
+/// Draws the four figures into `dir`; returns the files written.
+pub fn write(scenario: &Scenario, run: &Run, dir: &Path) -> Result<Vec<PathBuf>, String> {
+    register_font();
+    if run.records.is_empty() {
+        return Ok(vec![]);
+    }
+    let mut files = Vec::new();
+    files.extend(both!(dir, "fig4_walk", (2400, 620), |root| draw_walk(
+        &root, scenario, run
+    )));
+    let p = scenario.plant.parameters();
+    let changes = phase_changes(run);
+    let fig5 = Chart {
+        title: "Fig. 5 — x of ZMP and centre of mass, relative to the stance ankle".into(),
+        y_label: "x (m)".into(),
+        series: vec![
+            series(run, "ZMP", RGBColor(30, 90, 200), |r| r.zmp_x),
+            series(run, "CM", RGBColor(20, 150, 60), |r| r.cm[0]),
+        ],
+        levels: vec![
+            (p.footprint_min, format!("footprint {} m", p.footprint_min)),
+            (p.footprint_max, format!("footprint {} m", p.footprint_max)),
+        ],
+        phase_changes: changes.clone(),
+    };
+    files.extend(both!(dir, "fig5_zmp_cm", (1400, 600), |root| draw_chart(
+        &root, &fig5
+    )));
+    let mut commanded = series(run, "commanded speed", RGBColor(200, 60, 60), |r| {
+        scenario.phases[r.phase].task.speed
+    });
+    commanded.dashed = true;
+    let fig6 = Chart {
+        title: "Fig. 6 — horizontal velocities of pelvis and centre of mass".into(),
+        y_label: "vx (m/s)".into(),
+        series: vec![
+            series(run, "pelvis", RGBColor(30, 90, 200), |r| r.pelvis[2]),
+            series(run, "CM", RGBColor(20, 150, 60), |r| r.cm[2]),
+            commanded,
+        ],
+        levels: vec![],
+        phase_changes: changes.clone(),
+    };
+    files.extend(both!(dir, "fig6_velocities", (1400, 600), |root| {
+        draw_chart(&root, &fig6)
+    }));
+    let fig7 = Chart {
+        title: "Fig. 7 — torques in the stance-leg joints 1, 2, 3".into(),
+        y_label: "torque (N m)".into(),
+        series: vec![
+            series(run, "T1 stance ankle", RGBColor(30, 90, 200), |r| {
+                r.torques[0]
+            }),
+            series(run, "T2 stance knee", RGBColor(20, 150, 60), |r| {
+                r.torques[1]
+            }),
+            series(run, "T3 stance hip", RGBColor(200, 120, 20), |r| {
+                r.torques[2]
+            }),
+        ],
+        levels: vec![],
+        phase_changes: changes,
+    };
+    files.extend(both!(dir, "fig7_torques", (1400, 600), |root| draw_chart(
+        &root, &fig7
+    )));
+    Ok(files)
+}

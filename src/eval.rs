@@ -82,7 +82,8 @@ pub fn run(args: &EvalArgs) -> Result<(), String> {
     };
     let trig = Trig::new(&q);
     let t = model.tick_terms(&trig, &w);
-    let z = &t.zmp;
+    let z = model.zmp_coefficients(&trig, &w);
+    let com = model.centre_of_mass(&trig, &w);
     let mut out = json!({
         "model": model.parameters().name,
         "q": q, "w": w,
@@ -96,7 +97,7 @@ pub fn run(args: &EvalArgs) -> Result<(), String> {
             "vertical": z.vertical, "vertical0": z.vertical0,
             "horizontal": z.horizontal, "horizontal0": z.horizontal0,
         },
-        "centre_of_mass": { "position": t.com.position, "velocity": t.com.velocity },
+        "centre_of_mass": { "position": com.position, "velocity": com.velocity },
         "energy": { "kinetic": model.energy(&trig, &w).kinetic, "potential": model.energy(&trig, &w).potential },
     });
     if let Some(dw) = dw {

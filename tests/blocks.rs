@@ -21,7 +21,7 @@ fn each_projection_lands_on_the_zmp_plane() {
             let q = rng.six(-0.5, 0.5);
             let w = rng.six(-1.0, 1.0);
             let dw = rng.six(-3.0, 3.0);
-            let z = model.zmp_coefficients(&Trig::new(&q), &w);
+            let z = model.zmp_coefficients(&Trig::new(&q), &w).plane();
             let jac = model.task_jacobian(&Trig::new(&q));
             for op in [
                 Projection::Scale,

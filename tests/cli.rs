@@ -136,20 +136,50 @@ fn walk_writes_trajectory_summary_figures_and_page() {
     for f in ["trajectory.csv", "summary.json", "walk.html"] {
         assert!(dir.join(f).is_file(), "{f}");
     }
-    for fig in ["fig4_walk", "fig5_zmp_cm", "fig6_velocities", "fig7_torques"] {
+    for fig in [
+        "fig4_walk",
+        "fig5_zmp_cm",
+        "fig6_velocities",
+        "fig7_torques",
+    ] {
         for ext in ["svg", "png"] {
             let p = dir.join(format!("{fig}.{ext}"));
-            assert!(std::fs::metadata(&p).map(|m| m.len() > 10_000).unwrap_or(false), "{}", p.display());
+            assert!(
+                std::fs::metadata(&p)
+                    .map(|m| m.len() > 10_000)
+                    .unwrap_or(false),
+                "{}",
+                p.display()
+            );
         }
         let svg = std::fs::read_to_string(dir.join(format!("{fig}.svg"))).unwrap();
         assert!(svg.contains("Fig. "), "{fig}: the title is drawn");
     }
     let csv = std::fs::read_to_string(dir.join("trajectory.csv")).unwrap();
     let header = csv.lines().next().unwrap();
-    for col in ["t", "step", "stance", "stance_x", "q1", "w6", "T3", "zmp_x", "cm_vx", "pelvis_vx", "trunk_angle", "foot_y", "projection"] {
+    for col in [
+        "t",
+        "step",
+        "stance",
+        "stance_x",
+        "q1",
+        "w6",
+        "T3",
+        "zmp_x",
+        "cm_vx",
+        "pelvis_vx",
+        "trunk_angle",
+        "foot_y",
+        "projection",
+    ] {
         assert!(header.split(',').any(|c| c == col), "column {col}");
     }
-    assert_eq!(csv.lines().count(), 13_002, "a header and one row per tick of 13 s at 1 kHz");
-    let summary: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(
+        csv.lines().count(),
+        13_002,
+        "a header and one row per tick of 13 s at 1 kHz"
+    );
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
     assert_eq!(summary["fell"]["fell"], false);
 }

@@ -107,10 +107,16 @@ pub fn optimise(
     params: &[Atom],
     settings: &Settings,
 ) -> Result<Program, CodegenError> {
+    let hot = matches!(function.name, "tick_terms" | "mass_matrix" | "forces");
+    let iterations = if hot {
+        settings.hot_horner_iterations
+    } else {
+        settings.horner_iterations
+    };
     let evaluator = Atom::evaluator_multiple(&function.outputs, params)
         .optimization_settings(
             OptimizationSettings::default()
-                .horner_iterations(settings.horner_iterations)
+                .horner_iterations(iterations)
                 .cpe_iterations(settings.cpe_iterations)
                 .cores(1),
         )
@@ -174,6 +180,9 @@ pub fn optimise(
 pub struct Settings {
     /// Horner-scheme iterations.
     pub horner_iterations: usize,
+    /// Horner-scheme iterations for the functions on the real-time path (`tick_terms`, and
+    /// `mass_matrix`, `forces` of the simulated plant): more search, fewer operations.
+    pub hot_horner_iterations: usize,
     /// Common-pair elimination iterations (`None`: until no pair is left).
     pub cpe_iterations: Option<usize>,
 }
@@ -182,6 +191,7 @@ impl Default for Settings {
     fn default() -> Self {
         Settings {
             horner_iterations: 10,
+            hot_horner_iterations: 100,
             cpe_iterations: None,
         }
     }

@@ -11,7 +11,7 @@
 //! [`Controller::set_task`] — so task parameters may change at any moment and take effect at the
 //! next step.
 
-use crate::blocks::ctrl::{DT_MIN, time_law};
+use crate::blocks::ctrl::{DT_MIN, Horizon};
 use crate::blocks::forward_kinematics::{TaskState, forward_kinematics};
 use crate::blocks::geometric_parameters::{
     GaitTargets, TaskParameters, TrunkRule, equilibrium_trunk_angle, geometric_parameters,
@@ -19,7 +19,7 @@ use crate::blocks::geometric_parameters::{
 use crate::blocks::inverse_dynamics::inverse_dynamics;
 use crate::blocks::inverse_kinematics::{EPSILON, joint_accelerations};
 use crate::blocks::nonlinear_ctrl::{Projection, ZmpControl, nonlinear_ctrl_with_jacobian};
-use crate::model::{BipedModel, DOF, TickTerms, Trig};
+use crate::model::{BipedModel, DOF, Trig};
 
 /// Settings of the controller.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -72,8 +72,6 @@ pub struct StepPlan {
 pub struct Tick {
     /// Joint torques T, N m, q1..q6.
     pub torques: [f64; DOF],
-    /// The model terms at the measured state.
-    pub terms: TickTerms,
     /// Actual task coordinates and rates (block *forward kinematics*).
     pub task: TaskState,
     /// Task accelerations commanded by eq. (5), m/s² and rad/s².
@@ -82,8 +80,9 @@ pub struct Tick {
     pub zmp: ZmpControl,
     /// Whether the acceleration solve was damped (a knee nearly straight).
     pub ik_damped: bool,
-    /// Smallest singular values of the stance and swing leg blocks, m.
-    pub sigma_min: [f64; 2],
+    /// Determinant and squared Frobenius norm of the stance and swing leg Jacobian blocks
+    /// (see [`crate::blocks::inverse_kinematics::JointAccelerations::sigma_min`]).
+    pub leg_blocks: [(f64, f64); 2],
 }
 
 /// The walking controller of Fig. 2 on model `M`.
@@ -196,16 +195,15 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
         let task = forward_kinematics(&terms, w);
         let mut task_acceleration = [0.0; DOF];
         let mut rhs = [0.0; DOF];
+        let end = Horizon::new(self.plan.end - t, self.config.dt_min);
         for i in 0..DOF {
             let (x1, v1, dt) = self.target(i, t);
-            task_acceleration[i] = time_law(
-                task.position[i],
-                task.velocity[i],
-                x1,
-                v1,
-                dt,
-                self.config.dt_min,
-            );
+            let horizon = if dt == self.plan.end - t {
+                end
+            } else {
+                Horizon::new(dt, self.config.dt_min)
+            };
+            task_acceleration[i] = horizon.law(task.position[i], task.velocity[i], x1, v1);
             rhs[i] = task_acceleration[i] - terms.task_bias[i];
         }
         let ik = joint_accelerations(&terms.jacobian, &rhs, self.config.ik_epsilon);
@@ -221,12 +219,11 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
         let torques = inverse_dynamics(&terms.mass, &terms.forces, &zmp.dw);
         Tick {
             torques,
-            terms,
             task,
             task_acceleration,
             zmp,
             ik_damped: ik.damped,
-            sigma_min: ik.sigma_min,
+            leg_blocks: ik.blocks,
         }
     }
 }

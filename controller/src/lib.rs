@@ -22,3 +22,4 @@ pub mod model;
 pub mod models;
 pub mod robot;
 pub mod simulation;
+pub mod trig;

@@ -16,8 +16,8 @@ pub const DOF: usize = 6;
 
 /// Sines, cosines and values of the six absolute body angles θ_k = q_1 + … + q_k, rad.
 ///
-/// Computed once per control tick ([`Trig::new`], six `sin_cos` calls) and passed to every
-/// generated function, which are then plain arithmetic.
+/// Computed once per control tick ([`Trig::new`], six [`crate::trig::sin_cos`] calls) and
+/// passed to every generated function, which are then plain arithmetic.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Trig {
     /// sin θ_k, k = 1..6.
@@ -34,11 +34,7 @@ impl Trig {
     #[inline]
     pub fn new(q: &[f64; DOF]) -> Trig {
         let angle = absolute(q);
-        let mut sin = [0.0; DOF];
-        let mut cos = [0.0; DOF];
-        for k in 0..DOF {
-            (sin[k], cos[k]) = angle[k].sin_cos();
-        }
+        let (sin, cos) = crate::trig::sin_cos_n(&angle);
         Trig { sin, cos, angle }
     }
 }
@@ -115,6 +111,54 @@ impl ZmpCoefficients {
     }
 }
 
+impl ZmpCoefficients {
+    /// The moment and vertical-force coefficients, all the ZMP check needs.
+    pub fn plane(&self) -> ZmpPlane {
+        ZmpPlane {
+            moment: self.moment,
+            moment0: self.moment0,
+            vertical: self.vertical,
+            vertical0: self.vertical0,
+        }
+    }
+}
+
+/// The part of [`ZmpCoefficients`] that defines the ZMP and its ZMP-planes (paper eq. 7):
+/// M_O = moment·ω̇ + moment0 (N m) and F_y = vertical·ω̇ + vertical0 (N), so that
+/// x_zmp = M_O / F_y (m, relative to O).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ZmpPlane {
+    /// ∂M_O/∂ω̇_j, N m s².
+    pub moment: [f64; DOF],
+    /// M_O at ω̇ = 0, N m.
+    pub moment0: f64,
+    /// ∂F_y/∂ω̇_j, N s².
+    pub vertical: [f64; DOF],
+    /// F_y at ω̇ = 0, N.
+    pub vertical0: f64,
+}
+
+impl ZmpPlane {
+    /// The moment about O, N m, for accelerations `dw` (rad/s²).
+    #[inline]
+    pub fn moment_at(&self, dw: &[f64; DOF]) -> f64 {
+        dot(&self.moment, dw) + self.moment0
+    }
+
+    /// The vertical ground reaction F_y, N, for accelerations `dw`.
+    #[inline]
+    pub fn vertical_at(&self, dw: &[f64; DOF]) -> f64 {
+        dot(&self.vertical, dw) + self.vertical0
+    }
+
+    /// x of the zero-moment point, m relative to O, or `None` when F_y ≤ 0.
+    #[inline]
+    pub fn zmp_at(&self, dw: &[f64; DOF]) -> Option<f64> {
+        let fy = self.vertical_at(dw);
+        (fy > 0.0).then(|| self.moment_at(dw) / fy)
+    }
+}
+
 /// Dot product of two 6-vectors.
 #[inline]
 pub fn dot(a: &[f64; DOF], b: &[f64; DOF]) -> f64 {
@@ -157,10 +201,8 @@ pub struct TickTerms {
     pub mass: [[f64; DOF]; DOF],
     /// f(q, ω) of eq. (1), N m.
     pub forces: [f64; DOF],
-    /// Ground-reaction coefficients.
-    pub zmp: ZmpCoefficients,
-    /// Centre of mass.
-    pub com: CentreOfMass,
+    /// ZMP-plane coefficients (moment and vertical force).
+    pub zmp: ZmpPlane,
 }
 
 /// Mass and geometry of one straight segment, as generated from the model file.
@@ -250,7 +292,8 @@ pub trait BipedModel: Sync {
     /// Stick-figure points relative to O, m: stance knee, hip, trunk top, swing knee, swing
     /// ankle, swing heel, swing toe, swing-foot centre of mass.
     fn body_points(&self, trig: &Trig) -> [[f64; 2]; 8];
-    /// Everything of one control tick, with subexpressions shared.
+    /// Everything of one control tick (task coordinates, J, J̇ω, M, f, ZMP plane), with
+    /// subexpressions shared.
     fn tick_terms(&self, trig: &Trig, w: &[f64; DOF]) -> TickTerms;
 }
 

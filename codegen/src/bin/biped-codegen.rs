@@ -25,8 +25,11 @@ struct Args {
     #[arg(long)]
     stats: bool,
     /// Horner-scheme iterations of Symbolica's optimiser.
-    #[arg(long, default_value_t = 10)]
+    #[arg(long, default_value_t = Settings::default().horner_iterations)]
     horner_iterations: usize,
+    /// Horner-scheme iterations for tick_terms, mass_matrix and forces (the real-time path).
+    #[arg(long, default_value_t = Settings::default().hot_horner_iterations)]
+    hot_horner_iterations: usize,
 }
 
 fn main() -> ExitCode {
@@ -37,6 +40,7 @@ fn main() -> ExitCode {
         .and_then(|model| {
             let settings = Settings {
                 horner_iterations: args.horner_iterations,
+                hot_horner_iterations: args.hot_horner_iterations,
                 ..Settings::default()
             };
             generate(&model, &settings)

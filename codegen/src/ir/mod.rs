@@ -182,13 +182,13 @@ fn tick_terms_fn(
     let bias = out.array(kin.bias.iter().cloned());
     let mass = out.symmetric(&dynamics.mass);
     let forces = out.array(dynamics.forces.iter().cloned());
-    let zmp_layout = zmp.zmp_layout(&mut out);
-    let com = zmp.com_layout(&mut out);
+    let zmp_layout = zmp.plane_layout(&mut out);
     out.finish(
         "tick_terms",
         "Every model term of one control tick, computed together with shared subexpressions: \
-         task coordinates, task Jacobian J, J̇ω, mass matrix M, forces f, ZMP coefficients and \
-         centre of mass. Each field equals the function of the same meaning in this module."
+         task coordinates, task Jacobian J, J̇ω, mass matrix M, forces f and the ZMP-plane \
+         coefficients (moment and vertical force). Each field equals the function of the same \
+         meaning in this module."
             .into(),
         true,
         Layout::Struct(
@@ -200,7 +200,6 @@ fn tick_terms_fn(
                 ("mass", mass),
                 ("forces", forces),
                 ("zmp", zmp_layout),
-                ("com", com),
             ],
         ),
     )

@@ -96,6 +96,20 @@ impl GroundReaction {
         )
     }
 
+    /// Adds the moment and vertical-force coefficients (all the ZMP needs) to `out`, as a
+    /// `ZmpPlane` struct.
+    pub fn plane_layout(&self, out: &mut Outputs) -> Layout {
+        Layout::Struct(
+            "ZmpPlane",
+            vec![
+                ("moment", out.array(self.moment.iter().cloned())),
+                ("moment0", out.value(self.moment0.clone())),
+                ("vertical", out.array(self.vertical.iter().cloned())),
+                ("vertical0", out.value(self.vertical0.clone())),
+            ],
+        )
+    }
+
     /// Adds the centre of mass to `out`, as a `CentreOfMass` struct.
     pub fn com_layout(&self, out: &mut Outputs) -> Layout {
         Layout::Struct(

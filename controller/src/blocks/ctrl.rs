@@ -18,12 +18,44 @@ pub const DT_MIN: f64 = 0.01;
 /// (floored at `dt_min`). Units: those of x per s².
 #[inline]
 pub fn time_law(x0: f64, v0: f64, x1: f64, v1: f64, dt: f64, dt_min: f64) -> f64 {
-    let (x1, dt) = if dt > dt_min {
-        (x1, dt)
-    } else {
-        (x1 + v1 * (dt_min - dt), dt_min)
-    };
-    (6.0 * (x1 - x0) - 2.0 * dt * (2.0 * v0 + v1)) / (dt * dt)
+    let horizon = Horizon::new(dt, dt_min);
+    horizon.law(x0, v0, x1, v1)
+}
+
+/// The remaining time of eq. (5), floored, with its reciprocal square computed once, so that
+/// several task coordinates sharing one end time cost one division.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Horizon {
+    /// max(Δt, Δt_min), s.
+    pub dt: f64,
+    /// Δt_min - Δt when Δt < Δt_min (the extrapolation time of the end state), else 0, s.
+    pub extrapolate: f64,
+    /// 1 / dt², s⁻².
+    pub inv_dt2: f64,
+}
+
+impl Horizon {
+    /// The horizon for remaining time `dt` with floor `dt_min`.
+    #[inline]
+    pub fn new(dt: f64, dt_min: f64) -> Horizon {
+        let (dt, extrapolate) = if dt > dt_min {
+            (dt, 0.0)
+        } else {
+            (dt_min, dt_min - dt)
+        };
+        Horizon {
+            dt,
+            extrapolate,
+            inv_dt2: 1.0 / (dt * dt),
+        }
+    }
+
+    /// Eq. (5) over this horizon.
+    #[inline]
+    pub fn law(&self, x0: f64, v0: f64, x1: f64, v1: f64) -> f64 {
+        let x1 = x1 + v1 * self.extrapolate;
+        (6.0 * (x1 - x0) - 2.0 * self.dt * (2.0 * v0 + v1)) * self.inv_dt2
+    }
 }
 
 #[cfg(test)]

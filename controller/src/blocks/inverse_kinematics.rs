@@ -21,10 +21,30 @@ pub const EPSILON: f64 = 0.02;
 pub struct JointAccelerations {
     /// ω̇, rad/s², joints q1..q6.
     pub dw: [f64; DOF],
-    /// Smallest singular value of the stance-leg and swing-leg blocks, m.
-    pub sigma_min: [f64; 2],
+    /// Determinant and squared Frobenius norm of the stance-leg and swing-leg blocks (their
+    /// singular values follow: see [`JointAccelerations::sigma_min`]).
+    pub blocks: [(f64, f64); 2],
     /// Whether either block was damped (near-singular).
     pub damped: bool,
+}
+
+impl JointAccelerations {
+    /// Smallest singular values of the stance-leg and swing-leg blocks, m.
+    pub fn sigma_min(&self) -> [f64; 2] {
+        sigma_min(&self.blocks)
+    }
+}
+
+/// Smallest singular values of 2×2 blocks given as (determinant, squared Frobenius norm).
+pub fn sigma_min(blocks: &[(f64, f64); 2]) -> [f64; 2] {
+    blocks.map(|(det, frob)| sigma_min2(det, frob).sqrt())
+}
+
+/// σ_min² of a 2×2 matrix from its determinant and squared Frobenius norm.
+#[inline]
+fn sigma_min2(det: f64, frob: f64) -> f64 {
+    let disc = (frob * frob - 4.0 * det * det).max(0.0).sqrt();
+    ((frob - disc) * 0.5).max(0.0)
 }
 
 /// Solves J ω̇ = `rhs` (rhs = p̈* - J̇ω) for the block structure described above.
@@ -54,32 +74,33 @@ pub fn joint_accelerations(
     let w5 = (rhs[5] - partial) / j[5][5];
     JointAccelerations {
         dw: [x01[0], x01[1], w2, x34[0], x34[1], w5],
-        sigma_min: [s0, s1],
+        blocks: [s0, s1],
         damped: d0 || d1,
     }
 }
 
-/// Solves A x = b for a 2×2 A, damped below σ_min = ε. Returns (x, σ_min, damped).
+/// Solves A x = b for a 2×2 A, damped below σ_min = ε. Returns (x, (det, |A|²_F), damped).
+///
+/// σ_min ≥ ε ⟺ det² ≥ ε² (|A|²_F - ε²) (from σ_min² = (F - √(F² - 4 det²)) / 2), so the
+/// well-conditioned case needs no square root.
 #[inline]
-fn solve2(a: [[f64; 2]; 2], b: [f64; 2], epsilon: f64) -> ([f64; 2], f64, bool) {
+fn solve2(a: [[f64; 2]; 2], b: [f64; 2], epsilon: f64) -> ([f64; 2], (f64, f64), bool) {
     let det = a[0][0] * a[1][1] - a[0][1] * a[1][0];
     let frob = a[0][0] * a[0][0] + a[0][1] * a[0][1] + a[1][0] * a[1][0] + a[1][1] * a[1][1];
-    let disc = (frob * frob - 4.0 * det * det).max(0.0).sqrt();
-    let sigma2 = ((frob - disc) * 0.5).max(0.0);
-    let sigma = sigma2.sqrt();
-    if sigma >= epsilon {
+    let eps2 = epsilon * epsilon;
+    if det * det >= eps2 * (frob - eps2) && det != 0.0 {
         let inv = 1.0 / det;
         (
             [
                 (a[1][1] * b[0] - a[0][1] * b[1]) * inv,
                 (a[0][0] * b[1] - a[1][0] * b[0]) * inv,
             ],
-            sigma,
+            (det, frob),
             false,
         )
     } else {
         // (AᵀA + λ²I) x = Aᵀ b, λ² = ε² - σ²: the system's eigenvalues are ≥ ε² > 0
-        let lambda2 = epsilon * epsilon - sigma2;
+        let lambda2 = (eps2 - sigma_min2(det, frob)).max(0.0) + f64::MIN_POSITIVE;
         let n00 = a[0][0] * a[0][0] + a[1][0] * a[1][0] + lambda2;
         let n01 = a[0][0] * a[0][1] + a[1][0] * a[1][1];
         let n11 = a[0][1] * a[0][1] + a[1][1] * a[1][1] + lambda2;
@@ -88,7 +109,7 @@ fn solve2(a: [[f64; 2]; 2], b: [f64; 2], epsilon: f64) -> ([f64; 2], f64, bool) 
         let inv = 1.0 / (n00 * n11 - n01 * n01);
         (
             [(n11 * g0 - n01 * g1) * inv, (n00 * g1 - n01 * g0) * inv],
-            sigma,
+            (det, frob),
             true,
         )
     }

@@ -1,6 +1,6 @@
 //! Block *non-linear ctrl* (paper sec. 4): keep the zero-moment point inside the footprint.
 //!
-//! The ground reaction is affine in ω̇ (see [`crate::model::ZmpCoefficients`]): M_O = A·ω̇ + A0,
+//! The ground reaction is affine in ω̇ (see [`crate::model::ZmpPlane`]): M_O = A·ω̇ + A0,
 //! F_y = C·ω̇ + C0, x_zmp = M_O / F_y. For a fixed x the accelerations giving x_zmp = x form the
 //! *ZMP-plane* n·ω̇ = b with n = A - x C, b = x C0 - A0 (the paper's eq. 7, exact: the vertical
 //! accelerations in F_y are kept).
@@ -17,7 +17,7 @@
 //!
 //! The check also reports F_y: with F_y ≤ 0 the foot would lift off and no ZMP exists.
 
-use crate::model::{DOF, ZmpCoefficients, dot};
+use crate::model::{DOF, ZmpPlane, dot};
 
 /// The projection operator of Fig. 3.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -97,7 +97,7 @@ pub struct ZmpControl {
 /// Allocation-free; never divides by zero (a degenerate plane falls back to the perpendicular
 /// operator, and a plane with n = 0 leaves ω̇ unchanged and reports `infeasible`).
 pub fn nonlinear_ctrl(
-    coefficients: &ZmpCoefficients,
+    coefficients: &ZmpPlane,
     dw: &[f64; DOF],
     x_min: f64,
     x_max: f64,
@@ -109,7 +109,7 @@ pub fn nonlinear_ctrl(
 /// [`nonlinear_ctrl`] with the task Jacobian, which [`Projection::SwingProtected`] needs (without
 /// it, that operator falls back to the perpendicular one).
 pub fn nonlinear_ctrl_with_jacobian(
-    coefficients: &ZmpCoefficients,
+    coefficients: &ZmpPlane,
     dw: &[f64; DOF],
     x_min: f64,
     x_max: f64,
@@ -213,9 +213,10 @@ pub fn nonlinear_ctrl_with_jacobian(
         // Perpendicular, and Scale when ω̇ is (nearly) parallel to the plane
         _ => perpendicular(&mut new),
     }
-    let (zmp, fy) = zmp_of(&new);
+    // ω̇* lies on the plane of `target`, so M_O = target · F_y there: only F_y is needed
+    let fy = coefficients.vertical_at(&new);
     out.dw = new;
-    out.zmp = zmp;
+    out.zmp = if fy > 0.0 { target } else { f64::NAN };
     out.vertical = fy;
     out.active = Some(projection);
     out.infeasible = !(fy > 0.0);

@@ -184,7 +184,7 @@ pub fn simulate(scenario: &Scenario, mut progress: impl FnMut(f64)) -> Run {
             foot: [task.position[3], task.position[4]],
             projection: tick.zmp.active.map_or(0, Projection::code),
             ik_damped: tick.ik_damped,
-            sigma_min: tick.sigma_min,
+            sigma_min: crate::blocks::inverse_kinematics::sigma_min(&tick.leg_blocks),
             energy: energy.kinetic + energy.potential,
         });
         if !(fy > 0.0) {

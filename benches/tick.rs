@@ -1,0 +1,180 @@
+//! Timing of the control tick, the dynamics terms, forward dynamics and a whole walk.
+//! Run: `cargo bench --bench tick` (see benches/README.md).
+
+use std::hint::black_box;
+
+use controller::blocks::geometric_parameters::TaskParameters;
+use controller::controller::{Controller, ControllerConfig};
+use controller::model::{BipedModel, DOF, Trig};
+use controller::models::paper::Paper;
+use controller::robot::plant::{JointState, forward_dynamics, rk4_step};
+use controller::simulation::run::simulate;
+use controller::simulation::scenario::Scenario;
+use criterion::{Criterion, criterion_group, criterion_main};
+
+/// States from the default walk: one where the ZMP check passes, one where it projects.
+fn states() -> (JointState, f64, JointState, f64) {
+    let run = simulate(&Scenario::paper(), |_| {});
+    let pick = |active: bool| {
+        let r = run
+            .records
+            .iter()
+            .find(|r| r.t > 2.0 && r.t < 3.0 && (r.projection != 0) == active)
+            .expect("a tick of this kind");
+        (JointState { q: r.q, w: r.w }, r.t)
+    };
+    let (a, ta) = pick(false);
+    let (b, tb) = pick(true);
+    (a, ta, b, tb)
+}
+
+fn bench(c: &mut Criterion) {
+    let scenario = Scenario::paper();
+    let (free, t_free, projected, t_proj) = states();
+    let task = TaskParameters {
+        step_size: 0.4,
+        speed: 0.4,
+        pelvis_height: 0.9,
+        swing_height: 0.0,
+    };
+    let config = ControllerConfig {
+        trunk: scenario.controller.trunk,
+        ik_epsilon: scenario.controller.ik_epsilon,
+        ..ControllerConfig::default()
+    };
+    // plans of a step that started at t = 2 (the records were taken in the 0.4 m phase)
+    let mut controller = Controller::new(&Paper, config, task, 0.0);
+    for k in 1..=2 {
+        controller.begin_step(k as f64);
+    }
+    let check = |s: &JointState, t: f64| controller.tick(t, &s.q, &s.w).zmp.active.is_some();
+    assert!(
+        !check(&free, t_free),
+        "the 'inactive' state must pass the ZMP check"
+    );
+    assert!(
+        check(&projected, t_proj),
+        "the 'active' state must be projected"
+    );
+
+    let mut g = c.benchmark_group("control tick");
+    g.bench_function("tick, projection inactive", |b| {
+        b.iter(|| controller.tick(black_box(t_free), black_box(&free.q), black_box(&free.w)))
+    });
+    g.bench_function("tick, projection active", |b| {
+        b.iter(|| {
+            controller.tick(
+                black_box(t_proj),
+                black_box(&projected.q),
+                black_box(&projected.w),
+            )
+        })
+    });
+    g.finish();
+
+    let trig = Trig::new(&free.q);
+    let w = free.w;
+    let mut g = c.benchmark_group("dynamics");
+    g.bench_function("Trig::new (6 sin_cos)", |b| {
+        b.iter(|| Trig::new(black_box(&free.q)))
+    });
+    g.bench_function("tick_terms (M, f, J, J̇ω, ZMP, CM)", |b| {
+        b.iter(|| Paper.tick_terms(black_box(&trig), black_box(&w)))
+    });
+    g.bench_function("mass_matrix + forces", |b| {
+        b.iter(|| {
+            (
+                Paper.mass_matrix(black_box(&trig)),
+                Paper.forces(black_box(&trig), black_box(&w)),
+            )
+        })
+    });
+    g.bench_function("mass_matrix", |b| {
+        b.iter(|| Paper.mass_matrix(black_box(&trig)))
+    });
+    g.bench_function("forces", |b| {
+        b.iter(|| Paper.forces(black_box(&trig), black_box(&w)))
+    });
+    g.bench_function("task_jacobian", |b| {
+        b.iter(|| Paper.task_jacobian(black_box(&trig)))
+    });
+    g.bench_function("task_bias", |b| {
+        b.iter(|| Paper.task_bias(black_box(&trig), black_box(&w)))
+    });
+    g.bench_function("zmp_coefficients", |b| {
+        b.iter(|| Paper.zmp_coefficients(black_box(&trig), black_box(&w)))
+    });
+    let terms = Paper.tick_terms(&trig, &w);
+    g.bench_function("block: forward kinematics (J ω)", |b| {
+        b.iter(|| {
+            controller::blocks::forward_kinematics::forward_kinematics(
+                black_box(&terms),
+                black_box(&w),
+            )
+        })
+    });
+    let rhs = [0.3, -0.2, 0.5, 1.0, -1.0, 0.2];
+    g.bench_function("block: inverse kinematics (accelerations)", |b| {
+        b.iter(|| {
+            controller::blocks::inverse_kinematics::joint_accelerations(
+                black_box(&terms.jacobian),
+                black_box(&rhs),
+                0.05,
+            )
+        })
+    });
+    g.bench_function("block: non-linear ctrl (ZMP check, inactive)", |b| {
+        b.iter(|| {
+            controller::blocks::nonlinear_ctrl::nonlinear_ctrl(
+                black_box(&terms.zmp),
+                black_box(&[0.0; DOF]),
+                -10.0,
+                10.0,
+                controller::blocks::nonlinear_ctrl::Projection::Perpendicular,
+            )
+        })
+    });
+    g.bench_function("block: inverse dynamics", |b| {
+        b.iter(|| {
+            controller::blocks::inverse_dynamics::inverse_dynamics(
+                black_box(&terms.mass),
+                black_box(&terms.forces),
+                black_box(&rhs),
+            )
+        })
+    });
+    g.bench_function("block: ctrl, eq. (5) x 6", |b| {
+        b.iter(|| {
+            let mut a = [0.0; DOF];
+            for i in 0..DOF {
+                a[i] = controller::blocks::ctrl::time_law(
+                    black_box(rhs[i]),
+                    black_box(0.1),
+                    black_box(0.2),
+                    black_box(0.3),
+                    black_box(0.5),
+                    0.01,
+                );
+            }
+            a
+        })
+    });
+    let torques = [10.0; DOF];
+    g.bench_function("forward dynamics (Trig, M, f, Cholesky solve)", |b| {
+        b.iter(|| forward_dynamics(&Paper, black_box(&free), black_box(&torques)))
+    });
+    g.bench_function("RK4 step", |b| {
+        b.iter(|| rk4_step(&Paper, black_box(&free), black_box(&torques), 2.5e-4))
+    });
+    g.finish();
+
+    let mut g = c.benchmark_group("walk");
+    g.sample_size(20);
+    g.bench_function("paper scenario, 13 s simulated", |b| {
+        b.iter(|| simulate(black_box(&scenario), |_| {}))
+    });
+    g.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

@@ -74,3 +74,26 @@ fn projection_keeps_the_zmp_inside_where_the_free_gait_leaves_it() {
             .all(|r| r.zmp_x >= -0.05 && r.zmp_x <= 0.2)
     );
 }
+
+/// A robot that is not the controller's model (the `heavy` plant under the `paper` controller)
+/// falls; the run ends cleanly with the time, the reason and the state, and its records up to
+/// then.
+#[test]
+fn model_mismatch_ends_in_a_reported_fall() {
+    let text =
+        controller::simulation::scenario::PAPER.replace("# plant = \"paper\"", "plant = \"heavy\"");
+    let s = Scenario::from_toml(&text, std::path::Path::new("mismatch.toml")).unwrap();
+    let run = simulate(&s, |_| {});
+    let Outcome::Fell { t, reason, state } = &run.outcome else {
+        panic!("expected a fall, got {:?}", run.outcome);
+    };
+    assert!(*t > 0.5 && *t < 13.0, "{t}");
+    assert!(
+        reason.contains("lift-off") || reason.contains("tipping") || reason.contains("collapse"),
+        "{reason}"
+    );
+    assert!(state.is_finite());
+    assert!((run.records.last().unwrap().t - t).abs() < 2e-3);
+    let summary = Summary::new(&s, &run);
+    assert!(summary.fell.fell && summary.fell.reason.as_deref() == Some(reason.as_str()));
+}

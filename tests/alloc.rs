@@ -1,0 +1,68 @@
+//! The control tick allocates nothing: a counting global allocator (per thread) around ticks
+//! taken along the paper's walk, with the projection both inactive and active.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+
+struct Counting;
+
+thread_local! {
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+#[test]
+fn the_control_tick_allocates_nothing() {
+    use controller::controller::Controller;
+    use controller::simulation::{run::simulate, scenario::Scenario};
+    // the counter sees allocations (so that the check below can fail)
+    let before = ALLOCATIONS.with(Cell::get);
+    let v = std::hint::black_box(vec![1u8; 16]);
+    assert!(ALLOCATIONS.with(Cell::get) > before && v.len() == 16);
+    let scenario = Scenario::paper();
+    let run = simulate(&scenario, |_| {});
+    let mut controller = Controller::new(
+        scenario.model,
+        scenario.controller,
+        scenario.task_at(0.0),
+        0.0,
+    );
+    let mut projected = 0;
+    let mut step = 0;
+    for r in &run.records {
+        while step < r.step {
+            controller.set_task(scenario.task_at(r.t));
+            controller.begin_step(r.t);
+            step += 1;
+        }
+        let before = ALLOCATIONS.with(Cell::get);
+        let tick = controller.tick(r.t, &r.q, &r.w);
+        let after = ALLOCATIONS.with(Cell::get);
+        assert_eq!(after, before, "the tick at t = {} allocated", r.t);
+        // the replayed controller reproduces the recorded torques
+        for j in 0..6 {
+            assert!((tick.torques[j] - r.torques[j]).abs() < 1e-9 * (1.0 + r.torques[j].abs()));
+        }
+        projected += usize::from(tick.zmp.active.is_some());
+    }
+    assert!(
+        projected > 100,
+        "ticks with the projection active: {projected}"
+    );
+}

@@ -6,7 +6,7 @@
 use crate::blocks::nonlinear_ctrl::Projection;
 use crate::controller::Controller;
 use crate::model::{BipedModel, DOF, Trig};
-use crate::robot::plant::{JointState, forward_dynamics, rk4_step};
+use crate::robot::plant::{JointState, forward_dynamics, rk4_step, rk4_step_from};
 use crate::robot::touch_down::{TouchDown, touch_down};
 
 use super::scenario::Scenario;
@@ -227,8 +227,14 @@ pub fn simulate(scenario: &Scenario, mut progress: impl FnMut(f64)) -> Run {
             break;
         }
         let mut next = state;
-        for _ in 0..scenario.substeps {
-            match rk4_step(plant, &next, &tick.torques, h) {
+        for sub in 0..scenario.substeps {
+            // the first substep starts from this tick's state, whose accelerations are known
+            let step = if sub == 0 {
+                rk4_step_from(plant, &next, &tick.torques, h, &dw)
+            } else {
+                rk4_step(plant, &next, &tick.torques, h)
+            };
+            match step {
                 Some(s) => next = s,
                 None => {
                     outcome = fell(

@@ -78,7 +78,7 @@ fn bench(c: &mut Criterion) {
     g.bench_function("Trig::new (6 sin_cos)", |b| {
         b.iter(|| Trig::new(black_box(&free.q)))
     });
-    g.bench_function("tick_terms (M, f, J, J̇ω, ZMP, CM)", |b| {
+    g.bench_function("tick_terms (M, f, J, J̇ω, ZMP plane)", |b| {
         b.iter(|| Paper.tick_terms(black_box(&trig), black_box(&w)))
     });
     g.bench_function("mass_matrix + forces", |b| {

@@ -8,7 +8,7 @@ use std::path::PathBuf;
 
 fn main() {
     let manifest = PathBuf::from(std::env::var_os("CARGO_MANIFEST_DIR").expect("set by cargo"));
-    let models = manifest.join("..").join("models");
+    let models = manifest.parent().unwrap_or(&manifest).join("models");
     let out = PathBuf::from(std::env::var_os("OUT_DIR").expect("set by cargo"));
     println!("cargo::rerun-if-changed={}", models.display());
     println!("cargo::rerun-if-changed=../build.rs");

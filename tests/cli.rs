@@ -183,3 +183,17 @@ fn walk_writes_trajectory_summary_figures_and_page() {
         serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
     assert_eq!(summary["fell"]["fell"], false);
 }
+
+#[test]
+fn an_unwritable_output_folder_is_named() {
+    // a folder inside a regular file cannot be created, even by root
+    let file = std::env::temp_dir().join(format!("biped-file-{}", std::process::id()));
+    std::fs::write(&file, "x").unwrap();
+    let out = file.join("out");
+    let (ok, _, err) = biped(&["walk", "--out", out.to_str().unwrap(), "--no-figures"]);
+    assert!(!ok, "must fail");
+    assert!(
+        err.contains(out.to_str().unwrap()) && err.contains("cannot create"),
+        "{err}"
+    );
+}

@@ -200,10 +200,14 @@ pub fn write_models(models_dir: &Path, out_dir: &Path) -> Result<Vec<Generated>,
         .filter(|p| p.extension().is_some_and(|x| x == "toml"))
         .collect();
     files.sort();
+    // validate every file before deriving anything, so that a bad file fails fast
+    let mut models = Vec::with_capacity(files.len());
+    for file in &files {
+        models.push(Model::from_path(file)?);
+    }
     let mut generated = Vec::new();
     let mut names: Vec<String> = Vec::new();
-    for file in &files {
-        let model = Model::from_path(file)?;
+    for (file, model) in files.iter().zip(models) {
         let stem = file
             .file_stem()
             .map(|s| s.to_string_lossy().into_owned())

@@ -35,6 +35,15 @@ fn paper_experiment_walks_stops_and_stands() {
     }
     // 5 + 5 steps of 1 s and the stop step
     assert_eq!(run.touch_downs.len(), 11);
+    // the swing foot lands at rest: below 0.01 m/s at every touch-down
+    for td in &run.touch_downs {
+        assert!(
+            td.touch_down.speed() < 0.01,
+            "step {} lands at {} m/s",
+            td.step,
+            td.touch_down.speed()
+        );
+    }
     // at the end at rest: ω, ω̇ ≈ 0 and the ZMP under the CM (the paper's Fig. 5 after 11 s)
     assert!(
         summary.final_max_abs_w < 1e-6,
@@ -54,7 +63,7 @@ fn paper_experiment_walks_stops_and_stands() {
 #[test]
 fn projection_keeps_the_zmp_inside_where_the_free_gait_leaves_it() {
     let text = controller::simulation::scenario::PAPER
-        .replace("projection = \"perpendicular\"", "projection = \"off\"")
+        .replace("projection = \"swing-protected\"", "projection = \"off\"")
         .replace("assume_no_tipping = false", "assume_no_tipping = true");
     let off = Scenario::from_toml(&text, std::path::Path::new("off.toml")).unwrap();
     let free = simulate(&off, |_| {});

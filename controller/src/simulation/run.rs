@@ -9,7 +9,7 @@ use crate::model::{BipedModel, DOF, Trig};
 use crate::robot::plant::{JointState, forward_dynamics, rk4_step, rk4_step_from};
 use crate::robot::touch_down::{TouchDown, touch_down};
 
-use super::scenario::Scenario;
+use super::scenario::{Scenario, TouchDownRule};
 
 /// One row of the trajectory: the state at a controller tick and what the controller did.
 /// Positions are relative to the current stance ankle unless named absolute.
@@ -121,7 +121,14 @@ pub fn simulate(scenario: &Scenario, mut progress: impl FnMut(f64)) -> Run {
             progress(k as f64 / ticks.max(1) as f64);
         }
         controller.set_task(scenario.task_at(t));
-        if controller.step_due(t) {
+        if controller.step_due(t)
+            && landing(
+                plant,
+                &state,
+                t - controller.plan().end,
+                &scenario.touch_down,
+            )
+        {
             let Some(td) = touch_down(plant, &state) else {
                 outcome = fell(t, "touch-down: singular contact".into(), state);
                 break;
@@ -258,6 +265,24 @@ pub fn simulate(scenario: &Scenario, mut progress: impl FnMut(f64)) -> Run {
         outcome,
         stance_positions,
     }
+}
+
+/// Whether the swing foot lands now, `late` s after the planned end of its step (see
+/// [`TouchDownRule`]).
+fn landing(
+    model: &(impl BipedModel + ?Sized),
+    state: &JointState,
+    late: f64,
+    rule: &TouchDownRule,
+) -> bool {
+    if late >= rule.max_delay {
+        return true;
+    }
+    let trig = Trig::new(&state.q);
+    let j = model.task_jacobian(&trig);
+    let vx = crate::model::dot(&j[3], &state.w);
+    let vy = crate::model::dot(&j[4], &state.w);
+    vx.hypot(vy) < rule.speed
 }
 
 /// The state at every tick of a run, for energy checks: unused parameters are ignored.

@@ -29,6 +29,8 @@ struct ScenarioFile {
     ik_epsilon: Option<f64>,
     trunk: Option<toml::Value>,
     assume_no_tipping: Option<bool>,
+    touch_down_speed: Option<f64>,
+    touch_down_max_delay: Option<f64>,
     initial: InitialFile,
     phase: Vec<PhaseFile>,
 }
@@ -61,6 +63,20 @@ pub struct Phase {
     pub task: TaskParameters,
 }
 
+/// When the legs are exchanged. The paper exchanges them at the planned end of the step; a real
+/// foot lands when it reaches the floor at rest. A step therefore ends at its planned end time
+/// if the swing ankle is slower than `speed` then, or as soon as it is, but no later than
+/// `max_delay` after the planned end (meanwhile eq. (5), floored at Δt_min, holds every task
+/// coordinate on its end state, extrapolated along its end velocity). `max_delay = 0` is the
+/// paper's rule.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TouchDownRule {
+    /// Largest swing-ankle speed at which the foot lands, m/s.
+    pub speed: f64,
+    /// Longest extension of a step past its planned end, s.
+    pub max_delay: f64,
+}
+
 /// A validated scenario.
 #[derive(Debug, Clone)]
 pub struct Scenario {
@@ -79,6 +95,8 @@ pub struct Scenario {
     /// With `true` a ZMP outside the footprint is recorded but the robot is assumed not to tip
     /// (the study of sec. 5); with `false` it ends the run as a fall.
     pub assume_no_tipping: bool,
+    /// When the legs are exchanged.
+    pub touch_down: TouchDownRule,
     /// Initial joint angles (velocities are zero), rad.
     pub initial: [f64; DOF],
     /// The phases, in order of start time; the first starts at 0.
@@ -221,6 +239,22 @@ impl Scenario {
                     "must be \"equilibrium\" or an angle in rad (a float, e.g. 0.23)".into(),
                 ));
             }
+        };
+        let touch_down = TouchDownRule {
+            speed: number(
+                "touch_down_speed",
+                raw.touch_down_speed.unwrap_or(0.005),
+                0.0,
+                10.0,
+                "must be a speed in m/s between 0 and 10",
+            )?,
+            max_delay: number(
+                "touch_down_max_delay",
+                raw.touch_down_max_delay.unwrap_or(0.0),
+                0.0,
+                0.5,
+                "must be a time in s between 0 (the paper's rule) and 0.5",
+            )?,
         };
         let mp = model.parameters();
         if (mp.footprint_max - mp.footprint_min) <= 2.0 * zmp_margin {
@@ -392,6 +426,7 @@ impl Scenario {
                 trunk,
             },
             assume_no_tipping: raw.assume_no_tipping.unwrap_or(false),
+            touch_down,
             initial,
             phases,
             source: file.to_path_buf(),

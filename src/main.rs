@@ -120,7 +120,28 @@ fn walk(
     }
     std::fs::create_dir_all(out)
         .map_err(|e| format!("{}: cannot create the output folder: {e}", out.display()))?;
-    let run = simulate(&s, |_| {});
+    let run = {
+        use std::io::IsTerminal;
+        // a progress bar when a person watches (stdout is a terminal)
+        let bar = std::io::stdout().is_terminal().then(|| {
+            let bar = indicatif::ProgressBar::new(1000);
+            if let Ok(style) = indicatif::ProgressStyle::with_template(
+                "simulating {bar:40} {percent:>3}% ({elapsed})",
+            ) {
+                bar.set_style(style);
+            }
+            bar
+        });
+        let run = simulate(&s, |fraction| {
+            if let Some(bar) = &bar {
+                bar.set_position((fraction * 1000.0) as u64);
+            }
+        });
+        if let Some(bar) = bar {
+            bar.finish_and_clear();
+        }
+        run
+    };
     let csv_path = out.join("trajectory.csv");
     let file = std::fs::File::create(&csv_path)
         .map_err(|e| format!("{}: cannot write: {e}", csv_path.display()))?;

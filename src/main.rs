@@ -38,7 +38,8 @@ enum Command {
         /// Output folder, created if missing.
         #[arg(long, default_value = "out")]
         out: PathBuf,
-        /// Override the scenario's projection operator: perpendicular, scale, single or off.
+        /// Override the scenario's projection operator: perpendicular, scale, single,
+        /// swing-protected or off.
         #[arg(long)]
         projection: Option<String>,
         /// Override the scenario's controller rate, Hz.
@@ -107,7 +108,7 @@ fn walk(
     };
     if let Some(name) = projection {
         s.controller.projection = Projection::from_name(name).ok_or_else(|| {
-            format!("--projection {name:?}: must be one of perpendicular, scale, single, off")
+            format!("--projection {name:?}: must be one of perpendicular, scale, single, swing-protected, off")
         })?;
     }
     if let Some(hz) = rate {

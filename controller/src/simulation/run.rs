@@ -284,9 +284,3 @@ fn landing(
     let vy = crate::model::dot(&j[4], &state.w);
     vx.hypot(vy) < rule.speed
 }
-
-/// The state at every tick of a run, for energy checks: unused parameters are ignored.
-pub fn total_energy(model: &(impl BipedModel + ?Sized), state: &JointState) -> f64 {
-    let e = model.energy(&Trig::new(&state.q), &state.w);
-    e.kinetic + e.potential
-}

@@ -88,13 +88,13 @@ impl ZmpCoefficients {
     /// The moment about O, N m, for accelerations `dw` (rad/s²).
     #[inline]
     pub fn moment_at(&self, dw: &[f64; DOF]) -> f64 {
-        dot(&self.moment, dw) + self.moment0
+        self.plane().moment_at(dw)
     }
 
     /// The vertical ground reaction F_y, N, for accelerations `dw`.
     #[inline]
     pub fn vertical_at(&self, dw: &[f64; DOF]) -> f64 {
-        dot(&self.vertical, dw) + self.vertical0
+        self.plane().vertical_at(dw)
     }
 
     /// The horizontal ground reaction F_x, N, for accelerations `dw`.
@@ -106,13 +106,11 @@ impl ZmpCoefficients {
     /// x of the zero-moment point, m relative to O, or `None` when F_y ≤ 0 (the foot would lift).
     #[inline]
     pub fn zmp_at(&self, dw: &[f64; DOF]) -> Option<f64> {
-        let fy = self.vertical_at(dw);
-        (fy > 0.0).then(|| self.moment_at(dw) / fy)
+        self.plane().zmp_at(dw)
     }
-}
 
-impl ZmpCoefficients {
     /// The moment and vertical-force coefficients, all the ZMP check needs.
+    #[inline]
     pub fn plane(&self) -> ZmpPlane {
         ZmpPlane {
             moment: self.moment,

@@ -353,11 +353,12 @@ pub fn camel(name: &str) -> String {
 pub fn pretty(model: &str, tokens: TokenStream) -> Result<String, CodegenError> {
     let file: syn::File = syn::parse2(tokens.clone()).map_err(|e| CodegenError::Parse {
         model: model.into(),
-        message: format!("{e} near {:?}", context(&tokens, e.span())),
+        message: format!("{e} (an emitter bug) in: {}", head_of(&tokens)),
     })?;
     Ok(prettyplease::unparse(&file))
 }
 
-fn context(tokens: &TokenStream, _span: proc_macro2::Span) -> String {
+/// The first 400 characters of `tokens`, for the message of an emitter bug.
+fn head_of(tokens: &TokenStream) -> String {
     tokens.to_string().chars().take(400).collect()
 }

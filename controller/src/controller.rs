@@ -14,7 +14,7 @@
 use crate::blocks::ctrl::{DT_MIN, Horizon};
 use crate::blocks::forward_kinematics::{TaskState, forward_kinematics};
 use crate::blocks::geometric_parameters::{
-    GaitTargets, TaskParameters, TrunkRule, equilibrium_trunk_angle, geometric_parameters,
+    GaitTargets, TaskParameters, TrunkRule, geometric_parameters,
 };
 use crate::blocks::inverse_dynamics::inverse_dynamics;
 use crate::blocks::inverse_kinematics::{EPSILON, joint_accelerations};
@@ -136,12 +136,7 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
 
     /// The trunk end angle for pelvis height `h`: the equilibrium angle or the fixed one.
     pub fn trunk_angle(&self, pelvis_height: f64) -> f64 {
-        match self.config.trunk {
-            TrunkRule::Fixed(a) => a,
-            TrunkRule::Equilibrium => {
-                equilibrium_trunk_angle(self.model, pelvis_height).unwrap_or(0.0)
-            }
-        }
+        self.config.trunk.angle(self.model, pelvis_height)
     }
 
     /// Whether the current step has reached its end at time `t` (the legs should swap now).

@@ -35,6 +35,17 @@ pub enum TrunkRule {
     Fixed(f64),
 }
 
+impl TrunkRule {
+    /// The trunk end angle θ3 (rad) this rule gives for `model` at `pelvis_height` (m); the
+    /// equilibrium rule falls back to 0 (upright) where no angle balances.
+    pub fn angle(&self, model: &(impl BipedModel + ?Sized), pelvis_height: f64) -> f64 {
+        match *self {
+            TrunkRule::Fixed(a) => a,
+            TrunkRule::Equilibrium => equilibrium_trunk_angle(model, pelvis_height).unwrap_or(0.0),
+        }
+    }
+}
+
 /// The end-of-step targets of the six task coordinates.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GaitTargets {

@@ -166,13 +166,10 @@ impl Summary {
             projection: scenario.controller.projection.name().into(),
             rate: scenario.rate,
             simulated_time: last.map_or(0.0, |x| x.t),
-            trunk_angle: crate::controller::Controller::new(
-                scenario.model,
-                scenario.controller,
-                scenario.phases[0].task,
-                0.0,
-            )
-            .trunk_angle(scenario.phases[0].task.pelvis_height),
+            trunk_angle: scenario
+                .controller
+                .trunk
+                .angle(scenario.model, scenario.phases[0].task.pelvis_height),
             equilibrium_trunk_angle: crate::blocks::geometric_parameters::equilibrium_trunk_angle(
                 scenario.model,
                 scenario.phases[0].task.pelvis_height,

@@ -7,7 +7,8 @@ use controller::blocks::geometric_parameters::TaskParameters;
 use controller::controller::{Controller, ControllerConfig};
 use controller::model::{BipedModel, DOF, Trig};
 use controller::models::paper::Paper;
-use controller::robot::plant::{JointState, forward_dynamics, rk4_step};
+use controller::robot::ldlt::Ldlt;
+use controller::robot::plant::{JointState, forward_dynamics, rkn_step};
 use controller::simulation::run::simulate;
 use controller::simulation::scenario::Scenario;
 use criterion::{Criterion, criterion_group, criterion_main};
@@ -95,6 +96,18 @@ fn bench(c: &mut Criterion) {
     g.bench_function("forces", |b| {
         b.iter(|| Paper.forces(black_box(&trig), black_box(&w)))
     });
+    g.bench_function("absolute_mass_matrix", |b| {
+        b.iter(|| Paper.absolute_mass_matrix(black_box(&trig)))
+    });
+    g.bench_function("absolute_forces", |b| {
+        b.iter(|| Paper.absolute_forces(black_box(&trig), black_box(&w)))
+    });
+    let m_abs = Paper.absolute_mass_matrix(&trig);
+    g.bench_function("LDLᵀ factorisation of M_θ", |b| {
+        b.iter(|| Ldlt::new(black_box(&m_abs)))
+    });
+    let factor = Ldlt::new(&m_abs).expect("positive definite");
+    g.bench_function("LDLᵀ solve", |b| b.iter(|| factor.solve(black_box(&w))));
     g.bench_function("task_jacobian", |b| {
         b.iter(|| Paper.task_jacobian(black_box(&trig)))
     });
@@ -160,11 +173,11 @@ fn bench(c: &mut Criterion) {
         })
     });
     let torques = [10.0; DOF];
-    g.bench_function("forward dynamics (Trig, M, f, Cholesky solve)", |b| {
+    g.bench_function("forward dynamics (Trig, M, f, LDLᵀ solve)", |b| {
         b.iter(|| forward_dynamics(&Paper, black_box(&free), black_box(&torques)))
     });
-    g.bench_function("RK4 step", |b| {
-        b.iter(|| rk4_step(&Paper, black_box(&free), black_box(&torques), 2.5e-4))
+    g.bench_function("RKN step (plant integrator)", |b| {
+        b.iter(|| rkn_step(&Paper, black_box(&free), black_box(&torques), 2.5e-4))
     });
     g.finish();
 

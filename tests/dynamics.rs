@@ -6,7 +6,7 @@ mod common;
 
 use common::{Rng, bodies, kinetic, models, potential, task};
 use controller::model::{DOF, Trig};
-use controller::robot::plant::{JointState, rk4_step};
+use controller::robot::plant::{JointState, rkn_step};
 
 fn random_state(rng: &mut Rng) -> ([f64; DOF], [f64; DOF]) {
     (rng.six(-1.2, 1.2), rng.six(-2.0, 2.0))
@@ -31,6 +31,40 @@ fn mass_matrix_is_symmetric_positive_definite() {
                 "{}: eigenvalues {eig}",
                 model.parameters().name
             );
+        }
+    }
+}
+
+/// The equations in absolute angular rates (the plant's) are the joint equations in other
+/// speeds: with θ = T q (T_kj = [j ≤ k]), Tᵀ M_θ T = M and Tᵀ f_θ = f, where M and f are
+/// checked against the independent oracles below.
+#[test]
+fn absolute_rate_equations_transform_to_the_joint_equations() {
+    let mut rng = Rng(11);
+    for model in models() {
+        for _ in 0..200 {
+            let (q, w) = random_state(&mut rng);
+            let trig = Trig::new(&q);
+            let (ma, fa) = (
+                model.absolute_mass_matrix(&trig),
+                model.absolute_forces(&trig, &w),
+            );
+            let (m, f) = (model.mass_matrix(&trig), model.forces(&trig, &w));
+            for i in 0..DOF {
+                // (Tᵀ X T)_ij = Σ_{k ≥ i, l ≥ j} X_kl; (Tᵀ x)_i = Σ_{k ≥ i} x_k
+                let fi: f64 = (i..DOF).map(|k| fa[k]).sum();
+                assert!((fi - f[i]).abs() < 1e-9 * (1.0 + f[i].abs()), "f[{i}]");
+                for j in 0..DOF {
+                    let mij: f64 = (i..DOF)
+                        .flat_map(|k| (j..DOF).map(move |l| (k, l)))
+                        .map(|(k, l)| ma[k][l])
+                        .sum();
+                    assert!(
+                        (mij - m[i][j]).abs() < 1e-12 * (1.0 + m[i][j].abs()),
+                        "M[{i}][{j}]"
+                    );
+                }
+            }
         }
     }
 }
@@ -188,7 +222,7 @@ fn jacobian_and_bias_match_finite_differences() {
     }
 }
 
-/// With T = 0 the chain is conservative: total energy is constant over 2 s of RK4 (h = 0.1 ms).
+/// With T = 0 the chain is conservative: total energy is constant over 2 s of the plant's integrator (h = 0.1 ms).
 #[test]
 fn energy_is_conserved_without_torques() {
     for model in models() {
@@ -203,7 +237,7 @@ fn energy_is_conserved_without_torques() {
         let e0 = energy(&s);
         let mut worst: f64 = 0.0;
         for _ in 0..20_000 {
-            s = rk4_step(model, &s, &[0.0; DOF], 1e-4).expect("finite");
+            s = rkn_step(model, &s, &[0.0; DOF], 1e-4).expect("finite");
             worst = worst.max((energy(&s) - e0).abs());
         }
         assert!(
@@ -211,6 +245,47 @@ fn energy_is_conserved_without_torques() {
             "{}: energy drift {worst} J of {e0} J",
             model.parameters().name
         );
+    }
+}
+
+/// The plant's integrator is of order four on the biped itself (velocity-dependent, strongly
+/// coupled): halving h divides the error after 0.3 s by about 16. The reference is the same
+/// method at h = 1/64 ms, so this checks the order, not the method against itself at one h.
+#[test]
+fn plant_integrator_is_fourth_order() {
+    for model in models() {
+        let s0 = JointState {
+            q: [0.1, 0.3, -0.4, 0.5, -0.6, 0.2],
+            w: [0.8, -0.5, 0.4, -0.3, 0.6, -0.2],
+        };
+        let torques = [3.0, -2.0, 5.0, 1.0, -1.0, 0.5];
+        let run = |h: f64| {
+            let mut s = s0;
+            for _ in 0..(0.3 / h).round() as usize {
+                s = rkn_step(model, &s, &torques, h).expect("finite");
+            }
+            s
+        };
+        let reference = run(1e-3 / 64.0);
+        let error = |h: f64| {
+            let s = run(h);
+            (0..DOF)
+                .map(|i| {
+                    (s.q[i] - reference.q[i])
+                        .abs()
+                        .max((s.w[i] - reference.w[i]).abs())
+                })
+                .fold(0.0, f64::max)
+        };
+        let e: Vec<f64> = [4e-3, 2e-3, 1e-3].iter().map(|&h| error(h)).collect();
+        for k in 0..2 {
+            let order = (e[k] / e[k + 1]).log2();
+            assert!(
+                (3.6..4.4).contains(&order),
+                "{}: errors {e:?}, observed order {order}",
+                model.parameters().name
+            );
+        }
     }
 }
 

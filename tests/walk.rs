@@ -106,3 +106,31 @@ fn model_mismatch_ends_in_a_reported_fall() {
     let summary = Summary::new(&s, &run);
     assert!(summary.fell.fell && summary.fell.reason.as_deref() == Some(reason.as_str()));
 }
+
+/// The default integrator step is converged: over the whole walk, halving h (two plant steps
+/// per 1 ms tick) moves no joint angle by 1e-6 rad, and the touch-downs happen at the same ticks.
+#[test]
+fn halving_the_integrator_step_changes_the_walk_by_less_than_a_microradian() {
+    let base = Scenario::paper();
+    assert_eq!(base.substeps, 1, "the default is one plant step per tick");
+    let half = Scenario {
+        substeps: 2,
+        ..base.clone()
+    };
+    let (a, b) = (simulate(&base, |_| {}), simulate(&half, |_| {}));
+    assert_eq!(a.outcome, Outcome::Completed);
+    assert_eq!(b.outcome, Outcome::Completed);
+    assert_eq!(a.records.len(), b.records.len());
+    let ticks = |r: &controller::simulation::run::Run| -> Vec<f64> {
+        r.touch_downs.iter().map(|t| t.t).collect()
+    };
+    assert_eq!(ticks(&a), ticks(&b));
+    let worst = a
+        .records
+        .iter()
+        .zip(&b.records)
+        .flat_map(|(x, y)| x.q.iter().zip(&y.q).map(|(p, q)| (p - q).abs()))
+        .fold(0.0, f64::max);
+    assert!(worst < 1e-6, "max |Δq| = {worst} rad");
+    eprintln!("h = 1 ms vs 0.5 ms: max |Δq| = {worst:e} rad");
+}

@@ -19,7 +19,7 @@ use crate::blocks::geometric_parameters::{
 use crate::blocks::inverse_dynamics::inverse_dynamics;
 use crate::blocks::inverse_kinematics::{EPSILON, joint_accelerations};
 use crate::blocks::nonlinear_ctrl::{Projection, ZmpControl, nonlinear_ctrl_with_jacobian};
-use crate::model::{BipedModel, DOF, Trig};
+use crate::model::{BipedModel, DOF, TickTerms, Trig};
 
 /// Settings of the controller.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -185,9 +185,15 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
     /// Allocation-free. On finite input the torques are finite: the acceleration solve is
     /// damped near singular legs and the projection never divides by zero.
     pub fn tick(&self, t: f64, q: &[f64; DOF], w: &[f64; DOF]) -> Tick {
-        let trig = Trig::new(q);
-        let terms = self.model.tick_terms(&trig, w);
-        let task = forward_kinematics(&terms, w);
+        self.tick_with_terms(t, &self.model.tick_terms(&Trig::new(q), w), w)
+    }
+
+    /// [`Self::tick`] with the model terms at (q, ω) already evaluated:
+    /// `terms = model.tick_terms(&Trig::new(q), w)` for the controller's model (or for a model
+    /// generated from the same file). The simulation uses it to evaluate the terms once when the
+    /// simulated robot is the controller's nominal model.
+    pub fn tick_with_terms(&self, t: f64, terms: &TickTerms, w: &[f64; DOF]) -> Tick {
+        let task = forward_kinematics(terms, w);
         let mut task_acceleration = [0.0; DOF];
         let mut rhs = [0.0; DOF];
         let end = Horizon::new(self.plan.end - t, self.config.dt_min);

@@ -281,6 +281,12 @@ pub trait BipedModel: Sync {
     fn mass_matrix(&self, trig: &Trig) -> [[f64; DOF]; DOF];
     /// f(q, ω) of eq. (1), N m: M ω̇ = f + T.
     fn forces(&self, trig: &Trig, w: &[f64; DOF]) -> [f64; DOF];
+    /// M_θ(q), kg m²: the mass matrix in the absolute angular rates θ̇_k = ω_1 + … + ω_k
+    /// (row and column k = body k): M_θ = Dᵀ M D with D the map θ̈ → ω̇, ω̇_k = θ̈_k − θ̈_(k−1).
+    /// The plant's forward dynamics uses it: M_θ θ̈ = f_θ + T_θ, T_θ,k = T_k − T_(k+1).
+    fn absolute_mass_matrix(&self, trig: &Trig) -> [[f64; DOF]; DOF];
+    /// f_θ(q, ω), N m, per body k: f_θ,k = f_k − f_(k+1) (f_7 = 0), so that M_θ θ̈ = f_θ + T_θ.
+    fn absolute_forces(&self, trig: &Trig, w: &[f64; DOF]) -> [f64; DOF];
     /// Ground-reaction (ZMP) coefficients.
     fn zmp_coefficients(&self, trig: &Trig, w: &[f64; DOF]) -> ZmpCoefficients;
     /// Centre of mass, relative to O.

@@ -15,6 +15,8 @@
 //   task_bias             10 /    16 /   0
 //   mass_matrix           96 /    86 /   0
 //   forces                93 /   108 /   0
+//   absolute_mass_matrix    24 /    54 /   0
+//   absolute_forces       47 /    76 /   0
 //   zmp_coefficients     169 /   191 /   0
 //   centre_of_mass        26 /    31 /   0
 //   energy                51 /    83 /   0
@@ -555,6 +557,244 @@ pub fn forces(trig: &crate::model::Trig, w: &[f64; 6]) -> [f64; 6] {
     let t9 = (-0.14715f64) + t1 + t7;
     let t36 = c6 * t9;
     let o5 = t19 + t8 + t36;
+    [o0, o1, o2, o3, o4, o5]
+}
+/// Mass matrix M_θ(q) in the absolute angular rates θ̇_k = ω_1 + … + ω_k, kg m², row and column k = body k (stance shank, stance thigh, trunk, swing thigh, swing shank, swing foot): M_θ θ̈ = f_θ + T_θ with T_θ,k = T_k − T_(k+1). Equals Dᵀ M D, where D maps θ̈ to ω̇ (ω̇_k = θ̈_k − θ̈_(k−1)). Symmetric positive definite.
+///
+/// Input: `trig`, the sines, cosines and values of the absolute angles θ_k = q_1 + … + q_k (k = 1..6, see `Trig`).
+///
+/// Generated: 24 additions, 54 multiplications, 0 divisions, no trigonometric calls.
+#[inline]
+#[must_use]
+#[allow(clippy::all, clippy::pedantic, unused_parens)]
+pub fn absolute_mass_matrix(trig: &crate::model::Trig) -> [[f64; 6]; 6] {
+    let s1 = trig.sin[0];
+    let s2 = trig.sin[1];
+    let s3 = trig.sin[2];
+    let s4 = trig.sin[3];
+    let s5 = trig.sin[4];
+    let s6 = trig.sin[5];
+    let c1 = trig.cos[0];
+    let c2 = trig.cos[1];
+    let c3 = trig.cos[2];
+    let c4 = trig.cos[3];
+    let c5 = trig.cos[4];
+    let c6 = trig.cos[5];
+    let o0 = s1 * s1;
+    let o11 = c1 * c1;
+    let o0 = o0 + o11;
+    let o11 = 16.6125f64 * o0;
+    let o0 = 0.10729166666666667f64 + o11;
+    let o11 = s1 * s2;
+    let o1 = c1 * c2;
+    let o11 = o11 + o1;
+    let o1 = 15.675f64 * o11;
+    let o11 = s1 * s3;
+    let o2 = c1 * c3;
+    let o11 = o11 + o2;
+    let o2 = 12.5f64 * o11;
+    let o11 = s1 * s4;
+    let o3 = c1 * c4;
+    let o11 = o11 + o3;
+    let o3 = (-1.925f64) * o11;
+    let o11 = s1 * s5;
+    let o4 = c1 * c5;
+    let o11 = o11 + o4;
+    let o4 = (-0.675f64) * o11;
+    let o11 = c6 * (-0.0075f64);
+    let o5 = s1 * o11;
+    let o10 = s6 * 0.0075f64;
+    let o6 = c1 * o10;
+    let o5 = o5 + o6;
+    let o6 = s2 * s2;
+    let o15 = c2 * c2;
+    let o6 = o6 + o15;
+    let o15 = 15.3625f64 * o6;
+    let o6 = 0.10866666666666665f64 + o15;
+    let o15 = s2 * s3;
+    let o7 = c2 * c3;
+    let o15 = o15 + o7;
+    let o7 = 12.5f64 * o15;
+    let o15 = s2 * s4;
+    let o8 = c2 * c4;
+    let o15 = o15 + o8;
+    let o8 = (-1.925f64) * o15;
+    let o15 = s2 * s5;
+    let o9 = c2 * c5;
+    let o15 = o15 + o9;
+    let o9 = (-0.675f64) * o15;
+    let o15 = s2 * o11;
+    let o11 = c2 * o10;
+    let o10 = o15 + o11;
+    let o11 = s3 * s3;
+    let o15 = c3 * c3;
+    let o11 = o11 + o15;
+    let o15 = 12.5f64 * o11;
+    let o11 = 4.447916666666666f64 + o15;
+    let o15 = s4 * s4;
+    let o20 = c4 * c4;
+    let o15 = o15 + o20;
+    let o20 = 1.6125f64 * o15;
+    let o15 = 0.10866666666666665f64 + o20;
+    let o20 = s4 * s5;
+    let o16 = c4 * c5;
+    let o20 = o20 + o16;
+    let o16 = 0.675f64 * o20;
+    let o20 = c6 * 0.0075f64;
+    let o17 = s4 * o20;
+    let o19 = s6 * (-0.0075f64);
+    let o18 = c4 * o19;
+    let o17 = o17 + o18;
+    let o18 = s5 * s5;
+    let t18 = c5 * c5;
+    let o18 = o18 + t18;
+    let t18 = 0.3625f64 * o18;
+    let o18 = 0.10729166666666667f64 + t18;
+    let t18 = s5 * o20;
+    let o20 = c5 * o19;
+    let o19 = t18 + o20;
+    let o20 = s6 * s6;
+    let t18 = c6 * c6;
+    let o20 = o20 + t18;
+    let t18 = 0.001125f64 * o20;
+    let o20 = 0.0010833333333333333f64 + t18;
+    let o12 = 0f64;
+    let o13 = 0f64;
+    let o14 = 0f64;
+    [
+        [o0, o1, o2, o3, o4, o5],
+        [o1, o6, o7, o8, o9, o10],
+        [o2, o7, o11, o12, o13, o14],
+        [o3, o8, o12, o15, o16, o17],
+        [o4, o9, o13, o16, o18, o19],
+        [o5, o10, o14, o17, o19, o20],
+    ]
+}
+/// Force vector f_θ(q, ω) in the absolute angular rates, N m, per body k = 1..6: f_θ,k = f_k − f_(k+1) (f of `forces`, f_7 = 0), so that M_θ θ̈ = f_θ + T_θ.
+///
+/// Inputs: `trig`, the sines, cosines and values of the absolute angles θ_k = q_1 + … + q_k (k = 1..6, see `Trig`); `w`, the joint rates ω_1..ω_6 in rad/s.
+///
+/// Generated: 47 additions, 76 multiplications, 0 divisions, no trigonometric calls.
+#[inline]
+#[must_use]
+#[allow(clippy::all, clippy::pedantic, unused_parens)]
+pub fn absolute_forces(trig: &crate::model::Trig, w: &[f64; 6]) -> [f64; 6] {
+    let s1 = trig.sin[0];
+    let s2 = trig.sin[1];
+    let s3 = trig.sin[2];
+    let s4 = trig.sin[3];
+    let s5 = trig.sin[4];
+    let s6 = trig.sin[5];
+    let c1 = trig.cos[0];
+    let c2 = trig.cos[1];
+    let c3 = trig.cos[2];
+    let c4 = trig.cos[3];
+    let c5 = trig.cos[4];
+    let c6 = trig.cos[5];
+    let r1 = w[0];
+    let r2 = r1 + w[1];
+    let r3 = r2 + w[2];
+    let r4 = r3 + w[3];
+    let r5 = r4 + w[4];
+    let r6 = r5 + w[5];
+    let t0 = r6 * r6;
+    let o1 = (-0.0075f64) * t0;
+    let o4 = s6 * o1;
+    let t3 = r2 * r2;
+    let t4 = c2 * t3;
+    let o2 = (-15.675f64) * t4;
+    let t6 = r3 * r3;
+    let t7 = c3 * (-12.5f64) * t6;
+    let t8 = r4 * r4;
+    let t9 = c4 * t8;
+    let t10 = 1.925f64 * t9;
+    let o0 = r5 * r5;
+    let t12 = c5 * o0;
+    let t13 = 0.675f64 * t12;
+    let t10 = t10 + t13;
+    let t13 = o4 + t7;
+    let o4 = t10 + t13;
+    let t7 = 332.0685f64 + o2 + o4;
+    let t10 = s1 * t7;
+    let t13 = s2 * t3;
+    let o2 = 15.675f64 * t13;
+    let t7 = s3 * 12.5f64 * t6;
+    let t3 = s4 * t8;
+    let t6 = (-1.925f64) * t3;
+    let t8 = s5 * o0;
+    let o0 = (-0.675f64) * t8;
+    let o1 = c6 * o1;
+    let o1 = o0 + o1;
+    let o0 = t7 + t6;
+    let t6 = o1 + o0;
+    let t7 = o2 + t6;
+    let o1 = c1 * t7;
+    let o0 = t10 + o1;
+    let o2 = r1 * r1;
+    let t7 = s1 * o2;
+    let o1 = c2 * 15.675f64 * t7;
+    let t10 = c1 * o2;
+    let o2 = s2 * (-15.675f64) * t10;
+    let o4 = 307.5435f64 + o4;
+    let o4 = s2 * o4;
+    let t6 = c2 * t6;
+    let o1 = o1 + o2 + o4 + t6;
+    let o4 = s3 * 245.25f64;
+    let o2 = c3 * t7;
+    let t6 = c3 * t13;
+    let o2 = o2 + t6;
+    let t6 = 12.5f64 * o2;
+    let o2 = s3 * t10;
+    let t14 = s3 * t4;
+    let o2 = o2 + t14;
+    let t14 = (-12.5f64) * o2;
+    let o2 = o4 + t6 + t14;
+    let o4 = 0.0075f64 * t0;
+    let t6 = s6 * o4;
+    let t14 = (-0.675f64) * t12;
+    let t0 = (-37.7685f64) + t6 + t14;
+    let t14 = s4 * t0;
+    let t0 = c4 * 0.675f64 * t8;
+    let o4 = c6 * o4;
+    let t15 = c4 * o4;
+    let o3 = c4 * t7;
+    let o5 = c4 * t13;
+    let o3 = o3 + o5;
+    let o5 = (-1.925f64) * o3;
+    let o3 = s4 * t10;
+    let t18 = s4 * t4;
+    let o3 = o3 + t18;
+    let t18 = 1.925f64 * o3;
+    let o3 = t14 + t0 + t15 + o5 + t18;
+    let t0 = (-0.675f64) * t9;
+    let t14 = (-13.2435f64) + t6 + t0;
+    let t15 = s5 * t14;
+    let o5 = c5 * o4;
+    let t18 = c5 * t7;
+    let t0 = c5 * t13;
+    let t6 = t18 + t0;
+    let t14 = (-0.675f64) * t6;
+    let o4 = c5 * t3;
+    let t0 = s5 * t10;
+    let t18 = s5 * t4;
+    let t6 = o4 + t0 + t18;
+    let t0 = 0.675f64 * t6;
+    let o4 = t15 + o5 + t14 + t0;
+    let t18 = t9 + t12;
+    let t6 = (-0.0075f64) * t18;
+    let t0 = (-0.14715f64) + t6;
+    let t14 = c6 * t0;
+    let t15 = s6 * t3;
+    let o5 = s6 * t8;
+    let t9 = t15 + o5;
+    let t12 = (-0.0075f64) * t9;
+    let t18 = s6 * t7;
+    let t6 = s6 * t13;
+    let t0 = c6 * t10;
+    let t3 = c6 * t4;
+    let t8 = t18 + t6 + t0 + t3;
+    let t15 = 0.0075f64 * t8;
+    let o5 = t14 + t12 + t15;
     [o0, o1, o2, o3, o4, o5]
 }
 /// Ground reaction on the stance foot as affine functions of ω̇: moment about the stance ankle O, M_O = moment·ω̇ + moment0 (N m); vertical force F_y = vertical·ω̇ + vertical0 (N); horizontal force F_x = horizontal·ω̇ + horizontal0 (N). x_zmp = M_O / F_y (m, relative to O).
@@ -1742,6 +1982,12 @@ impl crate::model::BipedModel for Paper {
     }
     fn forces(&self, trig: &crate::model::Trig, w: &[f64; 6]) -> [f64; 6] {
         forces(trig, w)
+    }
+    fn absolute_mass_matrix(&self, trig: &crate::model::Trig) -> [[f64; 6]; 6] {
+        absolute_mass_matrix(trig)
+    }
+    fn absolute_forces(&self, trig: &crate::model::Trig, w: &[f64; 6]) -> [f64; 6] {
+        absolute_forces(trig, w)
     }
     fn zmp_coefficients(
         &self,

@@ -67,6 +67,69 @@ impl KaneEquations {
         KaneEquations { mass, forces }
     }
 
+    /// The same equations with the absolute angular rates u_k = θ̇_k as generalized speeds
+    /// (Kane's method allows any; these make the plant's forward dynamics cheapest):
+    /// θ = T q with T_kj = [j ≤ k] and T⁻¹ = D (q_k = θ_k − θ_(k−1)), so
+    /// M_θ = Dᵀ M D, M_θ,kl = M_kl − M_(k+1)l − M_k(l+1) + M_(k+1)(l+1), and f_θ = Dᵀ f,
+    /// f_θ,k = f_k − f_(k+1) (indices past 6 give 0); the joint torques act as T_θ = Dᵀ T.
+    /// In these speeds each entry of M_θ is a constant times cos(θ_k − θ_l) (plus a sine term
+    /// for the foot's offset centre of mass), a far shorter polynomial than M's.
+    pub fn absolute(&self) -> KaneEquations {
+        let m = |k: usize, l: usize| -> Atom {
+            if k < DOF && l < DOF {
+                self.mass[k][l].clone()
+            } else {
+                Atom::num(0)
+            }
+        };
+        let f = |k: usize| -> Atom {
+            if k < DOF {
+                self.forces[k].clone()
+            } else {
+                Atom::num(0)
+            }
+        };
+        let mass = (0..DOF)
+            .map(|k| {
+                (0..DOF)
+                    .map(|l| (m(k, l) - m(k + 1, l) - m(k, l + 1) + m(k + 1, l + 1)).expand())
+                    .collect()
+            })
+            .collect();
+        let forces = (0..DOF).map(|k| (f(k) - f(k + 1)).expand()).collect();
+        KaneEquations { mass, forces }
+    }
+
+    /// `absolute_mass_matrix(trig) -> [[f64; 6]; 6]`, from [`Self::absolute`].
+    pub fn absolute_mass_matrix_fn(&self) -> FunctionIr {
+        let mut out = Outputs::default();
+        let layout = out.symmetric(&self.mass);
+        out.finish(
+            "absolute_mass_matrix",
+            "Mass matrix M_θ(q) in the absolute angular rates θ̇_k = ω_1 + … + ω_k, kg m², row and \
+             column k = body k (stance shank, stance thigh, trunk, swing thigh, swing shank, swing \
+             foot): M_θ θ̈ = f_θ + T_θ with T_θ,k = T_k − T_(k+1). Equals Dᵀ M D, where \
+             D maps θ̈ to ω̇ (ω̇_k = θ̈_k − θ̈_(k−1)). Symmetric positive definite."
+                .into(),
+            false,
+            layout,
+        )
+    }
+
+    /// `absolute_forces(trig, w) -> [f64; 6]`, from [`Self::absolute`].
+    pub fn absolute_forces_fn(&self) -> FunctionIr {
+        let mut out = Outputs::default();
+        let layout = out.array(self.forces.iter().cloned());
+        out.finish(
+            "absolute_forces",
+            "Force vector f_θ(q, ω) in the absolute angular rates, N m, per body k = 1..6: \
+             f_θ,k = f_k − f_(k+1) (f of `forces`, f_7 = 0), so that M_θ θ̈ = f_θ + T_θ."
+                .into(),
+            true,
+            layout,
+        )
+    }
+
     /// `mass_matrix(trig) -> [[f64; 6]; 6]`.
     pub fn mass_matrix_fn(&self) -> FunctionIr {
         let mut out = Outputs::default();

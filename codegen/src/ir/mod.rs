@@ -153,6 +153,7 @@ pub fn derive(model: &Model) -> Derivation {
     let kin = kinematics::TaskKinematics::new(&sym, &chain);
     let dynamics = dynamics::KaneEquations::new(model, &chain, &motions);
     let zmp = zmp::GroundReaction::new(model, &chain, &motions);
+    let absolute = dynamics.absolute();
 
     let functions = vec![
         kin.coordinates_fn(),
@@ -160,6 +161,8 @@ pub fn derive(model: &Model) -> Derivation {
         kin.bias_fn(),
         dynamics.mass_matrix_fn(),
         dynamics.forces_fn(),
+        absolute.absolute_mass_matrix_fn(),
+        absolute.absolute_forces_fn(),
         zmp.zmp_fn(),
         zmp.centre_of_mass_fn(),
         zmp::energy_fn(model, &chain, &motions),

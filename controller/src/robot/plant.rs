@@ -1,8 +1,9 @@
 //! The plant: forward dynamics ω̇ = M(q)⁻¹ (f(q, ω) + T) of eq. (1) with q̇ = ω (eq. 2),
-//! integrated by the classical fourth-order Runge–Kutta method with torques held constant over
-//! the step (a zero-order hold, as a real controller's output).
+//! integrated by a fourth-order Runge–Kutta–Nyström method ([`rkn_step`]) with the torques held
+//! constant over the step (a zero-order hold, as a real controller's output).
 
-use crate::model::{BipedModel, DOF, Trig};
+use super::ldlt::Ldlt;
+use crate::model::{BipedModel, DOF, Trig, relative};
 
 /// Joint state: angles q (rad) and rates ω (rad/s), q1..q6.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -20,70 +21,58 @@ impl JointState {
     }
 }
 
-/// ω̇ = M⁻¹ (f + T) by a Cholesky factorisation of M; `None` if M is not positive definite.
+/// ω̇ = M⁻¹ (f + T) at the state (q, ω) (an LDLᵀ factorisation); `None` if the mass matrix
+/// is not positive definite or ω̇ is not finite.
 pub fn forward_dynamics(
     model: &(impl BipedModel + ?Sized),
     state: &JointState,
     torques: &[f64; DOF],
 ) -> Option<[f64; DOF]> {
-    let trig = Trig::new(&state.q);
-    let m = model.mass_matrix(&trig);
-    let f = model.forces(&trig, &state.w);
-    solve_mass(&m, &core::array::from_fn(|i| f[i] + torques[i]))
+    forward_dynamics_at(model, &Trig::new(&state.q), &state.w, torques)
 }
 
-/// Solves M x = b for the symmetric positive definite M by a Cholesky factorisation M = L Lᵀ
-/// (written out for 6×6: no allocation); `None` if M is not positive definite.
+/// [`forward_dynamics`] with the sines and cosines of q already known (`trig`).
+///
+/// Solved in the absolute angular rates, where the mass matrix is a much shorter polynomial
+/// ([`BipedModel::absolute_mass_matrix`]): M_θ θ̈ = f_θ + T_θ, then ω̇_k = θ̈_k − θ̈_(k−1).
+#[inline]
+pub fn forward_dynamics_at(
+    model: &(impl BipedModel + ?Sized),
+    trig: &Trig,
+    w: &[f64; DOF],
+    torques: &[f64; DOF],
+) -> Option<[f64; DOF]> {
+    let m = Ldlt::new(&model.absolute_mass_matrix(trig))?;
+    joint_accelerations(&m, &model.absolute_forces(trig, w), torques)
+}
+
+/// ω̇ from the factorised M_θ, f_θ and the joint torques T: θ̈ = M_θ⁻¹ (f_θ + T_θ) with
+/// T_θ,k = T_k − T_(k+1) (the torque of joint k turns body k, that of joint k+1 turns it back).
+#[inline]
+fn joint_accelerations(m: &Ldlt, f_abs: &[f64; DOF], torques: &[f64; DOF]) -> Option<[f64; DOF]> {
+    let b: [f64; DOF] = core::array::from_fn(|k| {
+        let next = if k + 1 < DOF { torques[k + 1] } else { 0.0 };
+        f_abs[k] + torques[k] - next
+    });
+    Some(relative(&m.solve(&b)?))
+}
+
+/// Solves M x = b for the symmetric positive definite M ([`Ldlt`]); `None` if M is not
+/// positive definite or x is not finite.
 pub fn solve_mass(m: &[[f64; DOF]; DOF], b: &[f64; DOF]) -> Option<[f64; DOF]> {
-    let mut l = [[0.0; DOF]; DOF];
-    let mut inv_diag = [0.0; DOF];
-    for j in 0..DOF {
-        let mut d = m[j][j];
-        for k in 0..j {
-            d -= l[j][k] * l[j][k];
-        }
-        if !(d > 0.0) {
-            return None;
-        }
-        let ljj = d.sqrt();
-        inv_diag[j] = 1.0 / ljj;
-        l[j][j] = ljj;
-        for i in j + 1..DOF {
-            let mut s = m[i][j];
-            for k in 0..j {
-                s -= l[i][k] * l[j][k];
-            }
-            l[i][j] = s * inv_diag[j];
-        }
-    }
-    // L y = b, then Lᵀ x = y
-    let mut y = [0.0; DOF];
-    for i in 0..DOF {
-        let mut s = b[i];
-        for k in 0..i {
-            s -= l[i][k] * y[k];
-        }
-        y[i] = s * inv_diag[i];
-    }
-    let mut x = [0.0; DOF];
-    for i in (0..DOF).rev() {
-        let mut s = y[i];
-        for k in i + 1..DOF {
-            s -= l[k][i] * x[k];
-        }
-        x[i] = s * inv_diag[i];
-    }
-    x.iter().all(|v| v.is_finite()).then_some(x)
+    Ldlt::new(m)?.solve(b)
 }
 
-/// One RK4 step of length `h` (s) with torques held; `None` if the dynamics fail.
-pub fn rk4_step(
+/// One step of length `h` (s) with the torques held, by the fourth-order Runge–Kutta–Nyström
+/// method for q̈ = φ(q, q̇); `None` if the dynamics fail (M not positive definite, or a
+/// non-finite state).
+pub fn rkn_step(
     model: &(impl BipedModel + ?Sized),
     state: &JointState,
     torques: &[f64; DOF],
     h: f64,
 ) -> Option<JointState> {
-    rk4_step_from(
+    rkn_step_from(
         model,
         state,
         torques,
@@ -92,33 +81,46 @@ pub fn rk4_step(
     )
 }
 
-/// [`rk4_step`] with the accelerations at the start already known (`dw0`, e.g. computed for the
-/// ZMP of this tick), saving one evaluation of the dynamics.
-pub fn rk4_step_from(
+/// [`rkn_step`] with the accelerations at the start already known (`dw0`, e.g. computed for
+/// the ZMP of this tick), saving one evaluation of the dynamics.
+///
+/// The method (Nyström's, in the form of E. Kreyszig, *Advanced Engineering Mathematics*,
+/// "Runge–Kutta–Nyström methods"), with a_i = φ(stage i):
+///
+/// ```text
+/// a1 = φ(q, ω)
+/// a2 = φ(q + h/2 ω + h²/8 a1, ω + h/2 a1)
+/// a3 = φ(q + h/2 ω + h²/8 a1, ω + h/2 a2)        same q as a2
+/// a4 = φ(q + h ω + h²/2 a3,   ω + h a3)
+/// q⁺ = q + h ω + h²/6 (a1 + a2 + a3)
+/// ω⁺ = ω + h/6 (a1 + 2 a2 + 2 a3 + a4)
+/// ```
+///
+/// It is of order four for velocity-dependent φ, like the classical Runge–Kutta method applied
+/// to (q, ω), but its stages 2 and 3 are taken at the same q: they share the sines and cosines,
+/// M(q) and its factorisation, so a step costs two factorisations of M instead of three.
+pub fn rkn_step_from(
     model: &(impl BipedModel + ?Sized),
     state: &JointState,
     torques: &[f64; DOF],
     h: f64,
     dw0: &[f64; DOF],
 ) -> Option<JointState> {
-    let derivative = |s: &JointState| -> Option<([f64; DOF], [f64; DOF])> {
-        Some((s.w, forward_dynamics(model, s, torques)?))
-    };
-    let offset = |s: &JointState, d: &([f64; DOF], [f64; DOF]), k: f64| JointState {
-        q: core::array::from_fn(|i| s.q[i] + k * d.0[i]),
-        w: core::array::from_fn(|i| s.w[i] + k * d.1[i]),
-    };
-    let k1 = (state.w, *dw0);
-    let k2 = derivative(&offset(state, &k1, h / 2.0))?;
-    let k3 = derivative(&offset(state, &k2, h / 2.0))?;
-    let k4 = derivative(&offset(state, &k3, h))?;
+    let (q, w) = (&state.q, &state.w);
+    let a1 = dw0;
+    let q2: [f64; DOF] = core::array::from_fn(|i| q[i] + h * (0.5 * w[i] + h / 8.0 * a1[i]));
+    let trig2 = Trig::new(&q2);
+    let m2 = Ldlt::new(&model.absolute_mass_matrix(&trig2))?;
+    let w2: [f64; DOF] = core::array::from_fn(|i| w[i] + 0.5 * h * a1[i]);
+    let a2 = joint_accelerations(&m2, &model.absolute_forces(&trig2, &w2), torques)?;
+    let w3: [f64; DOF] = core::array::from_fn(|i| w[i] + 0.5 * h * a2[i]);
+    let a3 = joint_accelerations(&m2, &model.absolute_forces(&trig2, &w3), torques)?;
+    let q4: [f64; DOF] = core::array::from_fn(|i| q[i] + h * (w[i] + 0.5 * h * a3[i]));
+    let w4: [f64; DOF] = core::array::from_fn(|i| w[i] + h * a3[i]);
+    let a4 = forward_dynamics_at(model, &Trig::new(&q4), &w4, torques)?;
     let next = JointState {
-        q: core::array::from_fn(|i| {
-            state.q[i] + h / 6.0 * (k1.0[i] + 2.0 * k2.0[i] + 2.0 * k3.0[i] + k4.0[i])
-        }),
-        w: core::array::from_fn(|i| {
-            state.w[i] + h / 6.0 * (k1.1[i] + 2.0 * k2.1[i] + 2.0 * k3.1[i] + k4.1[i])
-        }),
+        q: core::array::from_fn(|i| q[i] + h * (w[i] + h / 6.0 * (a1[i] + a2[i] + a3[i]))),
+        w: core::array::from_fn(|i| w[i] + h / 6.0 * (a1[i] + 2.0 * a2[i] + 2.0 * a3[i] + a4[i])),
     };
     next.is_finite().then_some(next)
 }

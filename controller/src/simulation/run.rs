@@ -1,12 +1,13 @@
 //! The closed loop of Fig. 2 in simulation: the controller at its rate, the torques held over
-//! the tick, the plant integrated by RK4 in `substeps` steps per tick, the legs exchanged at the
+//! the tick, the plant integrated by the Runge–Kutta–Nyström method in `substeps` steps per tick, the legs exchanged at the
 //! end of every step, and the run ended as a fall when the robot would tip, lift off, collapse or
 //! the numbers stop being finite.
 
 use crate::blocks::nonlinear_ctrl::Projection;
 use crate::controller::Controller;
 use crate::model::{BipedModel, DOF, Trig};
-use crate::robot::plant::{JointState, forward_dynamics, rk4_step, rk4_step_from};
+use crate::robot::ldlt::Ldlt;
+use crate::robot::plant::{JointState, rkn_step, rkn_step_from};
 use crate::robot::touch_down::{TouchDown, touch_down};
 
 use super::scenario::{Scenario, TouchDownRule};
@@ -113,6 +114,8 @@ pub fn simulate(scenario: &Scenario, mut progress: impl FnMut(f64)) -> Run {
     let mut stance_positions = vec![0.0];
     let mut phase = 0;
     let fp = plant.parameters();
+    // models generated from the same file have the same functions
+    let same_model = model.parameters().source_sha256 == fp.source_sha256;
     let mut outcome = Outcome::Completed;
     let fell = |t: f64, reason: String, state: JointState| Outcome::Fell { t, reason, state };
     for k in 0..=ticks {
@@ -145,7 +148,18 @@ pub fn simulate(scenario: &Scenario, mut progress: impl FnMut(f64)) -> Run {
             phase = scenario.phase_at(t);
             controller.begin_step(t);
         }
-        let tick = controller.tick(t, &state.q, &state.w);
+        // sin/cos of q do not depend on the model: one Trig for the controller and the plant;
+        // the plant's terms serve the controller too when both are the same model
+        let trig = Trig::new(&state.q);
+        let plant_terms = plant.tick_terms(&trig, &state.w);
+        // factorised before the controller runs: independent of the torques, so the processor
+        // overlaps the two
+        let plant_mass = Ldlt::new(&plant_terms.mass);
+        let tick = if same_model {
+            controller.tick_with_terms(t, &plant_terms, &state.w)
+        } else {
+            controller.tick_with_terms(t, &model.tick_terms(&trig, &state.w), &state.w)
+        };
         if !tick.torques.iter().all(|x| x.is_finite()) {
             outcome = fell(
                 t,
@@ -155,8 +169,8 @@ pub fn simulate(scenario: &Scenario, mut progress: impl FnMut(f64)) -> Run {
             break;
         }
         // the robot's own ZMP under these torques (the plant may differ from the model)
-        let trig = Trig::new(&state.q);
-        let Some(dw) = forward_dynamics(plant, &state, &tick.torques) else {
+        let force: [f64; DOF] = core::array::from_fn(|i| plant_terms.forces[i] + tick.torques[i]);
+        let Some(dw) = plant_mass.and_then(|m| m.solve(&force)) else {
             outcome = fell(
                 t,
                 "the plant's mass matrix is not positive definite".into(),
@@ -164,10 +178,9 @@ pub fn simulate(scenario: &Scenario, mut progress: impl FnMut(f64)) -> Run {
             );
             break;
         };
-        let coeff = plant.zmp_coefficients(&trig, &state.w);
-        let fy = coeff.vertical_at(&dw);
+        let fy = plant_terms.zmp.vertical_at(&dw);
         let zmp_x = if fy > 0.0 {
-            coeff.moment_at(&dw) / fy
+            plant_terms.zmp.moment_at(&dw) / fy
         } else {
             f64::NAN
         };
@@ -237,9 +250,9 @@ pub fn simulate(scenario: &Scenario, mut progress: impl FnMut(f64)) -> Run {
         for sub in 0..scenario.substeps {
             // the first substep starts from this tick's state, whose accelerations are known
             let step = if sub == 0 {
-                rk4_step_from(plant, &next, &tick.torques, h, &dw)
+                rkn_step_from(plant, &next, &tick.torques, h, &dw)
             } else {
-                rk4_step(plant, &next, &tick.torques, h)
+                rkn_step(plant, &next, &tick.torques, h)
             };
             match step {
                 Some(s) => next = s,

@@ -4,6 +4,7 @@
 use std::hint::black_box;
 
 use controller::blocks::geometric_parameters::TaskParameters;
+use controller::blocks::nonlinear_ctrl::Projection;
 use controller::controller::{Controller, ControllerConfig};
 use controller::model::{BipedModel, DOF, Trig};
 use controller::models::paper::Paper;
@@ -65,6 +66,37 @@ fn bench(c: &mut Criterion) {
     g.bench_function("tick, projection active", |b| {
         b.iter(|| {
             controller.tick(
+                black_box(t_proj),
+                black_box(&projected.q),
+                black_box(&projected.w),
+            )
+        })
+    });
+    // the default scenario's operator: perpendicular in the null space of the swing foot
+    let protected = Controller::new(
+        &Paper,
+        ControllerConfig {
+            projection: Projection::SwingProtected,
+            ..config
+        },
+        task,
+        0.0,
+    );
+    let mut protected = protected;
+    for k in 1..=2 {
+        protected.begin_step(k as f64);
+    }
+    assert!(
+        protected
+            .tick(t_proj, &projected.q, &projected.w)
+            .zmp
+            .active
+            .is_some(),
+        "the 'active' state must be projected"
+    );
+    g.bench_function("tick, swing-protected projection active", |b| {
+        b.iter(|| {
+            protected.tick(
                 black_box(t_proj),
                 black_box(&projected.q),
                 black_box(&projected.w),

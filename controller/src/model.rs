@@ -39,6 +39,30 @@ impl Trig {
     }
 }
 
+impl Trig {
+    /// The sines and cosines at q + dq from those at q (`self`), by the angle-addition
+    /// formulas with the sines and cosines of the small increments Δθ_k of the absolute angles
+    /// ([`crate::trig::sin_cos_small_n`]: no range reduction): shorter than [`Trig::new`] on
+    /// the chain of dependent operations of an integrator stage, and as accurate (a few ulp,
+    /// tested). Falls back to [`Trig::new`] when some |Δθ_k| > π/4.
+    #[inline]
+    pub fn advanced(&self, q: &[f64; DOF], dq: &[f64; DOF]) -> Trig {
+        let delta = absolute(dq);
+        let small = delta
+            .iter()
+            .fold(true, |ok, d| ok & (d.abs() <= core::f64::consts::FRAC_PI_4));
+        if !small {
+            return Trig::new(&core::array::from_fn(|i| q[i] + dq[i]));
+        }
+        let (sd, cd) = crate::trig::sin_cos_small_n(&delta);
+        Trig {
+            sin: core::array::from_fn(|k| self.sin[k] * cd[k] + self.cos[k] * sd[k]),
+            cos: core::array::from_fn(|k| self.cos[k] * cd[k] - self.sin[k] * sd[k]),
+            angle: core::array::from_fn(|k| self.angle[k] + delta[k]),
+        }
+    }
+}
+
 /// Prefix sums: absolute angles (or rates) of relative joint angles (or rates).
 #[inline]
 pub fn absolute(q: &[f64; DOF]) -> [f64; DOF] {

@@ -38,6 +38,30 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     (s[0], c[0])
 }
 
+/// (sin x_i, cos x_i) for N angles |x_i| ≤ π/4: the polynomials of [`sin_cos_n`] without the
+/// range reduction, for small increments of an angle (see [`crate::model::Trig::advanced`]).
+/// Larger |x| give no error but lose accuracy quickly; the caller checks the range.
+#[inline]
+pub fn sin_cos_small_n<const N: usize>(x: &[f64; N]) -> ([f64; N], [f64; N]) {
+    let mut sin = [0.0; N];
+    let mut cos = [0.0; N];
+    for i in 0..N {
+        (sin[i], cos[i]) = kernel(x[i]);
+    }
+    (sin, cos)
+}
+
+/// sin r and cos r on [-π/4, π/4] (Cephes' minimax polynomials, Estrin's scheme: the same
+/// polynomials in half the dependent steps of Horner's).
+#[inline(always)]
+fn kernel(r: f64) -> (f64, f64) {
+    let z = r * r;
+    let z2 = z * z;
+    let ps = ((S[0] * z + S[1]) * z2 + (S[2] * z + S[3])) * z2 + (S[4] * z + S[5]);
+    let pc = ((C[0] * z + C[1]) * z2 + (C[2] * z + C[3])) * z2 + (C[4] * z + C[5]);
+    (r + r * z * ps, 1.0 - 0.5 * z + z * z * pc)
+}
+
 /// (sin x_i, cos x_i) for N angles at once, written lane by lane so that the compiler can
 /// vectorise it (no branches, no integer conversions: the quadrant is read from the low bits of
 /// the rounded multiple of π/2).
@@ -52,11 +76,7 @@ pub fn sin_cos_n<const N: usize>(x: &[f64; N]) -> ([f64; N], [f64; N]) {
         let k = shifted - SHIFT;
         let q = shifted.to_bits() & 3; // k mod 4 (two's complement low bits)
         let r = ((x[i] - k * PIO2_1) - k * PIO2_2) - k * PIO2_2T;
-        let z = r * r;
-        let ps = ((((S[0] * z + S[1]) * z + S[2]) * z + S[3]) * z + S[4]) * z + S[5];
-        let pc = ((((C[0] * z + C[1]) * z + C[2]) * z + C[3]) * z + C[4]) * z + C[5];
-        let s = r + r * z * ps;
-        let c = 1.0 - 0.5 * z + z * z * pc;
+        let (s, c) = kernel(r);
         // odd q swaps sin and cos; q = 2, 3 negate the sine, q = 1, 2 the cosine
         let swap = 0u64.wrapping_sub(q & 1);
         let (sb, cb) = (s.to_bits(), c.to_bits());
@@ -83,6 +103,19 @@ mod tests {
             x += 0.000_731_9;
         }
         assert!(worst < 4e-16, "largest error {worst:e}");
+    }
+
+    #[test]
+    fn small_angle_kernel_matches_libm_on_its_range() {
+        let mut x = -core::f64::consts::FRAC_PI_4;
+        let mut worst: f64 = 0.0;
+        while x <= core::f64::consts::FRAC_PI_4 {
+            let (s, c) = super::sin_cos_small_n(&[x]);
+            let (s0, c0) = x.sin_cos();
+            worst = worst.max((s[0] - s0).abs()).max((c[0] - c0).abs());
+            x += 0.000_117_3;
+        }
+        assert!(worst < 2.5e-16, "largest error {worst:e}");
     }
 
     #[test]

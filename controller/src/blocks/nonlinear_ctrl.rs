@@ -164,8 +164,10 @@ pub fn nonlinear_ctrl_with_jacobian(
         out.infeasible = true;
         return out;
     }
+    // 1 / |n|² depends on the model terms only, not on ω̇: computed off the chain to ω̇*
+    let inv_nn = 1.0 / nn;
     let perpendicular = |v: &mut [f64; DOF]| {
-        let s = residual / nn;
+        let s = residual * inv_nn;
         for k in 0..DOF {
             v[k] -= s * n[k];
         }
@@ -181,21 +183,12 @@ pub fn nonlinear_ctrl_with_jacobian(
         }
         Projection::SwingProtected if jacobian.is_some() => {
             let j = jacobian.unwrap_or(&[[0.0; DOF]; DOF]);
-            // P n with P = I - Jcᵀ (Jc Jcᵀ)⁻¹ Jc, Jc = rows 3..6 (swing ankle x, y, foot angle)
-            let jc = nalgebra::SMatrix::<f64, 3, DOF>::from_fn(|r, c| j[3 + r][c]);
-            let nv = nalgebra::SVector::<f64, DOF>::from_column_slice(&n);
-            let g = jc * jc.transpose();
-            match g.try_inverse() {
-                Some(gi) => {
-                    let pn = nv - jc.transpose() * (gi * (jc * nv));
-                    let npn = nv.dot(&pn);
-                    if npn > 1e-12 * nn {
-                        let s = residual / npn;
-                        for k in 0..DOF {
-                            new[k] -= s * pn[k];
-                        }
-                    } else {
-                        perpendicular(&mut new);
+            match swing_null_space(j, &n, nn) {
+                Some((v, vn)) => {
+                    // ω̇* = ω̇ − (n·ω̇ − b) P n / (nᵀ P n), with P n = v / det, nᵀ P n = vn / det
+                    let s = residual * (1.0 / vn); // the reciprocal waits for J only
+                    for k in 0..DOF {
+                        new[k] -= s * v[k];
                     }
                 }
                 None => perpendicular(&mut new),
@@ -221,4 +214,39 @@ pub fn nonlinear_ctrl_with_jacobian(
     out.active = Some(projection);
     out.infeasible = !(fy > 0.0);
     out
+}
+
+/// P n with P = I − Jcᵀ (Jc Jcᵀ)⁻¹ Jc, the orthogonal projector onto the null space of Jc, the
+/// swing-foot rows 3..6 of the task Jacobian `j` (swing ankle x, y and foot angle): the part of
+/// `n` (in ω̇ space) that leaves the swing foot's acceleration unchanged.
+///
+/// Returned scaled, without a division: (v, v·n) with v = det G · P n, G = Jc Jcᵀ, from the
+/// adjugate of G (P n = n − Jcᵀ adj(G) Jc n / det G, and nᵀ P n = |n|² − cᵀ adj(G) c / det G
+/// with c = Jc n), so the caller's one division is the only one on the chain to ω̇*. `None`
+/// when G is singular to working precision (det below 1e-12 of the product of its diagonal,
+/// which bounds it) or n lies (nearly, 1e-12 of |n|²) in the row space of Jc.
+#[inline]
+fn swing_null_space(j: &[[f64; DOF]; DOF], n: &[f64; DOF], nn: f64) -> Option<([f64; DOF], f64)> {
+    let (r0, r1, r2) = (&j[3], &j[4], &j[5]);
+    let (g00, g01, g02) = (dot(r0, r0), dot(r0, r1), dot(r0, r2));
+    let (g11, g12, g22) = (dot(r1, r1), dot(r1, r2), dot(r2, r2));
+    let c = [dot(r0, n), dot(r1, n), dot(r2, n)];
+    let a00 = g11 * g22 - g12 * g12;
+    let a01 = g02 * g12 - g01 * g22;
+    let a02 = g01 * g12 - g02 * g11;
+    let a11 = g00 * g22 - g02 * g02;
+    let a12 = g01 * g02 - g00 * g12;
+    let a22 = g00 * g11 - g01 * g01;
+    let det = g00 * a00 + g01 * a01 + g02 * a02;
+    let y = [
+        a00 * c[0] + a01 * c[1] + a02 * c[2],
+        a01 * c[0] + a11 * c[1] + a12 * c[2],
+        a02 * c[0] + a12 * c[1] + a22 * c[2],
+    ]; // adj(G) c
+    let vn = nn * det - (c[0] * y[0] + c[1] * y[1] + c[2] * y[2]);
+    if !(det > 1e-12 * g00 * g11 * g22 && vn > 1e-12 * nn * det) {
+        return None;
+    }
+    let v = core::array::from_fn(|k| det * n[k] - (r0[k] * y[0] + r1[k] * y[1] + r2[k] * y[2]));
+    Some((v, vn))
 }

@@ -170,7 +170,7 @@ pub fn simulate(scenario: &Scenario, mut progress: impl FnMut(f64)) -> Run {
         }
         // the robot's own ZMP under these torques (the plant may differ from the model)
         let force: [f64; DOF] = core::array::from_fn(|i| plant_terms.forces[i] + tick.torques[i]);
-        let Some(dw) = plant_mass.and_then(|m| m.solve(&force)) else {
+        let Some(dw) = plant_mass.as_ref().and_then(|m| m.solve(&force)) else {
             outcome = fell(
                 t,
                 "the plant's mass matrix is not positive definite".into(),
@@ -250,7 +250,7 @@ pub fn simulate(scenario: &Scenario, mut progress: impl FnMut(f64)) -> Run {
         for sub in 0..scenario.substeps {
             // the first substep starts from this tick's state, whose accelerations are known
             let step = if sub == 0 {
-                rkn_step_from(plant, &next, &tick.torques, h, &dw)
+                rkn_step_from(plant, &next, &trig, &tick.torques, h, &dw)
             } else {
                 rkn_step(plant, &next, &tick.torques, h)
             };

@@ -112,6 +112,32 @@ fn inverse_then_forward_dynamics_is_the_identity() {
     }
 }
 
+/// The zero structure of J that the forward- and inverse-kinematics blocks rely on holds
+/// exactly for every generated model, and the block's ṗ equals the full product J ω.
+#[test]
+fn task_jacobian_has_the_block_structure() {
+    use controller::blocks::forward_kinematics::{TASK_COLUMNS, forward_kinematics};
+    let mut rng = Rng(37);
+    for model in models() {
+        for _ in 0..200 {
+            let (q, w) = (rng.six(-1.5, 1.5), rng.six(-3.0, 3.0));
+            let trig = Trig::new(&q);
+            let j = model.task_jacobian(&trig);
+            for r in 0..DOF {
+                for c in TASK_COLUMNS[r]..DOF {
+                    assert_eq!(j[r][c], 0.0, "{}: J[{r}][{c}]", model.parameters().name);
+                }
+            }
+            let terms = model.tick_terms(&trig, &w);
+            let v = forward_kinematics(&terms, &w).velocity;
+            for r in 0..DOF {
+                let full: f64 = (0..DOF).map(|c| j[r][c] * w[c]).sum();
+                assert!((v[r] - full).abs() < 1e-12 * (1.0 + full.abs()), "row {r}");
+            }
+        }
+    }
+}
+
 /// The structured acceleration solve equals J⁻¹ b where the legs are well-conditioned, and
 /// stays finite and bounded at a straight knee.
 #[test]

@@ -88,7 +88,8 @@ pub struct Scenario {
     pub duration: f64,
     /// Controller rate, Hz (torques held between ticks).
     pub rate: f64,
-    /// RK4 steps of the plant per controller tick.
+    /// Plant integrator steps (Runge–Kutta–Nyström, [`crate::robot::plant::rkn_step`]) per
+    /// controller tick.
     pub substeps: u32,
     /// The controller's settings.
     pub controller: ControllerConfig,
@@ -184,7 +185,7 @@ impl Scenario {
                 "substeps",
                 substeps.to_string(),
                 format!(
-                    "an integrator step of {:.3} ms is too coarse for RK4 on this model; \
+                    "an integrator step of {:.3} ms is too coarse for the plant integrator on this model; \
                      use rate × substeps ≥ 500 Hz",
                     h * 1e3
                 ),

@@ -124,6 +124,10 @@ fn kinetic_energy_matches_body_by_body_sum() {
             );
             assert!((e.kinetic - quad).abs() < 1e-9 * (1.0 + quad));
             assert!((e.potential - potential(p, &q)).abs() < 1e-9 * (1.0 + e.potential.abs()));
+            // V = g m y_cm (the simulation's records use it)
+            let y_cm = model.centre_of_mass(&trig, &w).position[1];
+            let v = p.gravity * p.total_mass * y_cm;
+            assert!((e.potential - v).abs() < 1e-9 * (1.0 + v.abs()));
         }
     }
 }

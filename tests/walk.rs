@@ -33,6 +33,13 @@ fn paper_experiment_walks_stops_and_stands() {
             );
         }
     }
+    // the recorded energy (½ωᵀMω + g m y_cm from the tick's terms) is the generated energy
+    for r in run.records.iter().step_by(97) {
+        let trig = controller::model::Trig::new(&r.q);
+        let e = scenario.plant.energy(&trig, &r.w);
+        let total = e.kinetic + e.potential;
+        assert!((r.energy - total).abs() < 1e-9 * total.abs(), "t = {}", r.t);
+    }
     // 5 + 5 steps of 1 s and the stop step
     assert_eq!(run.touch_downs.len(), 11);
     // the swing foot lands at rest: below 0.01 m/s at every touch-down

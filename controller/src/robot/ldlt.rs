@@ -48,6 +48,15 @@ impl Ldlt {
     /// Solves M x = b; `None` if x is not finite (M nearly singular in floating point).
     #[inline]
     pub fn solve(&self, b: &[f64; DOF]) -> Option<[f64; DOF]> {
+        let x = self.solve_unchecked(b);
+        x.iter().all(|v| v.is_finite()).then_some(x)
+    }
+
+    /// [`Self::solve`] without the finiteness check: a non-finite b or a numerically singular M
+    /// gives NaN or ∞ entries, for a caller that checks the end of a longer computation (the
+    /// integrator checks the state it returns).
+    #[inline]
+    pub fn solve_unchecked(&self, b: &[f64; DOF]) -> [f64; DOF] {
         let l = &self.l;
         // L z = b, then y = D⁻¹ z, then Lᵀ x = y
         let mut x = *b;
@@ -68,7 +77,7 @@ impl Ldlt {
             }
             x[i] = s;
         }
-        x.iter().all(|v| v.is_finite()).then_some(x)
+        x
     }
 }
 

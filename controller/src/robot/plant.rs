@@ -46,18 +46,20 @@ pub fn forward_dynamics_at(
     // whose wide loads stall on the narrow stores just made (store-forwarding), measured at
     // about 40 ns per factorisation on the chain of an integrator step
     let m = Ldlt::new(&model.absolute_mass_matrix(trig));
-    joint_accelerations(m.as_ref()?, &model.absolute_forces(trig, w), torques)
+    let dw = joint_accelerations(m.as_ref()?, &model.absolute_forces(trig, w), torques);
+    dw.iter().all(|v| v.is_finite()).then_some(dw)
 }
 
 /// ω̇ from the factorised M_θ, f_θ and the joint torques T: θ̈ = M_θ⁻¹ (f_θ + T_θ) with
 /// T_θ,k = T_k − T_(k+1) (the torque of joint k turns body k, that of joint k+1 turns it back).
+/// Unchecked: NaN or ∞ propagate to the caller's check.
 #[inline]
-fn joint_accelerations(m: &Ldlt, f_abs: &[f64; DOF], torques: &[f64; DOF]) -> Option<[f64; DOF]> {
+fn joint_accelerations(m: &Ldlt, f_abs: &[f64; DOF], torques: &[f64; DOF]) -> [f64; DOF] {
     let b: [f64; DOF] = core::array::from_fn(|k| {
         let next = if k + 1 < DOF { torques[k + 1] } else { 0.0 };
         f_abs[k] + torques[k] - next
     });
-    Some(relative(&m.solve(&b)?))
+    relative(&m.solve_unchecked(&b))
 }
 
 /// Solves M x = b for the symmetric positive definite M ([`Ldlt`]); `None` if M is not
@@ -114,12 +116,15 @@ pub fn rkn_step_from(
     let m2 = Ldlt::new(&model.absolute_mass_matrix(&trig2));
     let m2 = m2.as_ref()?; // borrowed, not moved (see forward_dynamics_at)
     let w2: [f64; DOF] = core::array::from_fn(|i| w[i] + 0.5 * h * a1[i]);
-    let a2 = joint_accelerations(m2, &model.absolute_forces(&trig2, &w2), torques)?;
+    // the stages are not checked one by one: NaN or ∞ reach the returned state, checked below
+    let a2 = joint_accelerations(m2, &model.absolute_forces(&trig2, &w2), torques);
     let w3: [f64; DOF] = core::array::from_fn(|i| w[i] + 0.5 * h * a2[i]);
-    let a3 = joint_accelerations(m2, &model.absolute_forces(&trig2, &w3), torques)?;
+    let a3 = joint_accelerations(m2, &model.absolute_forces(&trig2, &w3), torques);
     let dq4: [f64; DOF] = core::array::from_fn(|i| h * (w[i] + 0.5 * h * a3[i]));
     let w4: [f64; DOF] = core::array::from_fn(|i| w[i] + h * a3[i]);
-    let a4 = forward_dynamics_at(model, &trig.advanced(q, &dq4), &w4, torques)?;
+    let trig4 = trig.advanced(q, &dq4);
+    let m4 = Ldlt::new(&model.absolute_mass_matrix(&trig4));
+    let a4 = joint_accelerations(m4.as_ref()?, &model.absolute_forces(&trig4, &w4), torques);
     let next = JointState {
         q: core::array::from_fn(|i| q[i] + h * (w[i] + h / 6.0 * (a1[i] + a2[i] + a3[i]))),
         w: core::array::from_fn(|i| w[i] + h / 6.0 * (a1[i] + 2.0 * a2[i] + 2.0 * a3[i] + a4[i])),

@@ -186,7 +186,10 @@ pub fn simulate(scenario: &Scenario, mut progress: impl FnMut(f64)) -> Run {
         };
         let com = plant.centre_of_mass(&trig, &state.w);
         let task = &tick.task;
-        let energy = plant.energy(&trig, &state.w);
+        // ½ ωᵀ M ω + g m y_cm: the generated `energy`, from terms already at hand (the identity
+        // is tested in tests/dynamics.rs)
+        let energy = 0.5 * quadratic_form(&plant_terms.mass, &state.w)
+            + fp.gravity * fp.total_mass * com.position[1];
         records.push(Record {
             t,
             step: controller.plan().index,
@@ -205,7 +208,7 @@ pub fn simulate(scenario: &Scenario, mut progress: impl FnMut(f64)) -> Run {
             projection: tick.zmp.active.map_or(0, Projection::code),
             ik_damped: tick.ik_damped,
             sigma_min: crate::blocks::inverse_kinematics::sigma_min(&tick.leg_blocks),
-            energy: energy.kinetic + energy.potential,
+            energy,
         });
         if !(fy > 0.0) {
             outcome = fell(
@@ -296,4 +299,18 @@ fn landing(
     let vx = crate::model::dot(&j[3], &state.w);
     let vy = crate::model::dot(&j[4], &state.w);
     vx.hypot(vy) < rule.speed
+}
+
+/// ωᵀ M ω for the symmetric M.
+#[inline]
+fn quadratic_form(m: &[[f64; DOF]; DOF], w: &[f64; DOF]) -> f64 {
+    let mut s = 0.0;
+    for i in 0..DOF {
+        let mut row = 0.5 * m[i][i] * w[i];
+        for j in i + 1..DOF {
+            row += m[i][j] * w[j];
+        }
+        s += 2.0 * row * w[i];
+    }
+    s
 }

@@ -367,15 +367,16 @@ fn advanced_trig_equals_a_fresh_evaluation() {
     let mut rng = Rng(41);
     for _ in 0..2000 {
         let q = rng.six(-3.0, 3.0);
-        let dq = rng.six(-0.12, 0.12); // absolute increments up to 0.72 < π/4
-        let big = rng.six(-1.0, 1.0); // beyond π/4: the fallback
-        for dq in [dq, big] {
+        let small = rng.six(-0.02, 0.02); // absolute increments up to 0.12 < 1/8: polynomials
+        let big = rng.six(-1.0, 1.0); // beyond 1/8: the fallback
+        for dq in [small, big] {
             let a = Trig::new(&q).advanced(&q, &dq);
             let b = Trig::new(&std::array::from_fn(|i| q[i] + dq[i]));
+            // the fresh evaluation rounds q + dq and its prefix sums θ_k at the scale of the
+            // largest |θ_j|: both sides are exact to a few ulp of (1 + max |θ_j|)
+            let scale = b.angle.iter().fold(1.0f64, |m, a| m.max(1.0 + a.abs()));
             for k in 0..DOF {
-                // the fresh evaluation rounds q + dq and its prefix sums at the scale of θ_k
-                // itself: both sides are exact to a few ulp of (1 + |θ_k|)
-                let tol = 4.0 * f64::EPSILON * (1.0 + b.angle[k].abs());
+                let tol = 4.0 * f64::EPSILON * scale;
                 assert!((a.sin[k] - b.sin[k]).abs() < tol, "{a:?} vs {b:?}");
                 assert!((a.cos[k] - b.cos[k]).abs() < tol, "{a:?} vs {b:?}");
                 assert!((a.angle[k] - b.angle[k]).abs() < tol);

@@ -42,15 +42,15 @@ impl Trig {
 impl Trig {
     /// The sines and cosines at q + dq from those at q (`self`), by the angle-addition
     /// formulas with the sines and cosines of the small increments Δθ_k of the absolute angles
-    /// ([`crate::trig::sin_cos_small_n`]: no range reduction): shorter than [`Trig::new`] on
-    /// the chain of dependent operations of an integrator stage, and as accurate (a few ulp,
-    /// tested). Falls back to [`Trig::new`] when some |Δθ_k| > π/4.
+    /// ([`crate::trig::sin_cos_small_n`]: no range reduction, short polynomials): cheaper than
+    /// [`Trig::new`] for an integrator stage, and as accurate (a few ulp, tested). Falls back
+    /// to [`Trig::new`] when some |Δθ_k| > 1/8 rad.
     #[inline]
     pub fn advanced(&self, q: &[f64; DOF], dq: &[f64; DOF]) -> Trig {
         let delta = absolute(dq);
         let small = delta
             .iter()
-            .fold(true, |ok, d| ok & (d.abs() <= core::f64::consts::FRAC_PI_4));
+            .fold(true, |ok, d| ok & (d.abs() <= crate::trig::SMALL_ANGLE));
         if !small {
             return Trig::new(&core::array::from_fn(|i| q[i] + dq[i]));
         }

@@ -38,15 +38,31 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     (s[0], c[0])
 }
 
-/// (sin x_i, cos x_i) for N angles |x_i| ≤ π/4: the polynomials of [`sin_cos_n`] without the
-/// range reduction, for small increments of an angle (see [`crate::model::Trig::advanced`]).
-/// Larger |x| give no error but lose accuracy quickly; the caller checks the range.
+/// The largest |x| for [`sin_cos_small_n`].
+pub const SMALL_ANGLE: f64 = 0.125;
+
+/// (sin x_i, cos x_i) for N small angles |x_i| ≤ [`SMALL_ANGLE`] (1/8 rad), for increments of
+/// an angle (see [`crate::model::Trig::advanced`]): no range reduction and Taylor polynomials
+/// four terms shorter than [`sin_cos_n`]'s, whose first omitted terms are below 3e-18 there
+/// (x¹¹/11! and x¹²/12!). Larger |x| lose accuracy quickly; the caller checks the range.
 #[inline]
 pub fn sin_cos_small_n<const N: usize>(x: &[f64; N]) -> ([f64; N], [f64; N]) {
+    const S3: f64 = -1.0 / 6.0;
+    const S5: f64 = 1.0 / 120.0;
+    const S7: f64 = -1.0 / 5040.0;
+    const S9: f64 = 1.0 / 362_880.0;
+    const C4: f64 = 1.0 / 24.0;
+    const C6: f64 = -1.0 / 720.0;
+    const C8: f64 = 1.0 / 40_320.0;
+    const C10: f64 = -1.0 / 3_628_800.0;
     let mut sin = [0.0; N];
     let mut cos = [0.0; N];
     for i in 0..N {
-        (sin[i], cos[i]) = kernel(x[i]);
+        let r = x[i];
+        let z = r * r;
+        let z2 = z * z;
+        sin[i] = r + r * z * ((S3 + z * S5) + z2 * (S7 + z * S9));
+        cos[i] = 1.0 - 0.5 * z + z2 * ((C4 + z * C6) + z2 * (C8 + z * C10));
     }
     (sin, cos)
 }
@@ -106,14 +122,14 @@ mod tests {
     }
 
     #[test]
-    fn small_angle_kernel_matches_libm_on_its_range() {
-        let mut x = -core::f64::consts::FRAC_PI_4;
+    fn small_angle_polynomials_match_libm_on_their_range() {
+        let mut x = -super::SMALL_ANGLE;
         let mut worst: f64 = 0.0;
-        while x <= core::f64::consts::FRAC_PI_4 {
+        while x <= super::SMALL_ANGLE {
             let (s, c) = super::sin_cos_small_n(&[x]);
             let (s0, c0) = x.sin_cos();
             worst = worst.max((s[0] - s0).abs()).max((c[0] - c0).abs());
-            x += 0.000_117_3;
+            x += 0.000_011_73;
         }
         assert!(worst < 2.5e-16, "largest error {worst:e}");
     }

@@ -17,6 +17,7 @@
 //!
 //! The check also reports F_y: with F_y ≤ 0 the foot would lift off and no ZMP exists.
 
+use crate::blocks::forward_kinematics::TASK_COLUMNS;
 use crate::model::{DOF, ZmpPlane, dot};
 
 /// The projection operator of Fig. 3.
@@ -228,9 +229,17 @@ pub fn nonlinear_ctrl_with_jacobian(
 #[inline]
 fn swing_null_space(j: &[[f64; DOF]; DOF], n: &[f64; DOF], nn: f64) -> Option<([f64; DOF], f64)> {
     let (r0, r1, r2) = (&j[3], &j[4], &j[5]);
-    let (g00, g01, g02) = (dot(r0, r0), dot(r0, r1), dot(r0, r2));
-    let (g11, g12, g22) = (dot(r1, r1), dot(r1, r2), dot(r2, r2));
-    let c = [dot(r0, n), dot(r1, n), dot(r2, n)];
+    // the swing-ankle rows do not depend on q6 (J's structure, see TASK_COLUMNS)
+    let ankle = |a: &[f64; DOF], b: &[f64; DOF]| -> f64 {
+        let mut s = 0.0;
+        for k in 0..TASK_COLUMNS[3] {
+            s += a[k] * b[k];
+        }
+        s
+    };
+    let (g00, g01, g02) = (ankle(r0, r0), ankle(r0, r1), ankle(r0, r2));
+    let (g11, g12, g22) = (ankle(r1, r1), ankle(r1, r2), dot(r2, r2));
+    let c = [ankle(r0, n), ankle(r1, n), dot(r2, n)];
     let a00 = g11 * g22 - g12 * g12;
     let a01 = g02 * g12 - g01 * g22;
     let a02 = g01 * g12 - g02 * g11;

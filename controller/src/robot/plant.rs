@@ -43,8 +43,8 @@ pub fn forward_dynamics_at(
     torques: &[f64; DOF],
 ) -> Option<[f64; DOF]> {
     // borrowed from the Option, not moved out of it: moving the 336-byte factor is a memcpy
-    // whose wide loads stall on the narrow stores just made (store-forwarding), measured at
-    // about 40 ns per factorisation on the chain of an integrator step
+    // whose wide loads stall on the narrow stores just made (store-to-load forwarding fails);
+    // measured: the whole walk 7.9 → 7.3 ms
     let m = Ldlt::new(&model.absolute_mass_matrix(trig));
     let dw = joint_accelerations(m.as_ref()?, &model.absolute_forces(trig, w), torques);
     dw.iter().all(|v| v.is_finite()).then_some(dw)
@@ -60,12 +60,6 @@ fn joint_accelerations(m: &Ldlt, f_abs: &[f64; DOF], torques: &[f64; DOF]) -> [f
         f_abs[k] + torques[k] - next
     });
     relative(&m.solve_unchecked(&b))
-}
-
-/// Solves M x = b for the symmetric positive definite M ([`Ldlt`]); `None` if M is not
-/// positive definite or x is not finite.
-pub fn solve_mass(m: &[[f64; DOF]; DOF], b: &[f64; DOF]) -> Option<[f64; DOF]> {
-    Ldlt::new(m)?.solve(b)
 }
 
 /// One step of length `h` (s) with the torques held, by the fourth-order Runge–Kutta–Nyström
@@ -122,6 +116,8 @@ pub fn rkn_step_from(
     let a3 = joint_accelerations(m2, &model.absolute_forces(&trig2, &w3), torques);
     let dq4: [f64; DOF] = core::array::from_fn(|i| h * (w[i] + 0.5 * h * a3[i]));
     let w4: [f64; DOF] = core::array::from_fn(|i| w[i] + h * a3[i]);
+    // as forward_dynamics_at, without its check of ω̇ (and without returning ω̇ in an Option:
+    // measured 1.5 % slower on the walk)
     let trig4 = trig.advanced(q, &dq4);
     let m4 = Ldlt::new(&model.absolute_mass_matrix(&trig4));
     let a4 = joint_accelerations(m4.as_ref()?, &model.absolute_forces(&trig4, &w4), torques);

@@ -100,62 +100,56 @@ impl KaneEquations {
         KaneEquations { mass, forces }
     }
 
-    /// `absolute_mass_matrix(trig) -> [[f64; 6]; 6]`, from [`Self::absolute`].
-    pub fn absolute_mass_matrix_fn(&self) -> FunctionIr {
-        let mut out = Outputs::default();
-        let layout = out.symmetric(&self.mass);
-        out.finish(
-            "absolute_mass_matrix",
-            "Mass matrix M_θ(q) in the absolute angular rates θ̇_k = ω_1 + … + ω_k, kg m², row and \
-             column k = body k (stance shank, stance thigh, trunk, swing thigh, swing shank, swing \
-             foot): M_θ θ̈ = f_θ + T_θ with T_θ,k = T_k − T_(k+1). Equals Dᵀ M D, where \
-             D maps θ̈ to ω̇ (ω̇_k = θ̈_k − θ̈_(k−1)). Symmetric positive definite."
-                .into(),
-            false,
-            layout,
-        )
-    }
-
-    /// `absolute_forces(trig, w) -> [f64; 6]`, from [`Self::absolute`].
-    pub fn absolute_forces_fn(&self) -> FunctionIr {
-        let mut out = Outputs::default();
-        let layout = out.array(self.forces.iter().cloned());
-        out.finish(
-            "absolute_forces",
-            "Force vector f_θ(q, ω) in the absolute angular rates, N m, per body k = 1..6: \
-             f_θ,k = f_k − f_(k+1) (f of `forces`, f_7 = 0), so that M_θ θ̈ = f_θ + T_θ."
-                .into(),
-            true,
-            layout,
-        )
-    }
-
     /// `mass_matrix(trig) -> [[f64; 6]; 6]`.
     pub fn mass_matrix_fn(&self) -> FunctionIr {
-        let mut out = Outputs::default();
-        let layout = out.symmetric(&self.mass);
-        out.finish(
+        self.mass_fn(
             "mass_matrix",
             "Mass matrix M(q) of eq. (1), kg m², row and column j = joint q_j (q1 stance ankle, \
              q2 stance knee, q3 stance hip, q4 swing hip, q5 swing knee, q6 swing ankle). \
-             Symmetric positive definite."
-                .into(),
-            false,
-            layout,
+             Symmetric positive definite.",
         )
     }
 
     /// `forces(trig, w) -> [f64; 6]`.
     pub fn forces_fn(&self) -> FunctionIr {
-        let mut out = Outputs::default();
-        let layout = out.array(self.forces.iter().cloned());
-        out.finish(
+        self.force_fn(
             "forces",
             "Force vector f(q, ω) of eq. (1), N m, per joint q1..q6: gravity and velocity \
-             products (Coriolis, centrifugal), so that M ω̇ = f + T."
-                .into(),
-            true,
-            layout,
+             products (Coriolis, centrifugal), so that M ω̇ = f + T.",
         )
+    }
+
+    /// `absolute_mass_matrix(trig) -> [[f64; 6]; 6]`, of equations from [`Self::absolute`].
+    pub fn absolute_mass_matrix_fn(&self) -> FunctionIr {
+        self.mass_fn(
+            "absolute_mass_matrix",
+            "Mass matrix M_θ(q) in the absolute angular rates θ̇_k = ω_1 + … + ω_k, kg m², row and \
+             column k = body k (stance shank, stance thigh, trunk, swing thigh, swing shank, swing \
+             foot): M_θ θ̈ = f_θ + T_θ with T_θ,k = T_k − T_(k+1). Equals Dᵀ M D, where \
+             D maps θ̈ to ω̇ (ω̇_k = θ̈_k − θ̈_(k−1)). Symmetric positive definite.",
+        )
+    }
+
+    /// `absolute_forces(trig, w) -> [f64; 6]`, of equations from [`Self::absolute`].
+    pub fn absolute_forces_fn(&self) -> FunctionIr {
+        self.force_fn(
+            "absolute_forces",
+            "Force vector f_θ(q, ω) in the absolute angular rates, N m, per body k = 1..6: \
+             f_θ,k = f_k − f_(k+1) (f of `forces`, f_7 = 0), so that M_θ θ̈ = f_θ + T_θ.",
+        )
+    }
+
+    /// The mass matrix as a function of the trigonometry of q (upper triangle as outputs).
+    fn mass_fn(&self, name: &'static str, doc: &str) -> FunctionIr {
+        let mut out = Outputs::default();
+        let layout = out.symmetric(&self.mass);
+        out.finish(name, doc.into(), false, layout)
+    }
+
+    /// The force vector as a function of the trigonometry of q and the rates ω.
+    fn force_fn(&self, name: &'static str, doc: &str) -> FunctionIr {
+        let mut out = Outputs::default();
+        let layout = out.array(self.forces.iter().cloned());
+        out.finish(name, doc.into(), true, layout)
     }
 }

@@ -45,64 +45,53 @@ fn bench(c: &mut Criterion) {
         ..ControllerConfig::default()
     };
     // plans of a step that started at t = 2 (the records were taken in the 0.4 m phase)
-    let mut controller = Controller::new(&Paper, config, task, 0.0);
-    for k in 1..=2 {
-        controller.begin_step(k as f64);
-    }
-    let check = |s: &JointState, t: f64| controller.tick(t, &s.q, &s.w).zmp.active.is_some();
+    let planned = |projection: Projection| {
+        let mut c = Controller::new(
+            &Paper,
+            ControllerConfig {
+                projection,
+                ..config
+            },
+            task,
+            0.0,
+        );
+        for k in 1..=2 {
+            c.begin_step(k as f64);
+        }
+        c
+    };
+    let controller = planned(config.projection);
+    // the default scenario's operator: perpendicular in the null space of the swing foot
+    let protected = planned(Projection::SwingProtected);
+    let active = |c: &Controller<'_, Paper>, s: &JointState, t: f64| {
+        c.tick(t, &s.q, &s.w).zmp.active.is_some()
+    };
     assert!(
-        !check(&free, t_free),
+        !active(&controller, &free, t_free),
         "the 'inactive' state must pass the ZMP check"
     );
-    assert!(
-        check(&projected, t_proj),
-        "the 'active' state must be projected"
-    );
+    for c in [&controller, &protected] {
+        assert!(
+            active(c, &projected, t_proj),
+            "the 'active' state must be projected"
+        );
+    }
 
     let mut g = c.benchmark_group("control tick");
-    g.bench_function("tick, projection inactive", |b| {
-        b.iter(|| controller.tick(black_box(t_free), black_box(&free.q), black_box(&free.w)))
-    });
-    g.bench_function("tick, projection active", |b| {
-        b.iter(|| {
-            controller.tick(
-                black_box(t_proj),
-                black_box(&projected.q),
-                black_box(&projected.w),
-            )
-        })
-    });
-    // the default scenario's operator: perpendicular in the null space of the swing foot
-    let protected = Controller::new(
-        &Paper,
-        ControllerConfig {
-            projection: Projection::SwingProtected,
-            ..config
-        },
-        task,
-        0.0,
-    );
-    let mut protected = protected;
-    for k in 1..=2 {
-        protected.begin_step(k as f64);
+    for (name, ctl, state, t) in [
+        ("tick, projection inactive", &controller, &free, t_free),
+        ("tick, projection active", &controller, &projected, t_proj),
+        (
+            "tick, swing-protected projection active",
+            &protected,
+            &projected,
+            t_proj,
+        ),
+    ] {
+        g.bench_function(name, |b| {
+            b.iter(|| ctl.tick(black_box(t), black_box(&state.q), black_box(&state.w)))
+        });
     }
-    assert!(
-        protected
-            .tick(t_proj, &projected.q, &projected.w)
-            .zmp
-            .active
-            .is_some(),
-        "the 'active' state must be projected"
-    );
-    g.bench_function("tick, swing-protected projection active", |b| {
-        b.iter(|| {
-            protected.tick(
-                black_box(t_proj),
-                black_box(&projected.q),
-                black_box(&projected.w),
-            )
-        })
-    });
     g.finish();
 
     let trig = Trig::new(&free.q);

@@ -3,20 +3,15 @@
 
 use std::hint::black_box;
 
-use controller::blocks::geometric_parameters::TaskParameters;
-use controller::blocks::nonlinear_ctrl::Projection;
-use controller::controller::{Controller, ControllerConfig};
-use controller::model::{BipedModel, DOF, Trig};
 use controller::models::paper::Paper;
-use controller::robot::ldlt::Ldlt;
-use controller::robot::plant::{JointState, forward_dynamics, rkn_step};
-use controller::simulation::run::simulate;
-use controller::simulation::scenario::Scenario;
+use controller::{BipedModel, Controller, ControllerConfig, DOF, Projection, TaskParameters, Trig};
 use criterion::{Criterion, criterion_group, criterion_main};
+use simulation::{JointState, Ldlt, Recorded, Scenario, forward_dynamics, rkn_step, simulate};
 
 /// States from the default walk: one where the ZMP check passes, one where it projects.
 fn states() -> (JointState, f64, JointState, f64) {
-    let run = simulate(&Scenario::paper(), |_| {});
+    let mut run = Recorded::all();
+    simulate(&Scenario::paper(), &mut run);
     let pick = |active: bool| {
         let r = run
             .records
@@ -140,37 +135,29 @@ fn bench(c: &mut Criterion) {
     });
     let terms = Paper.tick_terms(&trig, &w);
     g.bench_function("block: forward kinematics (J ω)", |b| {
-        b.iter(|| {
-            controller::blocks::forward_kinematics::forward_kinematics(
-                black_box(&terms),
-                black_box(&w),
-            )
-        })
+        b.iter(|| controller::forward_kinematics(black_box(&terms), black_box(&w)))
     });
     let rhs = [0.3, -0.2, 0.5, 1.0, -1.0, 0.2];
     g.bench_function("block: inverse kinematics (accelerations)", |b| {
         b.iter(|| {
-            controller::blocks::inverse_kinematics::joint_accelerations(
-                black_box(&terms.jacobian),
-                black_box(&rhs),
-                0.05,
-            )
+            controller::joint_accelerations(black_box(&terms.jacobian), black_box(&rhs), 0.05)
         })
     });
     g.bench_function("block: non-linear ctrl (ZMP check, inactive)", |b| {
         b.iter(|| {
-            controller::blocks::nonlinear_ctrl::nonlinear_ctrl(
+            controller::nonlinear_ctrl(
                 black_box(&terms.zmp),
                 black_box(&[0.0; DOF]),
                 -10.0,
                 10.0,
-                controller::blocks::nonlinear_ctrl::Projection::Perpendicular,
+                controller::Projection::Perpendicular,
+                &terms.jacobian,
             )
         })
     });
     g.bench_function("block: inverse dynamics", |b| {
         b.iter(|| {
-            controller::blocks::inverse_dynamics::inverse_dynamics(
+            controller::inverse_dynamics(
                 black_box(&terms.mass),
                 black_box(&terms.forces),
                 black_box(&rhs),
@@ -181,7 +168,7 @@ fn bench(c: &mut Criterion) {
         b.iter(|| {
             let mut a = [0.0; DOF];
             for i in 0..DOF {
-                a[i] = controller::blocks::ctrl::time_law(
+                a[i] = controller::time_law(
                     black_box(rhs[i]),
                     black_box(0.1),
                     black_box(0.2),
@@ -205,7 +192,7 @@ fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("walk");
     g.sample_size(20);
     g.bench_function("paper scenario, 13 s simulated", |b| {
-        b.iter(|| simulate(black_box(&scenario), |_| {}))
+        b.iter(|| simulate(black_box(&scenario), &mut ()))
     });
     g.finish();
 }

@@ -3,10 +3,11 @@
 use std::path::PathBuf;
 
 use clap::Args;
-use controller::blocks::inverse_dynamics::inverse_dynamics;
-use controller::model::{DOF, Trig};
+use controller::{DOF, Trig, inverse_dynamics};
 use serde::Deserialize;
 use serde_json::json;
+
+use crate::error::CliError;
 
 /// Arguments of `biped eval`.
 #[derive(Args, Debug)]
@@ -14,7 +15,7 @@ pub struct EvalArgs {
     /// The model's name (a file of models/: paper, heavy, ...).
     #[arg(long)]
     model: String,
-    /// A JSON file {"q": [6], "w": [6], "dw": [6] (optional)}.
+    /// A JSON file with "q", "w" (six numbers each) and optionally "dw".
     #[arg(long, conflicts_with_all = ["q", "w", "dw"])]
     state: Option<PathBuf>,
     /// Joint angles q1..q6, rad (comma-separated).
@@ -36,48 +37,63 @@ struct StateFile {
     dw: Option<[f64; DOF]>,
 }
 
-fn six(name: &str, v: &[f64]) -> Result<[f64; DOF], String> {
-    let a: [f64; DOF] = v
-        .try_into()
-        .map_err(|_| format!("--{name}: needs 6 values, got {}", v.len()))?;
+/// Six finite values of `flag`.
+fn six(flag: &'static str, v: &[f64]) -> Result<[f64; DOF], CliError> {
+    let value = || {
+        v.iter()
+            .map(|x| x.to_string())
+            .collect::<Vec<_>>()
+            .join(",")
+    };
+    let a: [f64; DOF] = v.try_into().map_err(|_| CliError::Flag {
+        flag,
+        value: value(),
+        reason: format!("needs 6 values, got {}", v.len()),
+    })?;
     match a.iter().position(|x| !x.is_finite()) {
-        Some(i) => Err(format!(
-            "--{name}: value {} ({}) is not finite",
-            i + 1,
-            a[i]
-        )),
+        Some(i) => Err(CliError::Flag {
+            flag,
+            value: value(),
+            reason: format!("value {} ({}) is not finite", i + 1, a[i]),
+        }),
         None => Ok(a),
     }
 }
 
 /// Runs `biped eval`.
-pub fn run(args: &EvalArgs) -> Result<(), String> {
-    let model = controller::models::by_name(&args.model).ok_or_else(|| {
-        format!(
-            "--model {:?}: no such model; the generated models are: {}",
-            args.model,
+pub fn run(args: &EvalArgs) -> Result<(), CliError> {
+    let model = controller::models::by_name(&args.model).ok_or_else(|| CliError::Flag {
+        flag: "--model",
+        value: format!("{:?}", args.model),
+        reason: format!(
+            "no such model; the generated models are: {}",
             controller::models::names().collect::<Vec<_>>().join(", ")
-        )
+        ),
     })?;
     let (q, w, dw) = match &args.state {
         Some(path) => {
-            let text = std::fs::read_to_string(path)
-                .map_err(|e| format!("{}: cannot read: {e}", path.display()))?;
-            let s: StateFile =
-                serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
-            for (name, v) in [("q", &s.q), ("w", &s.w)] {
-                six(&format!("{}: field `{name}`", path.display()), v)?;
-            }
+            let text = std::fs::read_to_string(path).map_err(|source| CliError::Read {
+                path: path.clone(),
+                source,
+            })?;
+            // JSON has no NaN or infinity: every number read is finite
+            let s: StateFile = serde_json::from_str(&text).map_err(|e| CliError::StateFile {
+                path: path.clone(),
+                message: e.to_string(),
+            })?;
             (s.q, s.w, s.dw)
         }
         None => {
             let q = args
                 .q
                 .as_deref()
-                .ok_or("give --state FILE or --q and --w")?;
-            let w = args.w.as_deref().ok_or("give --w together with --q")?;
-            let dw = args.dw.as_deref().map(|d| six("dw", d)).transpose()?;
-            (six("q", q)?, six("w", w)?, dw)
+                .ok_or(CliError::Usage("give --state FILE or --q and --w"))?;
+            let w = args
+                .w
+                .as_deref()
+                .ok_or(CliError::Usage("give --w together with --q"))?;
+            let dw = args.dw.as_deref().map(|d| six("--dw", d)).transpose()?;
+            (six("--q", q)?, six("--w", w)?, dw)
         }
     };
     let trig = Trig::new(&q);
@@ -106,9 +122,10 @@ pub fn run(args: &EvalArgs) -> Result<(), String> {
         out["vertical_reaction"] = json!(z.vertical_at(&dw));
         out["torques"] = json!(inverse_dynamics(&t.mass, &t.forces, &dw));
     }
-    println!(
-        "{}",
-        serde_json::to_string_pretty(&out).map_err(|e| e.to_string())?
-    );
+    let text = serde_json::to_string_pretty(&out).map_err(|e| CliError::Write {
+        path: "<stdout>".into(),
+        message: e.to_string(),
+    })?;
+    println!("{text}");
     Ok(())
 }

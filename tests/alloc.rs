@@ -29,14 +29,15 @@ static GLOBAL: Counting = Counting;
 
 #[test]
 fn the_control_tick_allocates_nothing() {
-    use controller::controller::Controller;
-    use controller::simulation::{run::simulate, scenario::Scenario};
+    use controller::Controller;
+    use simulation::{Recorded, Scenario, simulate};
     // the counter sees allocations (so that the check below can fail)
     let before = ALLOCATIONS.with(Cell::get);
     let v = std::hint::black_box(vec![1u8; 16]);
     assert!(ALLOCATIONS.with(Cell::get) > before && v.len() == 16);
     let scenario = Scenario::paper();
-    let run = simulate(&scenario, |_| {});
+    let mut run = Recorded::all();
+    simulate(&scenario, &mut run);
     let mut controller = Controller::new(
         scenario.model,
         scenario.controller,

@@ -4,11 +4,11 @@
 mod common;
 
 use common::{Rng, models};
-use controller::blocks::inverse_dynamics::inverse_dynamics;
-use controller::blocks::inverse_kinematics::joint_accelerations;
-use controller::blocks::nonlinear_ctrl::{Projection, nonlinear_ctrl_with_jacobian};
-use controller::model::{DOF, Trig};
-use controller::robot::plant::{JointState, forward_dynamics};
+use controller::inverse_dynamics;
+use controller::joint_accelerations;
+use controller::{DOF, Trig};
+use controller::{Projection, nonlinear_ctrl};
+use simulation::{JointState, forward_dynamics};
 
 /// Each projection operator lands exactly on the ZMP-plane of the violated margin.
 #[test]
@@ -29,14 +29,7 @@ fn each_projection_lands_on_the_zmp_plane() {
                 Projection::Single,
                 Projection::SwingProtected,
             ] {
-                let out = nonlinear_ctrl_with_jacobian(
-                    &z,
-                    &dw,
-                    p.footprint_min,
-                    p.footprint_max,
-                    op,
-                    Some(&jac),
-                );
+                let out = nonlinear_ctrl(&z, &dw, p.footprint_min, p.footprint_max, op, &jac);
                 if out.active.is_none() || out.infeasible {
                     continue;
                 }
@@ -116,7 +109,7 @@ fn inverse_then_forward_dynamics_is_the_identity() {
 /// exactly for every generated model, and the block's ṗ equals the full product J ω.
 #[test]
 fn task_jacobian_has_the_block_structure() {
-    use controller::blocks::forward_kinematics::{TASK_COLUMNS, forward_kinematics};
+    use controller::{TASK_COLUMNS, forward_kinematics};
     let mut rng = Rng(37);
     for model in models() {
         for _ in 0..200 {
@@ -173,7 +166,7 @@ fn acceleration_inverse_kinematics_solves_and_stays_bounded_at_singularity() {
 /// Regression: the trunk equilibrium angle of sec. 5 balances the standing biped (x_cm = 0).
 #[test]
 fn equilibrium_trunk_angle_balances_the_standing_biped() {
-    use controller::blocks::geometric_parameters::{equilibrium_trunk_angle, standing_pose};
+    use controller::{equilibrium_trunk_angle, standing_pose};
     for model in models() {
         let a = equilibrium_trunk_angle(model, 0.9).unwrap();
         let q = standing_pose(model, [0.0, 0.9], a, 0.0).unwrap();
@@ -192,8 +185,8 @@ fn equilibrium_trunk_angle_balances_the_standing_biped() {
 /// same bodies in the same places with the same kinetic energy.
 #[test]
 fn leg_exchange_preserves_geometry_and_energy() {
-    use controller::blocks::geometric_parameters::standing_pose;
-    use controller::robot::touch_down::touch_down;
+    use controller::standing_pose;
+    use simulation::touch_down;
     for model in models() {
         let q = standing_pose(model, [0.1, 0.88], -0.1, 0.3).unwrap();
         // a motion with the swing foot at rest: rates in the null space of its Jacobian rows

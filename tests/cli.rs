@@ -41,18 +41,14 @@ fn eval_prints_the_model_terms_of_both_models() {
 fn the_default_scenario_printed_is_a_valid_scenario() {
     let (ok, out, _) = biped(&["scenario", "--print-default"]);
     assert!(ok);
-    controller::simulation::scenario::Scenario::from_toml(
-        &out,
-        std::path::Path::new("printed.toml"),
-    )
-    .unwrap();
+    simulation::Scenario::from_toml(&out, std::path::Path::new("printed.toml")).unwrap();
 }
 
 #[test]
 fn bad_input_ends_in_a_message_naming_the_problem() {
     let dir = std::env::temp_dir().join(format!("biped-cli-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let paper = controller::simulation::scenario::PAPER;
+    let paper = simulation::PAPER;
     let cases: Vec<(&str, String, Vec<&str>)> = vec![
         (
             "unknown-model",

@@ -5,25 +5,24 @@
 mod common;
 
 use common::{Rng, bodies, kinetic, models, potential, task};
-use controller::model::{DOF, Trig};
-use controller::robot::plant::{JointState, rkn_step};
+use controller::{DOF, Trig};
+use simulation::{JointState, rkn_step};
 
 fn random_state(rng: &mut Rng) -> ([f64; DOF], [f64; DOF]) {
     (rng.six(-1.2, 1.2), rng.six(-2.0, 2.0))
 }
 
+/// M is positive definite. (Its symmetry is structural: the emitter writes each entry of the
+/// upper triangle once and uses it on both sides, so comparing M[i][j] with M[j][i] could not
+/// fail; `mass_matrix_is_the_hessian_of_kinetic_energy` compares every entry with an
+/// independent symmetric matrix instead.)
 #[test]
-fn mass_matrix_is_symmetric_positive_definite() {
+fn mass_matrix_is_positive_definite() {
     let mut rng = Rng(7);
     for model in models() {
         for _ in 0..200 {
             let (q, _) = random_state(&mut rng);
             let m = model.mass_matrix(&Trig::new(&q));
-            for i in 0..DOF {
-                for j in 0..DOF {
-                    assert_eq!(m[i][j], m[j][i]);
-                }
-            }
             let mm = nalgebra::SMatrix::<f64, 6, 6>::from_fn(|i, j| m[i][j]);
             let eig = mm.symmetric_eigenvalues();
             assert!(
@@ -174,7 +173,7 @@ fn forces_match_the_lagrangian_by_finite_differences() {
     }
 }
 
-fn kinetic_exact(model: &dyn controller::model::BipedModel, q: &[f64; DOF], w: &[f64; DOF]) -> f64 {
+fn kinetic_exact(model: &dyn controller::BipedModel, q: &[f64; DOF], w: &[f64; DOF]) -> f64 {
     let m = model.mass_matrix(&Trig::new(q));
     (0..DOF)
         .map(|i| (0..DOF).map(|j| 0.5 * w[i] * m[i][j] * w[j]).sum::<f64>())
@@ -241,7 +240,7 @@ fn energy_is_conserved_without_torques() {
         let e0 = energy(&s);
         let mut worst: f64 = 0.0;
         for _ in 0..20_000 {
-            s = rkn_step(model, &s, &[0.0; DOF], 1e-4).expect("finite");
+            s = rkn_step(model, &s, &[0.0; DOF], 1e-4).expect("finite").0;
             worst = worst.max((energy(&s) - e0).abs());
         }
         assert!(
@@ -266,7 +265,7 @@ fn plant_integrator_is_fourth_order() {
         let run = |h: f64| {
             let mut s = s0;
             for _ in 0..(0.3 / h).round() as usize {
-                s = rkn_step(model, &s, &torques, h).expect("finite");
+                s = rkn_step(model, &s, &torques, h).expect("finite").0;
             }
             s
         };
@@ -314,49 +313,116 @@ fn zmp_of_a_motionless_biped_is_under_the_centre_of_mass() {
     }
 }
 
-/// The ZMP coefficients against Newton–Euler summed body by body from finite-difference
-/// accelerations of the independent kinematics.
+/// Joint positions of the chain at q, written plainly from the conventions: stance ankle O,
+/// stance knee, hip, swing knee, swing ankle.
+fn joints(p: &controller::ModelParameters, q: &[f64; DOF]) -> [[f64; 2]; 5] {
+    let th = controller::absolute(q);
+    let e = |a: f64| [-a.sin(), a.cos()];
+    let add = |a: [f64; 2], b: [f64; 2], k: f64| [a[0] + k * b[0], a[1] + k * b[1]];
+    let knee = add([0.0, 0.0], e(th[0]), p.shank.length);
+    let hip = add(knee, e(th[1]), p.thigh.length);
+    let knee2 = add(hip, e(th[3]), -p.thigh.length);
+    let ankle2 = add(knee2, e(th[4]), -p.shank.length);
+    [[0.0, 0.0], knee, hip, knee2, ankle2]
+}
+
+/// z-component of a × b.
+fn cross(a: [f64; 2], b: [f64; 2]) -> f64 {
+    a[0] * b[1] - a[1] * b[0]
+}
+
+/// Newton–Euler body by body, from the free ends to the stance ankle, with each body's own
+/// acceleration (finite differences of the independent kinematics of tests/common): the joint
+/// torques T_1..T_6 and the ground reaction on the welded stance foot (M_O about O, F_x, F_y).
+/// Independent of the generated code and of its derivation: no whole-system sum, no Kane.
+fn newton_euler(
+    p: &controller::ModelParameters,
+    q: &[f64; DOF],
+    w: &[f64; DOF],
+    dw: &[f64; DOF],
+) -> ([f64; DOF], f64, [f64; 2]) {
+    let h = 1e-4;
+    let at = |t: f64| std::array::from_fn(|k| q[k] + w[k] * t + 0.5 * dw[k] * t * t);
+    let (qa, qb, qc): ([f64; DOF], [f64; DOF], [f64; DOF]) = (at(h), at(0.0), at(-h));
+    let (a, b, c) = (bodies(p, &qa), bodies(p, &qb), bodies(p, &qc));
+    let acc = |i: usize| -> [f64; 2] {
+        std::array::from_fn(|k| (a[i].2[k] - 2.0 * b[i].2[k] + c[i].2[k]) / (h * h))
+    };
+    let alpha = |i: usize| -> f64 {
+        match (a[i].3, b[i].3, c[i].3) {
+            (Some(x), Some(y), Some(z)) => (x - 2.0 * y + z) / (h * h),
+            _ => 0.0,
+        }
+    };
+    let j = joints(p, &qb);
+    let g = [0.0, -p.gravity];
+    // body i (1..6 of tests/common: stance shank, stance thigh, trunk, swing thigh, swing
+    // shank, swing foot): its proximal joint and its children (body, joint position)
+    let proximal = [j[0], j[1], j[2], j[2], j[3], j[4]];
+    let children: [&[usize]; DOF] = [&[2], &[3], &[4], &[5], &[6], &[]];
+    // force and torque on body i from its parent, at its proximal joint
+    let mut force = [[0.0; 2]; 7];
+    let mut torque = [0.0; 7];
+    for i in (1..=DOF).rev() {
+        let (m, inertia, com) = (b[i].0, b[i].1, b[i].2);
+        let ai = acc(i);
+        let mut f = [m * (ai[0] - g[0]), m * (ai[1] - g[1])];
+        let mut tau = inertia * alpha(i);
+        for &k in children[i - 1] {
+            let fk = force[k];
+            f = [f[0] + fk[0], f[1] + fk[1]];
+            let rk = proximal[k - 1];
+            tau += torque[k] + cross([rk[0] - com[0], rk[1] - com[1]], fk);
+        }
+        let rp = proximal[i - 1];
+        tau -= cross([rp[0] - com[0], rp[1] - com[1]], f);
+        force[i] = f;
+        torque[i] = tau;
+    }
+    // the stance foot at rest: ground + (−F_1, −T_1 from the shank) + weight = 0
+    let (mf, cf) = (b[0].0, b[0].2);
+    let ground = [force[1][0] - mf * g[0], force[1][1] - mf * g[1]];
+    let moment = torque[1] - cross(cf, [mf * g[0], mf * g[1]]);
+    (std::array::from_fn(|k| torque[k + 1]), moment, ground)
+}
+
+/// The generated ground-reaction coefficients and Kane's equations against a plain
+/// Newton–Euler body by body ([`newton_euler`]): M_O, F_x, F_y, and the joint torques
+/// T = M ω̇ − f; and the welded foot's moment balance the plant uses between ticks,
+/// M_O = T_1 + m_f g x_f (`simulation::stance_moment`).
 #[test]
-fn zmp_coefficients_match_newton_euler() {
+fn ground_reaction_and_torques_match_newton_euler_body_by_body() {
     let mut rng = Rng(19);
     for model in models() {
         let p = model.parameters();
         for _ in 0..20 {
             let (q, w) = random_state(&mut rng);
             let dw = rng.six(-5.0, 5.0);
-            let z = model.zmp_coefficients(&Trig::new(&q), &w);
-            let h = 1e-4;
-            // q(t) = q + ω t + ω̇ t²/2
-            let at = |t: f64| {
-                bodies(
-                    p,
-                    &std::array::from_fn(|k| q[k] + w[k] * t + 0.5 * dw[k] * t * t),
-                )
-            };
-            let (a, b, c) = (at(h), at(0.0), at(-h));
-            let (mut moment, mut fy, mut fx) = (0.0, 0.0, 0.0);
-            for i in 0..b.len() {
-                let acc = [
-                    (a[i].2[0] - 2.0 * b[i].2[0] + c[i].2[0]) / (h * h),
-                    (a[i].2[1] - 2.0 * b[i].2[1] + c[i].2[1]) / (h * h),
-                ];
-                let m = b[i].0;
-                let (x, y) = (b[i].2[0], b[i].2[1]);
-                moment += m * (x * (acc[1] + p.gravity) - y * acc[0]);
-                if let (Some(ta), Some(tb), Some(tc)) = (a[i].3, b[i].3, c[i].3) {
-                    moment += b[i].1 * (ta - 2.0 * tb + tc) / (h * h);
-                }
-                fy += m * (acc[1] + p.gravity);
-                fx += m * acc[0];
-            }
+            let trig = Trig::new(&q);
+            let z = model.zmp_coefficients(&trig, &w);
+            let (torques, moment, ground) = newton_euler(p, &q, &w, &dw);
             let tol = |v: f64| 1e-4 * (1.0 + v.abs());
-            assert!(
-                (z.moment_at(&dw) - moment).abs() < tol(moment),
-                "{} vs {moment}",
-                z.moment_at(&dw)
+            let close = |a: f64, b: f64, what: &str| {
+                assert!((a - b).abs() < tol(b), "{what}: {a} vs Newton–Euler {b}")
+            };
+            close(z.moment_at(&dw), moment, "M_O");
+            close(z.vertical_at(&dw), ground[1], "F_y");
+            close(z.horizontal_at(&dw), ground[0], "F_x");
+            let t = controller::inverse_dynamics(
+                &model.mass_matrix(&trig),
+                &model.forces(&trig, &w),
+                &dw,
             );
-            assert!((z.vertical_at(&dw) - fy).abs() < tol(fy));
-            assert!((z.horizontal_at(&dw) - fx).abs() < tol(fx));
+            for k in 0..DOF {
+                close(t[k], torques[k], &format!("T{}", k + 1));
+            }
+            let balance = simulation::stance_moment(model, t[0]);
+            assert!((balance - z.moment_at(&dw)).abs() < 1e-9 * (1.0 + balance.abs()));
+            // and F_y in the absolute accelerations, as the plant's stages evaluate it
+            let fy = model
+                .absolute_vertical_reaction(&trig, &w)
+                .at(&controller::absolute(&dw));
+            assert!((fy - z.vertical_at(&dw)).abs() < 1e-9 * (1.0 + fy.abs()));
         }
     }
 }

@@ -2,8 +2,8 @@
 //! (bytes replaced, inserted, deleted; numbers swapped for extreme ones) must give a scenario or
 //! an error message naming the file — never a panic.
 
-use controller::simulation::scenario::{PAPER, Scenario};
 use proptest::prelude::*;
+use simulation::{PAPER, Scenario};
 
 #[path = "support/mutate.rs"]
 mod mutate;

@@ -1,10 +1,10 @@
 //! Property tests: the control tick on random finite states and task parameters never panics,
 //! and on physically meaningful states it always returns finite torques.
 
-use controller::blocks::geometric_parameters::TaskParameters;
-use controller::blocks::nonlinear_ctrl::Projection;
-use controller::controller::{Controller, ControllerConfig};
+use controller::Projection;
+use controller::TaskParameters;
 use controller::models;
+use controller::{Controller, ControllerConfig};
 use proptest::prelude::*;
 
 fn projection() -> impl Strategy<Value = Projection> {

@@ -1,25 +1,46 @@
-//! The paper's experiment (sec. 6) end to end: the default scenario, simulated in full.
+//! The paper's experiment (sec. 6) end to end: the default scenario, simulated in full, judged
+//! by the plant's geometry and ground reaction (not the controller's bookkeeping).
 
-use controller::simulation::run::{Outcome, simulate};
-use controller::simulation::scenario::Scenario;
-use controller::simulation::summary::Summary;
+use simulation::{Fall, Outcome, Recorded, Run, Scenario, Summary, simulate};
+
+/// The footprint [-0.05, 0.2] m of both models.
+const FOOTPRINT: [f64; 2] = [-0.05, 0.2];
+
+fn recorded(s: &Scenario) -> (Run, Recorded) {
+    let mut rec = Recorded::all();
+    let run = simulate(s, &mut rec);
+    (run, rec)
+}
+
+fn scenario(replacements: &[(&str, &str)], name: &str) -> Scenario {
+    let mut text = simulation::PAPER.to_string();
+    for (a, b) in replacements {
+        assert!(text.contains(a), "{a}");
+        text = text.replace(a, b);
+    }
+    Scenario::from_toml(&text, std::path::Path::new(name)).unwrap()
+}
 
 #[test]
 fn paper_experiment_walks_stops_and_stands() {
     let scenario = Scenario::paper();
-    let run = simulate(&scenario, |_| {});
+    let (run, rec) = recorded(&scenario);
     assert_eq!(run.outcome, Outcome::Completed, "{:?}", run.outcome);
-    let last = run.records.last().expect("records");
+    let last = rec.records.last().expect("records");
     assert!((last.t - 13.0).abs() < 1e-9);
 
-    // the ZMP stays in the footprint [-0.05, 0.2] at every tick
-    for r in &run.records {
+    // the plant's ZMP stays in the footprint at every tick and between ticks (every integrator
+    // stage with the torques held), and the floor pushes
+    for r in &rec.records {
         assert!(
-            r.zmp_x >= -0.05 && r.zmp_x <= 0.2,
-            "t = {}: zmp_x = {}",
+            r.zmp_range[0] >= FOOTPRINT[0] && r.zmp_range[1] <= FOOTPRINT[1],
+            "t = {}: ZMP between ticks in [{}, {}]",
             r.t,
-            r.zmp_x
+            r.zmp_range[0],
+            r.zmp_range[1]
         );
+        assert!(r.zmp_range[0] <= r.zmp_x && r.zmp_x <= r.zmp_range[1]);
+        assert!(r.fy_min > 0.0, "t = {}: F_y = {}", r.t, r.fy_min);
     }
     let summary = Summary::new(&scenario, &run);
     // after the settling step of each walking phase, the mean speeds are within 3 %
@@ -34,21 +55,28 @@ fn paper_experiment_walks_stops_and_stands() {
         }
     }
     // the recorded energy (½ωᵀMω + g m y_cm from the tick's terms) is the generated energy
-    for r in run.records.iter().step_by(97) {
-        let trig = controller::model::Trig::new(&r.q);
+    for r in rec.records.iter().step_by(97) {
+        let trig = controller::Trig::new(&r.q);
         let e = scenario.plant.energy(&trig, &r.w);
         let total = e.kinetic + e.potential;
         assert!((r.energy - total).abs() < 1e-9 * total.abs(), "t = {}", r.t);
     }
     // 5 + 5 steps of 1 s and the stop step
     assert_eq!(run.touch_downs.len(), 11);
-    // the swing foot lands at rest: below 0.01 m/s at every touch-down
+    // the swing foot lands at rest and on the floor: slower than 0.01 m/s, its lowest sole
+    // point within 0.1 mm of the floor
     for td in &run.touch_downs {
         assert!(
             td.touch_down.speed() < 0.01,
             "step {} lands at {} m/s",
             td.step,
             td.touch_down.speed()
+        );
+        assert!(
+            td.sole_height.abs() < 1e-4,
+            "step {} lands with its sole at {} m",
+            td.step,
+            td.sole_height
         );
     }
     // at the end at rest: ω, ω̇ ≈ 0 and the ZMP under the CM (the paper's Fig. 5 after 11 s)
@@ -65,53 +93,109 @@ fn paper_experiment_walks_stops_and_stands() {
     assert!(summary.final_zmp_cm_distance < 1e-3);
 }
 
+/// While it swings in the 0.4 m steps the swing foot never goes below the floor: its lowest
+/// sole point (heel or toe, from the plant's geometry) stays above −1 µm (the landing's
+/// approach to y = 0 from above, integrated at h = 1 ms). In the 0.8 m steps the nearly straight
+/// legs are solved by damped least squares and the foot dips by about 0.12 mm; keeping it out
+/// of the floor there needs the limits of the next issues (knee, swing path), so this test
+/// asserts the 0.4 m phase and measures the rest.
+#[test]
+fn the_swing_foot_stays_above_the_floor_in_the_short_steps() {
+    let (_, rec) = recorded(&Scenario::paper());
+    let short = rec.records.iter().filter(|r| r.phase == 0);
+    let lowest = short.fold(f64::INFINITY, |m, r| m.min(r.swing_sole));
+    assert!(lowest > -1e-6, "lowest swing sole point {lowest} m");
+    let all = rec
+        .records
+        .iter()
+        .fold(f64::INFINITY, |m, r| m.min(r.swing_sole));
+    eprintln!("lowest swing sole point: 0.4 m steps {lowest:e} m, whole run {all:e} m");
+}
+
 /// Sec. 5's study: with the projection off (and the robot assumed not to tip) the ZMP leaves
 /// the footprint in the paper's scenario; with the projection on, it does not.
 #[test]
 fn projection_keeps_the_zmp_inside_where_the_free_gait_leaves_it() {
-    let text = controller::simulation::scenario::PAPER
-        .replace("projection = \"swing-protected\"", "projection = \"off\"")
-        .replace("assume_no_tipping = false", "assume_no_tipping = true");
-    let off = Scenario::from_toml(&text, std::path::Path::new("off.toml")).unwrap();
-    let free = simulate(&off, |_| {});
+    let off = scenario(
+        &[
+            ("projection = \"swing-protected\"", "projection = \"off\""),
+            ("assume_no_tipping = false", "assume_no_tipping = true"),
+        ],
+        "off.toml",
+    );
+    let (_, free) = recorded(&off);
     let outside = free
         .records
         .iter()
-        .filter(|r| !(r.zmp_x >= -0.05 && r.zmp_x <= 0.2))
+        .filter(|r| !(r.zmp_x >= FOOTPRINT[0] && r.zmp_x <= FOOTPRINT[1]))
         .count();
     assert!(
         outside > 0,
         "the free gait should leave the footprint in this scenario"
     );
-    let on = simulate(&Scenario::paper(), |_| {});
+}
+
+/// The paper's own configuration: the perpendicular projection (Fig. 3's point B), the legs
+/// exchanged at the planned end of the step (no landing rule) and no swing-foot apex. It walks
+/// the experiment with the ZMP inside the footprint between ticks too; its touch-downs are
+/// faster than with our swing-protected projection and landing rule: measured 0.049 m/s at most
+/// (README), asserted between 0.02 and 0.06 m/s.
+#[test]
+fn the_papers_configuration_walks_and_lands_faster() {
+    let paper = scenario(
+        &[
+            (
+                "projection = \"swing-protected\"",
+                "projection = \"perpendicular\"",
+            ),
+            ("touch_down_max_delay = 0.05", "touch_down_max_delay = 0.0"),
+            ("swing_height = 0.02", "swing_height = 0.0"),
+        ],
+        "paper-configuration.toml",
+    );
+    let (run, rec) = recorded(&paper);
+    assert_eq!(run.outcome, Outcome::Completed, "{:?}", run.outcome);
     assert!(
-        on.records
+        rec.records
             .iter()
-            .all(|r| r.zmp_x >= -0.05 && r.zmp_x <= 0.2)
+            .all(|r| r.zmp_range[0] >= FOOTPRINT[0] && r.zmp_range[1] <= FOOTPRINT[1])
+    );
+    let fastest = run
+        .touch_downs
+        .iter()
+        .map(|t| t.touch_down.speed())
+        .fold(0.0, f64::max);
+    assert!(
+        (0.02..0.06).contains(&fastest),
+        "fastest touch-down {fastest} m/s"
     );
 }
 
 /// A robot that is not the controller's model (the `heavy` plant under the `paper` controller)
-/// falls; the run ends cleanly with the time, the reason and the state, and its records up to
-/// then.
+/// falls; the run ends cleanly with the time, a physical fall variant and the state.
 #[test]
 fn model_mismatch_ends_in_a_reported_fall() {
-    let text =
-        controller::simulation::scenario::PAPER.replace("# plant = \"paper\"", "plant = \"heavy\"");
-    let s = Scenario::from_toml(&text, std::path::Path::new("mismatch.toml")).unwrap();
-    let run = simulate(&s, |_| {});
-    let Outcome::Fell { t, reason, state } = &run.outcome else {
+    let s = scenario(
+        &[("# plant = \"paper\"", "plant = \"heavy\"")],
+        "mismatch.toml",
+    );
+    let (run, rec) = recorded(&s);
+    let Outcome::Fell { t, fall, state } = &run.outcome else {
         panic!("expected a fall, got {:?}", run.outcome);
     };
     assert!(*t > 0.5 && *t < 13.0, "{t}");
     assert!(
-        reason.contains("lift-off") || reason.contains("tipping") || reason.contains("collapse"),
-        "{reason}"
+        matches!(
+            fall,
+            Fall::LiftOff { .. } | Fall::Tipping { .. } | Fall::Collapse { .. }
+        ),
+        "{fall:?}"
     );
     assert!(state.is_finite());
-    assert!((run.records.last().unwrap().t - t).abs() < 2e-3);
+    assert!((rec.records.last().unwrap().t - t).abs() < 2e-3);
     let summary = Summary::new(&s, &run);
-    assert!(summary.fell.fell && summary.fell.reason.as_deref() == Some(reason.as_str()));
+    assert!(summary.fell.fell && summary.fell.kind == Some(fall.kind()));
+    assert_eq!(summary.fell.reason, Some(fall.to_string()));
 }
 
 /// The default integrator step is converged: over the whole walk, halving h (two plant steps
@@ -124,20 +208,49 @@ fn halving_the_integrator_step_changes_the_walk_by_less_than_a_microradian() {
         substeps: 2,
         ..base.clone()
     };
-    let (a, b) = (simulate(&base, |_| {}), simulate(&half, |_| {}));
+    let ((a, ra), (b, rb)) = (recorded(&base), recorded(&half));
     assert_eq!(a.outcome, Outcome::Completed);
     assert_eq!(b.outcome, Outcome::Completed);
-    assert_eq!(a.records.len(), b.records.len());
-    let ticks = |r: &controller::simulation::run::Run| -> Vec<f64> {
-        r.touch_downs.iter().map(|t| t.t).collect()
-    };
+    assert_eq!(ra.records.len(), rb.records.len());
+    let ticks = |r: &Run| -> Vec<f64> { r.touch_downs.iter().map(|t| t.t).collect() };
     assert_eq!(ticks(&a), ticks(&b));
-    let worst = a
+    let worst = ra
         .records
         .iter()
-        .zip(&b.records)
+        .zip(&rb.records)
         .flat_map(|(x, y)| x.q.iter().zip(&y.q).map(|(p, q)| (p - q).abs()))
         .fold(0.0, f64::max);
     assert!(worst < 1e-6, "max |Δq| = {worst} rad");
     eprintln!("h = 1 ms vs 0.5 ms: max |Δq| = {worst:e} rad");
+}
+
+/// The summary is computed while the run streams: its means equal the means over the kept
+/// records of the same steps.
+#[test]
+fn streamed_summary_equals_the_summary_of_the_records() {
+    let scenario = Scenario::paper();
+    let (run, rec) = recorded(&scenario);
+    let summary = Summary::new(&scenario, &run);
+    // phase 1: whole steps after its first
+    let steps: Vec<usize> = {
+        let mut s: Vec<usize> = rec
+            .records
+            .iter()
+            .filter(|r| r.phase == 1)
+            .map(|r| r.step)
+            .collect();
+        s.dedup();
+        s
+    };
+    let settled: Vec<_> = rec
+        .records
+        .iter()
+        .filter(|r| {
+            steps[1..].contains(&r.step) && run.touch_downs.iter().any(|t| t.step == r.step)
+        })
+        .collect();
+    let mean = settled.iter().map(|r| r.pelvis[2]).sum::<f64>() / settled.len() as f64;
+    let streamed = summary.phases[1].mean_pelvis_vx.unwrap();
+    assert!((mean - streamed).abs() < 1e-12, "{mean} vs {streamed}");
+    assert_eq!(summary.phases[1].steps, steps.len());
 }

@@ -73,6 +73,17 @@ pub enum CodegenError {
         /// What could not be emitted (a non-finite or complex constant, an unknown function...).
         what: String,
     },
+    /// A function's layout does not match the runtime struct it is returned as (the contract
+    /// of `emit/runtime.rs`): a derivation that would not compile against the runtime.
+    #[error("model `{model}`, function `{function}`: breaks the runtime contract: {what}")]
+    Contract {
+        /// The model's name.
+        model: String,
+        /// The generated function.
+        function: String,
+        /// Which record and which fields differ.
+        what: String,
+    },
     /// The emitted tokens do not parse as Rust (a bug in the emitter).
     #[error("model `{model}`: the generated code does not parse: {message}")]
     Parse {

@@ -125,7 +125,7 @@ impl Model {
             .unwrap_or_else(|| PathBuf::from("<model>"));
         let raw: ModelFile = toml::from_str(text).map_err(|e| ModelError::Syntax {
             file: file.clone(),
-            message: describe_toml_error(text, &e),
+            message: e.to_string().trim_end().to_string(), // toml names line and column
         })?;
         let check = Checker { file: &file };
         if !is_identifier(&raw.name) {
@@ -285,19 +285,6 @@ fn is_identifier(s: &str) -> bool {
             s,
             "self" | "super" | "crate" | "mod" | "fn" | "type" | "impl"
         )
-}
-
-/// Formats a TOML error with line and column, as `line L, column C: message`.
-pub(crate) fn describe_toml_error(text: &str, e: &toml::de::Error) -> String {
-    match e.span() {
-        Some(span) => {
-            let before = &text[..span.start.min(text.len())];
-            let line = before.matches('\n').count() + 1;
-            let column = before.len() - before.rfind('\n').map(|i| i + 1).unwrap_or(0) + 1;
-            format!("line {line}, column {column}: {}", e.message())
-        }
-        None => e.message().to_string(),
-    }
 }
 
 fn sha256_hex(bytes: &[u8]) -> String {

@@ -8,7 +8,7 @@ use symbolica::domains::rational::Rational;
 use symbolica::evaluate::{Instruction, OptimizationSettings, Slot};
 
 use crate::error::CodegenError;
-use crate::ir::FunctionIr;
+use crate::ir::{FunctionIr, Quantity};
 
 /// An operand of an instruction.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -107,7 +107,10 @@ pub fn optimise(
     params: &[Atom],
     settings: &Settings,
 ) -> Result<Program, CodegenError> {
-    let hot = matches!(function.name, "tick_terms" | "mass_matrix" | "forces");
+    let hot = matches!(
+        function.name,
+        Quantity::TickTerms | Quantity::MassMatrix | Quantity::Forces
+    );
     let iterations = if hot {
         settings.hot_horner_iterations
     } else {
@@ -123,13 +126,13 @@ pub fn optimise(
         .build()
         .map_err(|e| CodegenError::Evaluator {
             model: model.into(),
-            function: function.name.into(),
+            function: format!("{:?}", function.name),
             message: e.to_string(),
         })?;
     let exported = evaluator.export_instructions();
     let err = |what: String| CodegenError::Emit {
         model: model.into(),
-        function: function.name.into(),
+        function: format!("{:?}", function.name),
         what,
     };
     let constants: Vec<f64> = exported

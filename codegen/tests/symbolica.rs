@@ -69,7 +69,7 @@ fn optimised_programs_equal_symbolica_evaluation() {
                     assert!(
                         (a - b).abs() <= 1e-9 * (1.0 + b.abs()),
                         "{}: output {i}: {a} vs {b}",
-                        f.name
+                        biped_codegen::emit::runtime::function_name(f.name)
                     );
                 }
             }

@@ -18,7 +18,7 @@ use crate::blocks::geometric_parameters::{
 };
 use crate::blocks::inverse_dynamics::inverse_dynamics;
 use crate::blocks::inverse_kinematics::{EPSILON, joint_accelerations};
-use crate::blocks::nonlinear_ctrl::{Projection, ZmpControl, nonlinear_ctrl_with_jacobian};
+use crate::blocks::nonlinear_ctrl::{Projection, ZmpControl, nonlinear_ctrl};
 use crate::model::{BipedModel, DOF, TickTerms, Trig};
 
 /// Settings of the controller.
@@ -81,7 +81,7 @@ pub struct Tick {
     /// Whether the acceleration solve was damped (a knee nearly straight).
     pub ik_damped: bool,
     /// Determinant and squared Frobenius norm of the stance and swing leg Jacobian blocks
-    /// (see [`crate::blocks::inverse_kinematics::JointAccelerations::sigma_min`]).
+    /// (see [`crate::JointAccelerations::sigma_min`]).
     pub leg_blocks: [(f64, f64); 2],
 }
 
@@ -154,8 +154,11 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
         let task = self.next_task;
         let trunk = self.trunk_angle(task.pelvis_height);
         let last = self.plan.targets.duration;
-        let targets = geometric_parameters(&task, trunk, last);
+        let mut targets = geometric_parameters(&task, trunk, last);
         let standing = previous_was_stop && task.step_size == 0.0;
+        if standing {
+            targets.swing_height = 0.0; // a standing biped lifts no foot
+        }
         self.plan = StepPlan {
             index,
             start: t,
@@ -164,20 +167,6 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
             targets,
             standing,
         };
-    }
-
-    /// The target (x1, v1) of task coordinate `i` and the remaining time to reach it, at `t`.
-    #[inline]
-    fn target(&self, i: usize, t: f64) -> (f64, f64, f64) {
-        let p = &self.plan;
-        let g = &p.targets;
-        if i == 4 && g.swing_height > 0.0 && !p.standing {
-            let mid = 0.5 * (p.start + p.end);
-            if t < mid {
-                return (g.swing_height, 0.0, mid - t);
-            }
-        }
-        (g.position[i], g.velocity[i], p.end - t)
     }
 
     /// One control tick at time `t` (s) for joint angles `q` (rad) and rates `w` (rad/s).
@@ -198,7 +187,10 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
         let mut rhs = [0.0; DOF];
         let end = Horizon::new(self.plan.end - t, self.config.dt_min);
         for i in 0..DOF {
-            let (x1, v1, dt) = self.target(i, t);
+            let (x1, v1, dt) = self
+                .plan
+                .targets
+                .target(i, t, self.plan.start, self.plan.end);
             let horizon = if dt == self.plan.end - t {
                 end
             } else {
@@ -209,13 +201,13 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
         }
         let ik = joint_accelerations(&terms.jacobian, &rhs, self.config.ik_epsilon);
         let p = self.model.parameters();
-        let zmp = nonlinear_ctrl_with_jacobian(
+        let zmp = nonlinear_ctrl(
             &terms.zmp,
             &ik.dw,
             p.footprint_min + self.config.zmp_margin,
             p.footprint_max - self.config.zmp_margin,
             self.config.projection,
-            Some(&terms.jacobian),
+            &terms.jacobian,
         );
         let torques = inverse_dynamics(&terms.mass, &terms.forces, &zmp.dw);
         Tick {

@@ -16,7 +16,7 @@ pub const DOF: usize = 6;
 
 /// Sines, cosines and values of the six absolute body angles θ_k = q_1 + … + q_k, rad.
 ///
-/// Computed once per control tick ([`Trig::new`], six [`crate::trig::sin_cos`] calls) and
+/// Computed once per control tick ([`Trig::new`], six [`crate::sin_cos`] calls) and
 /// passed to every generated function, which are then plain arithmetic.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Trig {
@@ -42,7 +42,7 @@ impl Trig {
 impl Trig {
     /// The sines and cosines at q + dq from those at q (`self`), by the angle-addition
     /// formulas with the sines and cosines of the small increments Δθ_k of the absolute angles
-    /// ([`crate::trig::sin_cos_small_n`]: no range reduction, short polynomials): cheaper than
+    /// (no range reduction, short Taylor polynomials): cheaper than
     /// [`Trig::new`] for an integrator stage, and as accurate (a few ulp, tested). Falls back
     /// to [`Trig::new`] when some |Δθ_k| > 1/8 rad.
     #[inline]
@@ -176,8 +176,34 @@ impl ZmpPlane {
     /// x of the zero-moment point, m relative to O, or `None` when F_y ≤ 0.
     #[inline]
     pub fn zmp_at(&self, dw: &[f64; DOF]) -> Option<f64> {
-        let fy = self.vertical_at(dw);
-        (fy > 0.0).then(|| self.moment_at(dw) / fy)
+        zmp(self.moment_at(dw), self.vertical_at(dw))
+    }
+}
+
+/// The zero-moment point x_zmp = M_O / F_y (m, relative to O) of a ground reaction with moment
+/// `moment` about O (N m) and vertical force `vertical` (N); `None` when F_y ≤ 0 (or NaN):
+/// the foot would lift and no ZMP exists. The one definition every part of the project uses.
+#[inline]
+pub fn zmp(moment: f64, vertical: f64) -> Option<f64> {
+    (vertical > 0.0).then(|| moment / vertical)
+}
+
+/// The vertical ground reaction as an affine function of the absolute angular accelerations
+/// θ̈_k = ω̇_1 + … + ω̇_k (the output of [`BipedModel::absolute_vertical_reaction`]):
+/// F_y = vertical·θ̈ + vertical0, N. The plant's integrator stages have θ̈ at hand.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct VerticalReaction {
+    /// ∂F_y/∂θ̈_k, N s², body k = 1..6.
+    pub vertical: [f64; DOF],
+    /// F_y at θ̈ = 0, N.
+    pub vertical0: f64,
+}
+
+impl VerticalReaction {
+    /// F_y, N, for absolute angular accelerations `ddtheta` (rad/s²).
+    #[inline]
+    pub fn at(&self, ddtheta: &[f64; DOF]) -> f64 {
+        dot(&self.vertical, ddtheta) + self.vertical0
     }
 }
 
@@ -311,6 +337,9 @@ pub trait BipedModel: Sync {
     fn absolute_mass_matrix(&self, trig: &Trig) -> [[f64; DOF]; DOF];
     /// f_θ(q, ω), N m, per body k: f_θ,k = f_k − f_(k+1) (f_7 = 0), so that M_θ θ̈ = f_θ + T_θ.
     fn absolute_forces(&self, trig: &Trig, w: &[f64; DOF]) -> [f64; DOF];
+    /// The vertical ground reaction in the absolute angular accelerations θ̈ (see
+    /// [`VerticalReaction`]).
+    fn absolute_vertical_reaction(&self, trig: &Trig, w: &[f64; DOF]) -> VerticalReaction;
     /// Ground-reaction (ZMP) coefficients.
     fn zmp_coefficients(&self, trig: &Trig, w: &[f64; DOF]) -> ZmpCoefficients;
     /// Centre of mass, relative to O.

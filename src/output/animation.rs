@@ -7,16 +7,20 @@
 
 use std::path::{Path, PathBuf};
 
-use controller::simulation::run::Run;
-use controller::simulation::scenario::Scenario;
+use simulation::{Record, Scenario};
 
 use super::figures::stick;
+use crate::error::CliError;
 
 const TEMPLATE: &str = include_str!("walk.html");
 
 /// Writes `walk.html` into `dir`, with one frame every `frame_dt` s of the run.
-pub fn write(scenario: &Scenario, run: &Run, dir: &Path, frame_dt: f64) -> Result<PathBuf, String> {
-    let recs = &run.records;
+pub fn write(
+    scenario: &Scenario,
+    recs: &[Record],
+    dir: &Path,
+    frame_dt: f64,
+) -> Result<PathBuf, CliError> {
     let dt = recs.get(1).map_or(1e-3, |r| r.t - recs[0].t).max(1e-6);
     let every = ((frame_dt / dt).round() as usize).max(1);
     let p = scenario.plant.parameters();
@@ -62,6 +66,9 @@ pub fn write(scenario: &Scenario, run: &Run, dir: &Path, frame_dt: f64) -> Resul
         .replace("/*FRAMES*/[]", &frames)
         .replace("/*META*/{}", &meta);
     let path = dir.join("walk.html");
-    std::fs::write(&path, html).map_err(|e| format!("{}: cannot write: {e}", path.display()))?;
+    std::fs::write(&path, html).map_err(|e| CliError::Write {
+        path: path.clone(),
+        message: e.to_string(),
+    })?;
     Ok(path)
 }

@@ -1,8 +1,13 @@
-//! `trajectory.csv`: one row per controller tick, with a header.
+//! `trajectory.csv`: one row per controller tick (or per N ticks), with a header, written as
+//! the run goes.
 
 use std::io::Write;
 
-use controller::simulation::run::Run;
+use simulation::Record;
+
+/// An upper estimate of one row's length, bytes (the default walk's rows average about 455
+/// bytes, the longest 480), for refusing outputs that would be too large before the run.
+pub const BYTES_PER_ROW: u64 = 500;
 
 /// The column names, in order.
 pub fn header() -> String {
@@ -16,6 +21,8 @@ pub fn header() -> String {
     h.extend(
         [
             "zmp_x",
+            "zmp_lo",
+            "zmp_hi",
             "cm_x",
             "cm_y",
             "cm_vx",
@@ -25,8 +32,12 @@ pub fn header() -> String {
             "trunk_angle",
             "foot_x",
             "foot_y",
+            "foot_vx",
+            "foot_vy",
+            "swing_sole",
             "projection",
             "fy",
+            "fy_min",
             "ik_damped",
             "sigma_stance",
             "sigma_swing",
@@ -38,37 +49,76 @@ pub fn header() -> String {
     h.join(",")
 }
 
-/// Writes the trajectory of `run` as CSV to `out`.
-pub fn write(run: &Run, out: &mut impl Write) -> std::io::Result<()> {
-    writeln!(out, "{}", header())?;
-    for r in &run.records {
-        write!(out, "{:.4},{},{},{:.6}", r.t, r.step, r.stance, r.stance_x)?;
-        for v in r.q.iter().chain(&r.w) {
-            write!(out, ",{v:.9}")?;
-        }
-        for v in &r.torques {
-            write!(out, ",{v:.6}")?;
-        }
-        let rest = [
-            r.zmp_x,
-            r.cm[0],
-            r.cm[1],
-            r.cm[2],
-            r.pelvis[0],
-            r.pelvis[1],
-            r.pelvis[2],
-            r.trunk_angle,
-            r.foot[0],
-            r.foot[1],
-        ];
-        for v in rest {
-            write!(out, ",{v:.9}")?;
-        }
-        writeln!(
-            out,
-            ",{},{:.6},{},{:.6},{:.6},{:.6}",
-            r.projection, r.fy, r.ik_damped as u8, r.sigma_min[0], r.sigma_min[1], r.energy
-        )?;
+/// Writes one row of `r`.
+fn row(out: &mut impl Write, r: &Record) -> std::io::Result<()> {
+    write!(out, "{:.4},{},{},{:.6}", r.t, r.step, r.stance, r.stance_x)?;
+    for v in r.q.iter().chain(&r.w) {
+        write!(out, ",{v:.9}")?;
     }
-    Ok(())
+    for v in &r.torques {
+        write!(out, ",{v:.6}")?;
+    }
+    let rest = [
+        r.zmp_x,
+        r.zmp_range[0],
+        r.zmp_range[1],
+        r.cm[0],
+        r.cm[1],
+        r.cm[2],
+        r.pelvis[0],
+        r.pelvis[1],
+        r.pelvis[2],
+        r.trunk_angle,
+        r.foot[0],
+        r.foot[1],
+        r.foot_velocity[0],
+        r.foot_velocity[1],
+        r.swing_sole,
+    ];
+    for v in rest {
+        write!(out, ",{v:.9}")?;
+    }
+    writeln!(
+        out,
+        ",{},{:.6},{:.6},{},{:.6},{:.6},{:.6}",
+        r.projection, r.fy, r.fy_min, r.ik_damped as u8, r.sigma_min[0], r.sigma_min[1], r.energy
+    )
+}
+
+/// Streams rows to `out`, one in `every` records; the first write error is kept and
+/// returned by [`Writer::finish`] (later records are then dropped).
+pub struct Writer<W: Write> {
+    out: W,
+    every: u64,
+    seen: u64,
+    error: Option<std::io::Error>,
+}
+
+impl<W: Write> Writer<W> {
+    /// A writer that has written the header.
+    pub fn new(mut out: W, every: u64) -> Writer<W> {
+        let error = writeln!(out, "{}", header()).err();
+        Writer {
+            out,
+            every: every.max(1),
+            seen: 0,
+            error,
+        }
+    }
+
+    /// Writes `r` if it is one of every `every`.
+    pub fn record(&mut self, r: &Record) {
+        if self.error.is_none() && self.seen.is_multiple_of(self.every) {
+            self.error = row(&mut self.out, r).err();
+        }
+        self.seen += 1;
+    }
+
+    /// Flushes; the first error, if any.
+    pub fn finish(mut self) -> std::io::Result<()> {
+        match self.error.take() {
+            Some(e) => Err(e),
+            None => self.out.flush(),
+        }
+    }
 }

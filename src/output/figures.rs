@@ -4,9 +4,10 @@
 
 use std::path::{Path, PathBuf};
 
-use controller::model::Trig;
-use controller::simulation::run::{Record, Run};
-use controller::simulation::scenario::Scenario;
+use controller::Trig;
+use simulation::{Record, Scenario};
+
+use crate::error::CliError;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::FontStyle;
@@ -45,19 +46,19 @@ macro_rules! both {
     ($dir:expr, $stem:expr, $size:expr, |$root:ident| $draw:expr) => {{
         let svg = $dir.join(format!("{}.svg", $stem));
         let png = $dir.join(format!("{}.png", $stem));
+        let failed = |path: &PathBuf| {
+            let path = path.clone();
+            move |message: String| CliError::Write { path, message }
+        };
         {
             let $root = SVGBackend::new(&svg, $size).into_drawing_area();
-            $draw?;
-            $root
-                .present()
-                .map_err(|e| format!("{}: cannot write: {e}", svg.display()))?;
+            $draw.map_err(failed(&svg))?;
+            $root.present().map_err(|e| failed(&svg)(e.to_string()))?;
         }
         {
             let $root = BitMapBackend::new(&png, $size).into_drawing_area();
-            $draw?;
-            $root
-                .present()
-                .map_err(|e| format!("{}: cannot write: {e}", png.display()))?;
+            $draw.map_err(failed(&png))?;
+            $root.present().map_err(|e| failed(&png)(e.to_string()))?;
         }
         vec![svg, png]
     }};
@@ -135,13 +136,12 @@ fn draw_chart<DB: DrawingBackend>(
     Ok(())
 }
 
-fn series(run: &Run, name: &str, color: RGBColor, f: impl Fn(&Record) -> f64) -> Series {
-    let every = (run.records.len() / 4000).max(1);
+fn series(records: &[Record], name: &str, color: RGBColor, f: impl Fn(&Record) -> f64) -> Series {
+    let every = (records.len() / 4000).max(1);
     Series {
         name: name.into(),
         color,
-        points: run
-            .records
+        points: records
             .iter()
             .step_by(every)
             .map(|r| (r.t, f(r)))
@@ -152,8 +152,8 @@ fn series(run: &Run, name: &str, color: RGBColor, f: impl Fn(&Record) -> f64) ->
 }
 
 /// The times at which a new phase's parameters took effect (at a step start).
-fn phase_changes(run: &Run) -> Vec<f64> {
-    run.records
+fn phase_changes(records: &[Record]) -> Vec<f64> {
+    records
         .windows(2)
         .filter(|w| w[0].phase != w[1].phase)
         .map(|w| w[1].t)
@@ -177,10 +177,9 @@ pub fn stick(scenario: &Scenario, r: &Record) -> Vec<Vec<(f64, f64)>> {
 fn draw_walk<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     scenario: &Scenario,
-    run: &Run,
+    recs: &[Record],
 ) -> Result<(), String> {
     root.fill(&WHITE).map_err(err)?;
-    let recs = &run.records;
     let x_min = recs
         .iter()
         .map(|r| r.stance_x)
@@ -243,9 +242,9 @@ fn draw_walk<DB: DrawingBackend>(
 }
 
 /// Draws the four figures into `dir`; returns the files written.
-pub fn write(scenario: &Scenario, run: &Run, dir: &Path) -> Result<Vec<PathBuf>, String> {
+pub fn write(scenario: &Scenario, run: &[Record], dir: &Path) -> Result<Vec<PathBuf>, CliError> {
     register_font();
-    if run.records.is_empty() {
+    if run.is_empty() {
         return Ok(vec![]);
     }
     let mut files = Vec::new();

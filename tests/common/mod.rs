@@ -2,7 +2,7 @@
 //! (no generated code): used as an oracle by the tests.
 #![allow(dead_code)]
 
-use controller::model::{BipedModel, DOF, ModelParameters};
+use controller::{BipedModel, DOF, ModelParameters};
 
 /// Unit vector of a segment at absolute angle `a`: from its lower to its upper joint at a = 0.
 fn e(a: f64) -> [f64; 2] {

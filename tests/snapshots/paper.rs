@@ -18,6 +18,7 @@
 //   absolute_mass_matrix    24 /    54 /   0
 //   absolute_forces       47 /    76 /   0
 //   zmp_coefficients     169 /   191 /   0
+//   absolute_vertical_reaction    11 /    24 /   0
 //   centre_of_mass        26 /    31 /   0
 //   energy                51 /    83 /   0
 //   body_points           16 /    15 /   0
@@ -1122,6 +1123,60 @@ pub fn zmp_coefficients(
         horizontal0: o20,
     }
 }
+/// Vertical ground reaction on the stance foot as an affine function of the absolute angular accelerations θ̈_k = ω̇_1 + … + ω̇_k (body k = 1..6): F_y = vertical·θ̈ + vertical0 (N; vertical in N s²).
+///
+/// Inputs: `trig`, the sines, cosines and values of the absolute angles θ_k = q_1 + … + q_k (k = 1..6, see `Trig`); `w`, the joint rates ω_1..ω_6 in rad/s.
+///
+/// Generated: 11 additions, 24 multiplications, 0 divisions, no trigonometric calls.
+#[inline]
+#[must_use]
+#[allow(clippy::all, clippy::pedantic, unused_parens)]
+pub fn absolute_vertical_reaction(
+    trig: &crate::model::Trig,
+    w: &[f64; 6],
+) -> crate::model::VerticalReaction {
+    let s1 = trig.sin[0];
+    let s2 = trig.sin[1];
+    let s3 = trig.sin[2];
+    let s4 = trig.sin[3];
+    let s5 = trig.sin[4];
+    let s6 = trig.sin[5];
+    let c1 = trig.cos[0];
+    let c2 = trig.cos[1];
+    let c3 = trig.cos[2];
+    let c4 = trig.cos[3];
+    let c5 = trig.cos[4];
+    let c6 = trig.cos[5];
+    let r1 = w[0];
+    let r2 = r1 + w[1];
+    let r3 = r2 + w[2];
+    let r4 = r3 + w[3];
+    let r5 = r4 + w[4];
+    let r6 = r5 + w[5];
+    let o0 = s1 * (-33.85f64);
+    let o1 = s2 * (-31.35f64);
+    let o2 = s3 * (-25f64);
+    let o3 = s4 * 3.85f64;
+    let o4 = s5 * 1.35f64;
+    let o5 = c6 * 0.015f64;
+    let o6 = r6 * r6;
+    let o6 = s6 * (-0.015f64) * o6;
+    let t7 = r1 * r1;
+    let t7 = c1 * (-33.85f64) * t7;
+    let t8 = r2 * r2;
+    let t8 = c2 * (-31.35f64) * t8;
+    let t9 = r3 * r3;
+    let t9 = c3 * (-25f64) * t9;
+    let t10 = r4 * r4;
+    let t10 = c4 * 3.85f64 * t10;
+    let t11 = r5 * r5;
+    let t11 = c5 * 1.35f64 * t11;
+    let o6 = 690.624f64 + o6 + t7 + t8 + t9 + t10 + t11;
+    crate::model::VerticalReaction {
+        vertical: [o0, o1, o2, o3, o4, o5],
+        vertical0: o6,
+    }
+}
 /// Centre of mass of all seven bodies relative to O: position (x, y) in m and velocity (vx, vy) in m/s.
 ///
 /// Inputs: `trig`, the sines, cosines and values of the absolute angles θ_k = q_1 + … + q_k (k = 1..6, see `Trig`); `w`, the joint rates ω_1..ω_6 in rad/s.
@@ -1995,6 +2050,13 @@ impl crate::model::BipedModel for Paper {
         w: &[f64; 6],
     ) -> crate::model::ZmpCoefficients {
         zmp_coefficients(trig, w)
+    }
+    fn absolute_vertical_reaction(
+        &self,
+        trig: &crate::model::Trig,
+        w: &[f64; 6],
+    ) -> crate::model::VerticalReaction {
+        absolute_vertical_reaction(trig, w)
     }
     fn centre_of_mass(
         &self,

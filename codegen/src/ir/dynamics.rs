@@ -16,7 +16,7 @@ use symbolica::atom::{Atom, AtomCore};
 
 use super::chain::Chain;
 use super::symbols::{DOF, number};
-use super::{BodyMotion, FunctionIr, Outputs, turns};
+use super::{BodyMotion, FunctionIr, Outputs, Quantity, turns};
 use crate::model::Model;
 
 /// M(q) and f(q, ω).
@@ -103,7 +103,7 @@ impl KaneEquations {
     /// `mass_matrix(trig) -> [[f64; 6]; 6]`.
     pub fn mass_matrix_fn(&self) -> FunctionIr {
         self.mass_fn(
-            "mass_matrix",
+            Quantity::MassMatrix,
             "Mass matrix M(q) of eq. (1), kg m², row and column j = joint q_j (q1 stance ankle, \
              q2 stance knee, q3 stance hip, q4 swing hip, q5 swing knee, q6 swing ankle). \
              Symmetric positive definite.",
@@ -113,7 +113,7 @@ impl KaneEquations {
     /// `forces(trig, w) -> [f64; 6]`.
     pub fn forces_fn(&self) -> FunctionIr {
         self.force_fn(
-            "forces",
+            Quantity::Forces,
             "Force vector f(q, ω) of eq. (1), N m, per joint q1..q6: gravity and velocity \
              products (Coriolis, centrifugal), so that M ω̇ = f + T.",
         )
@@ -122,7 +122,7 @@ impl KaneEquations {
     /// `absolute_mass_matrix(trig) -> [[f64; 6]; 6]`, of equations from [`Self::absolute`].
     pub fn absolute_mass_matrix_fn(&self) -> FunctionIr {
         self.mass_fn(
-            "absolute_mass_matrix",
+            Quantity::AbsoluteMassMatrix,
             "Mass matrix M_θ(q) in the absolute angular rates θ̇_k = ω_1 + … + ω_k, kg m², row and \
              column k = body k (stance shank, stance thigh, trunk, swing thigh, swing shank, swing \
              foot): M_θ θ̈ = f_θ + T_θ with T_θ,k = T_k − T_(k+1). Equals Dᵀ M D, where \
@@ -133,21 +133,21 @@ impl KaneEquations {
     /// `absolute_forces(trig, w) -> [f64; 6]`, of equations from [`Self::absolute`].
     pub fn absolute_forces_fn(&self) -> FunctionIr {
         self.force_fn(
-            "absolute_forces",
+            Quantity::AbsoluteForces,
             "Force vector f_θ(q, ω) in the absolute angular rates, N m, per body k = 1..6: \
              f_θ,k = f_k − f_(k+1) (f of `forces`, f_7 = 0), so that M_θ θ̈ = f_θ + T_θ.",
         )
     }
 
     /// The mass matrix as a function of the trigonometry of q (upper triangle as outputs).
-    fn mass_fn(&self, name: &'static str, doc: &str) -> FunctionIr {
+    fn mass_fn(&self, name: Quantity, doc: &str) -> FunctionIr {
         let mut out = Outputs::default();
         let layout = out.symmetric(&self.mass);
         out.finish(name, doc.into(), false, layout)
     }
 
     /// The force vector as a function of the trigonometry of q and the rates ω.
-    fn force_fn(&self, name: &'static str, doc: &str) -> FunctionIr {
+    fn force_fn(&self, name: Quantity, doc: &str) -> FunctionIr {
         let mut out = Outputs::default();
         let layout = out.array(self.forces.iter().cloned());
         out.finish(name, doc.into(), true, layout)

@@ -10,13 +10,13 @@ use symbolica::atom::Atom;
 
 use super::chain::{Chain, Vec2};
 use super::symbols::{DOF, Symbols};
-use super::{FunctionIr, Layout, Outputs};
+use super::{FunctionIr, Layout, Outputs, Quantity};
 
 /// The task coordinates p(q), their Jacobian J = ∂p/∂q and J̇ω.
 pub struct TaskKinematics {
     /// p(q), six expressions.
     pub coordinates: Vec<Atom>,
-    /// J[i][j] = ∂p_i/∂q_j.
+    /// `J[i][j]` = ∂p_i/∂q_j.
     pub jacobian: Vec<Vec<Atom>>,
     /// (J̇ ω)_i = Σ_k Σ_l ∂²p_i/∂θ_k∂θ_l θ̇_k θ̇_l, the acceleration of p_i when ω̇ = 0.
     pub bias: Vec<Atom>,
@@ -53,7 +53,7 @@ impl TaskKinematics {
         let mut out = Outputs::default();
         let layout = out.array(self.coordinates.iter().cloned());
         out.finish(
-            "task_coordinates",
+            Quantity::TaskCoordinates,
             format!(
                 "Task coordinates p(q) relative to the stance ankle O: {TASK_ORDER}. \
                  Units m and rad."
@@ -68,7 +68,7 @@ impl TaskKinematics {
         let mut out = Outputs::default();
         let layout = out.matrix(&self.jacobian);
         out.finish(
-            "task_jacobian",
+            Quantity::TaskJacobian,
             format!(
                 "Task Jacobian J(q) = ∂p/∂q, row i = task coordinate i ({TASK_ORDER}), \
                  column j = joint q_j. Units m/rad (position rows) and 1 (angle rows)."
@@ -83,7 +83,7 @@ impl TaskKinematics {
         let mut out = Outputs::default();
         let layout = out.array(self.bias.iter().cloned());
         out.finish(
-            "task_bias",
+            Quantity::TaskBias,
             format!(
                 "J̇(q, ω) ω: the task accelerations when ω̇ = 0, so that p̈ = J ω̇ + J̇ω. \
                  Order as the task coordinates ({TASK_ORDER}); units m/s² and rad/s²."
@@ -118,7 +118,7 @@ pub fn body_points_fn(chain: &Chain) -> FunctionIr {
             .collect(),
     );
     out.finish(
-        "body_points",
+        Quantity::BodyPoints,
         "Points of the stick figure, (x, y) in m relative to the stance ankle O: \
          [stance knee, hip, trunk top, swing knee, swing ankle, swing heel, swing toe, \
          swing foot centre of mass]. The stance ankle is (0, 0); the stance foot is fixed."

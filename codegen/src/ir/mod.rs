@@ -1,6 +1,6 @@
 //! The derivation (the IR): symbolic expressions of every generated function, before optimisation.
 //!
-//! [`derive`] turns a [`Model`] into a list of [`FunctionIr`]: for each function to be generated,
+//! [`derive()`] turns a [`Model`] into a list of [`FunctionIr`]: for each function to be generated,
 //! its name, documentation, inputs and output expressions (Symbolica atoms in the symbols of
 //! [`symbols::Symbols`]) and the layout of its return value. Nothing here knows about Rust
 //! syntax; [`crate::emit`] does, as bindgen keeps `ir/` apart from `codegen/`.
@@ -17,6 +17,92 @@ use crate::model::Model;
 use chain::Chain;
 use symbols::Symbols;
 
+/// What a generated function computes. The emitter gives it its Rust name
+/// ([`crate::emit::runtime`]); the derivation knows none.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Quantity {
+    /// The six task coordinates p(q).
+    TaskCoordinates,
+    /// J = ∂p/∂q.
+    TaskJacobian,
+    /// J̇ω.
+    TaskBias,
+    /// M(q) of eq. (1).
+    MassMatrix,
+    /// f(q, ω) of eq. (1).
+    Forces,
+    /// M_θ(q), the mass matrix in the absolute angular rates.
+    AbsoluteMassMatrix,
+    /// f_θ(q, ω), the force vector in the absolute angular rates.
+    AbsoluteForces,
+    /// The vertical ground reaction as an affine function of the absolute angular accelerations.
+    AbsoluteVerticalReaction,
+    /// The ground-reaction (ZMP) coefficients.
+    ZmpCoefficients,
+    /// The centre of mass and its velocity.
+    CentreOfMass,
+    /// Kinetic and potential energy.
+    Energy,
+    /// The stick-figure points.
+    BodyPoints,
+    /// Everything of one control tick, with shared subexpressions.
+    TickTerms,
+}
+
+/// A group of named outputs returned together (the emitter maps it to a runtime struct).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Record {
+    /// p, J, J̇ω, M, f and the ZMP plane of one tick.
+    TickTerms,
+    /// Moment and vertical-force coefficients of the ground reaction.
+    ZmpPlane,
+    /// Moment, vertical and horizontal ground-reaction coefficients.
+    ZmpCoefficients,
+    /// Vertical ground-reaction coefficients in the absolute angular accelerations.
+    VerticalReaction,
+    /// Centre-of-mass position and velocity.
+    CentreOfMass,
+    /// Kinetic and potential energy.
+    Energy,
+}
+
+/// A named member of a [`Record`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Field {
+    /// Task coordinates p.
+    Task,
+    /// Task Jacobian J.
+    Jacobian,
+    /// J̇ω.
+    TaskBias,
+    /// Mass matrix M.
+    Mass,
+    /// Force vector f.
+    Forces,
+    /// ZMP-plane coefficients.
+    Zmp,
+    /// ∂M_O/∂ω̇.
+    Moment,
+    /// M_O at zero acceleration.
+    Moment0,
+    /// ∂F_y/∂ω̇ (or ∂F_y/∂θ̈).
+    Vertical,
+    /// F_y at zero acceleration.
+    Vertical0,
+    /// ∂F_x/∂ω̇.
+    Horizontal,
+    /// F_x at zero acceleration.
+    Horizontal0,
+    /// A position.
+    Position,
+    /// A velocity.
+    Velocity,
+    /// Kinetic energy.
+    Kinetic,
+    /// Potential energy.
+    Potential,
+}
+
 /// How the flat list of output values is assembled into the function's return value.
 #[derive(Debug, Clone)]
 pub enum Layout {
@@ -24,14 +110,14 @@ pub enum Layout {
     Value(usize),
     /// A fixed-size array of the given elements.
     Array(Vec<Layout>),
-    /// A struct of the runtime crate's model module, named, with named fields.
-    Struct(&'static str, Vec<(&'static str, Layout)>),
+    /// A record of named members.
+    Struct(Record, Vec<(Field, Layout)>),
 }
 
 /// One function to generate.
 pub struct FunctionIr {
-    /// Rust name of the function.
-    pub name: &'static str,
+    /// What it computes.
+    pub name: Quantity,
     /// Documentation: what it computes, frame, units, order of outputs.
     pub doc: String,
     /// Whether the function takes the joint rates ω (besides the trigonometry of q).
@@ -91,7 +177,7 @@ impl Outputs {
     /// Finishes a function.
     pub fn finish(
         self,
-        name: &'static str,
+        name: Quantity,
         doc: String,
         uses_rates: bool,
         layout: Layout,
@@ -164,6 +250,7 @@ pub fn derive(model: &Model) -> Derivation {
         absolute.absolute_mass_matrix_fn(),
         absolute.absolute_forces_fn(),
         zmp.zmp_fn(),
+        zmp.absolute_vertical_fn(),
         zmp.centre_of_mass_fn(),
         zmp::energy_fn(model, &chain, &motions),
         kinematics::body_points_fn(&chain),
@@ -187,7 +274,7 @@ fn tick_terms_fn(
     let forces = out.array(dynamics.forces.iter().cloned());
     let zmp_layout = zmp.plane_layout(&mut out);
     out.finish(
-        "tick_terms",
+        Quantity::TickTerms,
         "Every model term of one control tick, computed together with shared subexpressions: \
          task coordinates, task Jacobian J, J̇ω, mass matrix M, forces f and the ZMP-plane \
          coefficients (moment and vertical force). Each field equals the function of the same \
@@ -195,14 +282,14 @@ fn tick_terms_fn(
             .into(),
         true,
         Layout::Struct(
-            "TickTerms",
+            Record::TickTerms,
             vec![
-                ("task", task),
-                ("jacobian", jacobian),
-                ("task_bias", bias),
-                ("mass", mass),
-                ("forces", forces),
-                ("zmp", zmp_layout),
+                (Field::Task, task),
+                (Field::Jacobian, jacobian),
+                (Field::TaskBias, bias),
+                (Field::Mass, mass),
+                (Field::Forces, forces),
+                (Field::Zmp, zmp_layout),
             ],
         ),
     )

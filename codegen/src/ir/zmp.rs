@@ -15,7 +15,7 @@ use symbolica::atom::{Atom, AtomCore};
 
 use super::chain::Chain;
 use super::symbols::{DOF, number};
-use super::{BodyMotion, FunctionIr, Layout, Outputs, turns};
+use super::{BodyMotion, Field, FunctionIr, Layout, Outputs, Quantity, Record, turns};
 use crate::model::Model;
 
 /// The ground-reaction coefficients and the centre of mass.
@@ -84,14 +84,17 @@ impl GroundReaction {
     /// Adds the ZMP coefficients to `out`, as a `ZmpCoefficients` struct.
     pub fn zmp_layout(&self, out: &mut Outputs) -> Layout {
         Layout::Struct(
-            "ZmpCoefficients",
+            Record::ZmpCoefficients,
             vec![
-                ("moment", out.array(self.moment.iter().cloned())),
-                ("moment0", out.value(self.moment0.clone())),
-                ("vertical", out.array(self.vertical.iter().cloned())),
-                ("vertical0", out.value(self.vertical0.clone())),
-                ("horizontal", out.array(self.horizontal.iter().cloned())),
-                ("horizontal0", out.value(self.horizontal0.clone())),
+                (Field::Moment, out.array(self.moment.iter().cloned())),
+                (Field::Moment0, out.value(self.moment0.clone())),
+                (Field::Vertical, out.array(self.vertical.iter().cloned())),
+                (Field::Vertical0, out.value(self.vertical0.clone())),
+                (
+                    Field::Horizontal,
+                    out.array(self.horizontal.iter().cloned()),
+                ),
+                (Field::Horizontal0, out.value(self.horizontal0.clone())),
             ],
         )
     }
@@ -100,12 +103,12 @@ impl GroundReaction {
     /// `ZmpPlane` struct.
     pub fn plane_layout(&self, out: &mut Outputs) -> Layout {
         Layout::Struct(
-            "ZmpPlane",
+            Record::ZmpPlane,
             vec![
-                ("moment", out.array(self.moment.iter().cloned())),
-                ("moment0", out.value(self.moment0.clone())),
-                ("vertical", out.array(self.vertical.iter().cloned())),
-                ("vertical0", out.value(self.vertical0.clone())),
+                (Field::Moment, out.array(self.moment.iter().cloned())),
+                (Field::Moment0, out.value(self.moment0.clone())),
+                (Field::Vertical, out.array(self.vertical.iter().cloned())),
+                (Field::Vertical0, out.value(self.vertical0.clone())),
             ],
         )
     }
@@ -113,14 +116,14 @@ impl GroundReaction {
     /// Adds the centre of mass to `out`, as a `CentreOfMass` struct.
     pub fn com_layout(&self, out: &mut Outputs) -> Layout {
         Layout::Struct(
-            "CentreOfMass",
+            Record::CentreOfMass,
             vec![
                 (
-                    "position",
+                    Field::Position,
                     out.array([self.com[0].clone(), self.com[1].clone()]),
                 ),
                 (
-                    "velocity",
+                    Field::Velocity,
                     out.array([self.com[2].clone(), self.com[3].clone()]),
                 ),
             ],
@@ -132,11 +135,42 @@ impl GroundReaction {
         let mut out = Outputs::default();
         let layout = self.zmp_layout(&mut out);
         out.finish(
-            "zmp_coefficients",
+            Quantity::ZmpCoefficients,
             "Ground reaction on the stance foot as affine functions of ω̇: moment about the \
              stance ankle O, M_O = moment·ω̇ + moment0 (N m); vertical force F_y = vertical·ω̇ + \
              vertical0 (N); horizontal force F_x = horizontal·ω̇ + horizontal0 (N). \
              x_zmp = M_O / F_y (m, relative to O)."
+                .into(),
+            true,
+            layout,
+        )
+    }
+
+    /// `absolute_vertical_reaction(trig, w) -> VerticalReaction`: F_y as an affine function
+    /// of the absolute angular accelerations θ̈ (θ̈_k = ω̇_1 + … + ω̇_k). With ω̇ = D θ̈
+    /// (ω̇_k = θ̈_k − θ̈_(k−1)), C·ω̇ = Σ_k (C_k − C_(k+1)) θ̈_k, C_7 = 0: the plant's
+    /// integrator stages have θ̈ at hand.
+    pub fn absolute_vertical_fn(&self) -> FunctionIr {
+        let mut out = Outputs::default();
+        let next = |k: usize| {
+            self.vertical
+                .get(k + 1)
+                .cloned()
+                .unwrap_or_else(|| Atom::num(0))
+        };
+        let vertical = (0..DOF).map(|k| (&self.vertical[k] - &next(k)).expand());
+        let layout = Layout::Struct(
+            Record::VerticalReaction,
+            vec![
+                (Field::Vertical, out.array(vertical)),
+                (Field::Vertical0, out.value(self.vertical0.clone())),
+            ],
+        );
+        out.finish(
+            Quantity::AbsoluteVerticalReaction,
+            "Vertical ground reaction on the stance foot as an affine function of the absolute \
+             angular accelerations θ̈_k = ω̇_1 + … + ω̇_k (body k = 1..6): \
+             F_y = vertical·θ̈ + vertical0 (N; vertical in N s²)."
                 .into(),
             true,
             layout,
@@ -148,7 +182,7 @@ impl GroundReaction {
         let mut out = Outputs::default();
         let layout = self.com_layout(&mut out);
         out.finish(
-            "centre_of_mass",
+            Quantity::CentreOfMass,
             "Centre of mass of all seven bodies relative to O: position (x, y) in m and \
              velocity (vx, vy) in m/s."
                 .into(),
@@ -177,14 +211,14 @@ pub fn energy_fn(model: &Model, chain: &Chain, motions: &[BodyMotion]) -> Functi
     }
     let mut out = Outputs::default();
     let layout = Layout::Struct(
-        "Energy",
+        Record::Energy,
         vec![
-            ("kinetic", out.value(kinetic.expand())),
-            ("potential", out.value(potential.expand())),
+            (Field::Kinetic, out.value(kinetic.expand())),
+            (Field::Potential, out.value(potential.expand())),
         ],
     );
     out.finish(
-        "energy",
+        Quantity::Energy,
         "Kinetic energy ½ Σ (m v² + I θ̇²) and potential energy Σ m g y (zero at floor height) \
          of all seven bodies, J."
             .into(),

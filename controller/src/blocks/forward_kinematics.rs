@@ -14,7 +14,7 @@ pub struct TaskState {
 
 /// Number of joints each task coordinate depends on: the pelvis on q1, q2; the trunk angle on
 /// q1..q3; the swing ankle on q1..q5; the swing-foot angle on q1..q6. J is zero to the right
-/// of these columns (the structure [`crate::blocks::inverse_kinematics`] solves by blocks;
+/// of these columns (the structure [`crate::joint_accelerations`] solves by blocks;
 /// checked for every generated model by the test `task_jacobian_has_the_block_structure`).
 pub const TASK_COLUMNS: [usize; DOF] = [2, 2, 3, 5, 5, 6];
 

@@ -59,6 +59,23 @@ pub struct GaitTargets {
     pub swing_height: f64,
 }
 
+impl GaitTargets {
+    /// The target (x1 m or rad, v1 m/s or rad/s) of task coordinate `i` at time `t` (s) of a
+    /// step from `start` to `end`, and the time left to reach it (s): the end-of-step values,
+    /// except the swing ankle's height, which before mid-step aims at the apex
+    /// (`swing_height`, 0) at mid-step when an apex is set.
+    #[inline]
+    pub fn target(&self, i: usize, t: f64, start: f64, end: f64) -> (f64, f64, f64) {
+        if i == 4 && self.swing_height > 0.0 {
+            let mid = 0.5 * (start + end);
+            if t < mid {
+                return (self.swing_height, 0.0, mid - t);
+            }
+        }
+        (self.position[i], self.velocity[i], end - t)
+    }
+}
+
 /// Sec. 5's rules: the end-of-step targets for `task`, with trunk angle `trunk` (rad) and the
 /// previous step's duration `last_duration` (s, used when the biped stops).
 pub fn geometric_parameters(task: &TaskParameters, trunk: f64, last_duration: f64) -> GaitTargets {
@@ -103,14 +120,14 @@ pub fn standing_pose(
 /// Absolute shank and thigh angles (θ_shank, θ_thigh) of a two-link leg whose hip is at
 /// `hip` relative to its ankle, knee forward (+x). `None` if out of reach.
 pub fn leg_angles(shank: f64, thigh: f64, hip: [f64; 2]) -> Option<(f64, f64)> {
-    let d = (hip[0] * hip[0] + hip[1] * hip[1]).sqrt();
+    let d = libm::sqrt(hip[0] * hip[0] + hip[1] * hip[1]);
     if !(d < shank + thigh && d > (shank - thigh).abs() && hip[1] > 0.0) {
         return None;
     }
     // direction of the ankle-to-hip vector as an absolute angle: hip = d (-sin φ, cos φ)
-    let phi = (-hip[0]).atan2(hip[1]);
-    let alpha = ((shank * shank + d * d - thigh * thigh) / (2.0 * shank * d)).acos();
-    let beta = ((thigh * thigh + d * d - shank * shank) / (2.0 * thigh * d)).acos();
+    let phi = libm::atan2(-hip[0], hip[1]);
+    let alpha = libm::acos((shank * shank + d * d - thigh * thigh) / (2.0 * shank * d));
+    let beta = libm::acos((thigh * thigh + d * d - shank * shank) / (2.0 * thigh * d));
     // knee forward: the shank turns clockwise (toward +x) from the ankle-hip line, the thigh
     // counter-clockwise
     Some((phi - alpha, phi + beta))
@@ -133,5 +150,5 @@ pub fn equilibrium_trunk_angle(
     let sideways = com_x(core::f64::consts::FRAC_PI_2)?;
     let slope = upright - sideways; // x_cm(θ) = upright - slope · sin θ
     let s = upright / slope;
-    (slope.abs() > 1e-12 && s.abs() <= 1.0).then(|| s.asin())
+    (slope.abs() > 1e-12 && s.abs() <= 1.0).then(|| libm::asin(s))
 }

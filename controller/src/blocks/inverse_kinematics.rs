@@ -37,13 +37,13 @@ impl JointAccelerations {
 
 /// Smallest singular values of 2×2 blocks given as (determinant, squared Frobenius norm).
 pub fn sigma_min(blocks: &[(f64, f64); 2]) -> [f64; 2] {
-    blocks.map(|(det, frob)| sigma_min2(det, frob).sqrt())
+    blocks.map(|(det, frob)| libm::sqrt(sigma_min2(det, frob)))
 }
 
 /// σ_min² of a 2×2 matrix from its determinant and squared Frobenius norm.
 #[inline]
 fn sigma_min2(det: f64, frob: f64) -> f64 {
-    let disc = (frob * frob - 4.0 * det * det).max(0.0).sqrt();
+    let disc = libm::sqrt((frob * frob - 4.0 * det * det).max(0.0));
     ((frob - disc) * 0.5).max(0.0)
 }
 

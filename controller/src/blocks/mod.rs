@@ -3,9 +3,9 @@
 //! (accelerations) → [`nonlinear_ctrl`] (ZMP check and projection, sec. 4) →
 //! [`inverse_dynamics`] (eq. 1) → robot; [`forward_kinematics`] closes the loop.
 
-pub mod ctrl;
-pub mod forward_kinematics;
-pub mod geometric_parameters;
-pub mod inverse_dynamics;
-pub mod inverse_kinematics;
-pub mod nonlinear_ctrl;
+pub(crate) mod ctrl;
+pub(crate) mod forward_kinematics;
+pub(crate) mod geometric_parameters;
+pub(crate) mod inverse_dynamics;
+pub(crate) mod inverse_kinematics;
+pub(crate) mod nonlinear_ctrl;

@@ -34,8 +34,7 @@ pub enum Projection {
     Single,
     /// Our addition: the perpendicular projection restricted to the accelerations that leave
     /// the swing foot's acceleration unchanged (Δω̇ in the null space of the swing-foot rows of
-    /// J), so that balancing never disturbs the landing foot. Needs the Jacobian
-    /// ([`nonlinear_ctrl_with_jacobian`]).
+    /// J), so that balancing never disturbs the landing foot.
     SwingProtected,
 }
 
@@ -93,7 +92,8 @@ pub struct ZmpControl {
     pub infeasible: bool,
 }
 
-/// The algorithm of sec. 4 with footprint `[x_min, x_max]` (m, relative to the stance ankle).
+/// The algorithm of sec. 4 with footprint `[x_min, x_max]` (m, relative to the stance ankle);
+/// `jacobian` is the task Jacobian J of the tick, which [`Projection::SwingProtected`] needs.
 ///
 /// Allocation-free; never divides by zero (a degenerate plane falls back to the perpendicular
 /// operator, and a plane with n = 0 leaves ω̇ unchanged and reports `infeasible`).
@@ -103,30 +103,10 @@ pub fn nonlinear_ctrl(
     x_min: f64,
     x_max: f64,
     projection: Projection,
+    jacobian: &[[f64; DOF]; DOF],
 ) -> ZmpControl {
-    nonlinear_ctrl_with_jacobian(coefficients, dw, x_min, x_max, projection, None)
-}
-
-/// [`nonlinear_ctrl`] with the task Jacobian, which [`Projection::SwingProtected`] needs (without
-/// it, that operator falls back to the perpendicular one).
-pub fn nonlinear_ctrl_with_jacobian(
-    coefficients: &ZmpPlane,
-    dw: &[f64; DOF],
-    x_min: f64,
-    x_max: f64,
-    projection: Projection,
-    jacobian: Option<&[[f64; DOF]; DOF]>,
-) -> ZmpControl {
-    let zmp_of = |v: &[f64; DOF]| -> (f64, f64) {
-        let fy = coefficients.vertical_at(v);
-        let zmp = if fy > 0.0 {
-            coefficients.moment_at(v) / fy
-        } else {
-            f64::NAN
-        };
-        (zmp, fy)
-    };
-    let (requested, fy) = zmp_of(dw);
+    let fy = coefficients.vertical_at(dw);
+    let requested = coefficients.zmp_at(dw).unwrap_or(f64::NAN);
     let mut out = ZmpControl {
         dw: *dw,
         zmp_requested: requested,
@@ -139,74 +119,20 @@ pub fn nonlinear_ctrl_with_jacobian(
         out.infeasible = !(fy > 0.0 && requested >= x_min && requested <= x_max);
         return out;
     }
-    // With F_y ≤ 0 the ZMP is undefined; project onto the plane of the nearer margin, which,
-    // where feasible, also restores a positive F_y.
-    let target = if !(fy > 0.0) {
-        if coefficients.moment_at(dw) >= 0.0 {
-            x_max
-        } else {
-            x_min
-        }
-    } else if requested < x_min {
-        x_min
-    } else if requested > x_max {
-        x_max
-    } else {
+    let Some(target) = violated_margin(coefficients, dw, fy, requested, x_min, x_max) else {
         return out;
     };
-    let mut n = [0.0; DOF];
-    for k in 0..DOF {
-        n[k] = coefficients.moment[k] - target * coefficients.vertical[k];
-    }
-    let b = target * coefficients.vertical0 - coefficients.moment0;
-    let nn = dot(&n, &n);
-    let residual = dot(&n, dw) - b;
-    if !(nn > 0.0) {
+    let plane = ZmpPlaneAt::new(coefficients, target, dw);
+    if !(plane.nn > 0.0) {
         out.infeasible = true;
         return out;
     }
-    // 1 / |n|² depends on the model terms only, not on ω̇: computed off the chain to ω̇*
-    let inv_nn = 1.0 / nn;
-    let perpendicular = |v: &mut [f64; DOF]| {
-        let s = residual * inv_nn;
-        for k in 0..DOF {
-            v[k] -= s * n[k];
-        }
+    let new = match projection {
+        Projection::Scale => scale(&plane, dw),
+        Projection::SwingProtected => swing_protected(&plane, dw, jacobian),
+        Projection::Single => single(&plane, dw),
+        Projection::Perpendicular | Projection::Off => perpendicular(&plane, dw),
     };
-    let mut new = *dw;
-    let nd = residual + b; // n·ω̇
-    match projection {
-        Projection::Scale if nd.abs() > 1e-9 * nn.sqrt() * (1.0 + dot(dw, dw).sqrt()) => {
-            let s = b / nd;
-            for v in &mut new {
-                *v *= s;
-            }
-        }
-        Projection::SwingProtected if jacobian.is_some() => {
-            let j = jacobian.unwrap_or(&[[0.0; DOF]; DOF]);
-            match swing_null_space(j, &n, nn) {
-                Some((v, vn)) => {
-                    // ω̇* = ω̇ − (n·ω̇ − b) P n / (nᵀ P n), with P n = v / det, nᵀ P n = vn / det
-                    let s = residual * (1.0 / vn); // the reciprocal waits for J only
-                    for k in 0..DOF {
-                        new[k] -= s * v[k];
-                    }
-                }
-                None => perpendicular(&mut new),
-            }
-        }
-        Projection::Single => {
-            let mut k = 0;
-            for i in 1..DOF {
-                if n[i].abs() > n[k].abs() {
-                    k = i;
-                }
-            }
-            new[k] -= residual / n[k];
-        }
-        // Perpendicular, and Scale when ω̇ is (nearly) parallel to the plane
-        _ => perpendicular(&mut new),
-    }
     // ω̇* lies on the plane of `target`, so M_O = target · F_y there: only F_y is needed
     let fy = coefficients.vertical_at(&new);
     out.dw = new;
@@ -215,6 +141,106 @@ pub fn nonlinear_ctrl_with_jacobian(
     out.active = Some(projection);
     out.infeasible = !(fy > 0.0);
     out
+}
+
+/// The margin of eq. (6) that the ZMP of ω̇ violates, or `None` when it lies inside. With
+/// F_y ≤ 0 the ZMP is undefined; the plane of the nearer margin is taken, which, where
+/// feasible, also restores a positive F_y.
+#[inline]
+fn violated_margin(
+    coefficients: &ZmpPlane,
+    dw: &[f64; DOF],
+    fy: f64,
+    requested: f64,
+    x_min: f64,
+    x_max: f64,
+) -> Option<f64> {
+    if !(fy > 0.0) {
+        Some(if coefficients.moment_at(dw) >= 0.0 {
+            x_max
+        } else {
+            x_min
+        })
+    } else if requested < x_min {
+        Some(x_min)
+    } else if requested > x_max {
+        Some(x_max)
+    } else {
+        None
+    }
+}
+
+/// The ZMP-plane n·ω̇ = b of one margin (eq. 7) and the residual n·ω̇ − b of the requested ω̇.
+struct ZmpPlaneAt {
+    n: [f64; DOF],
+    b: f64,
+    nn: f64,
+    residual: f64,
+}
+
+impl ZmpPlaneAt {
+    #[inline]
+    fn new(coefficients: &ZmpPlane, target: f64, dw: &[f64; DOF]) -> ZmpPlaneAt {
+        let n: [f64; DOF] =
+            core::array::from_fn(|k| coefficients.moment[k] - target * coefficients.vertical[k]);
+        let b = target * coefficients.vertical0 - coefficients.moment0;
+        ZmpPlaneAt {
+            nn: dot(&n, &n),
+            residual: dot(&n, dw) - b,
+            n,
+            b,
+        }
+    }
+}
+
+/// ω̇*₂ = ω̇ − n (n·ω̇ − b) / |n|²: the foot B of the perpendicular (Fig. 3).
+#[inline]
+fn perpendicular(plane: &ZmpPlaneAt, dw: &[f64; DOF]) -> [f64; DOF] {
+    // 1 / |n|² depends on the model terms only, not on ω̇: off the chain to ω̇*
+    let s = plane.residual * (1.0 / plane.nn);
+    core::array::from_fn(|k| dw[k] - s * plane.n[k])
+}
+
+/// ω̇*₁ = s ω̇ with n·(s ω̇) = b; the perpendicular projection when ω̇ is (nearly) parallel to
+/// the plane, where no scaling reaches it.
+#[inline]
+fn scale(plane: &ZmpPlaneAt, dw: &[f64; DOF]) -> [f64; DOF] {
+    let nd = plane.residual + plane.b; // n·ω̇
+    let parallel_tolerance = 1e-9 * libm::sqrt(plane.nn) * (1.0 + libm::sqrt(dot(dw, dw)));
+    if nd.abs() > parallel_tolerance {
+        let s = plane.b / nd;
+        dw.map(|v| v * s)
+    } else {
+        perpendicular(plane, dw)
+    }
+}
+
+/// ω̇*₃: only the coordinate k with the largest |n_k| changes.
+#[inline]
+fn single(plane: &ZmpPlaneAt, dw: &[f64; DOF]) -> [f64; DOF] {
+    let mut k = 0;
+    for i in 1..DOF {
+        if plane.n[i].abs() > plane.n[k].abs() {
+            k = i;
+        }
+    }
+    let mut new = *dw;
+    new[k] -= plane.residual / plane.n[k];
+    new
+}
+
+/// The perpendicular projection in the null space of the swing-foot rows of J:
+/// ω̇* = ω̇ − (n·ω̇ − b) P n / (nᵀ P n); the perpendicular one where that space misses n.
+#[inline]
+fn swing_protected(plane: &ZmpPlaneAt, dw: &[f64; DOF], j: &[[f64; DOF]; DOF]) -> [f64; DOF] {
+    match swing_null_space(j, &plane.n, plane.nn) {
+        // P n = v / det, nᵀ P n = vn / det
+        Some((v, vn)) => {
+            let s = plane.residual * (1.0 / vn); // the reciprocal waits for J only
+            core::array::from_fn(|k| dw[k] - s * v[k])
+        }
+        None => perpendicular(plane, dw),
+    }
 }
 
 /// P n with P = I − Jcᵀ (Jc Jcᵀ)⁻¹ Jc, the orthogonal projector onto the null space of Jc, the

@@ -12,12 +12,11 @@ use quote::{format_ident, quote};
 use crate::error::CodegenError;
 use crate::ir::symbols::DOF;
 use crate::ir::{FunctionIr, Layout};
-use crate::model::Model;
 use crate::optimize::{Op, OpCount, Operand, Program};
 
-/// The Rust path of the runtime crate's module holding `Trig`, `TickTerms`, … (as seen from the
-/// generated code).
-pub const RUNTIME: &str = "crate::model";
+pub mod runtime;
+
+pub use runtime::{camel, index_source, model_items};
 
 /// Name of parameter `i` of [`crate::ir::symbols::Symbols::parameters`].
 fn param_name(i: usize) -> Ident {
@@ -26,7 +25,7 @@ fn param_name(i: usize) -> Ident {
     format_ident!("{}{}", prefix, k)
 }
 
-fn literal(v: f64) -> TokenStream {
+pub(crate) fn literal(v: f64) -> TokenStream {
     // `v` is finite: checked by `optimize::constant`.
     let lit = Literal::f64_suffixed(v.abs());
     if v.is_sign_negative() {
@@ -118,50 +117,44 @@ fn join(operands: impl Iterator<Item = TokenStream>, op: TokenStream) -> TokenSt
     out
 }
 
-fn layout_value(layout: &Layout, runtime: &TokenStream) -> TokenStream {
+fn layout_value(layout: &Layout) -> TokenStream {
     match layout {
         Layout::Value(i) => {
             let n = format_ident!("o{}", i);
             quote!(#n)
         }
         Layout::Array(items) => {
-            let items = items.iter().map(|l| layout_value(l, runtime));
+            let items = items.iter().map(layout_value);
             quote!([#(#items),*])
         }
-        Layout::Struct(name, fields) => {
-            let ty = format_ident!("{}", name);
+        Layout::Struct(record, fields) => {
+            let ty = runtime::record_path(*record);
             let fields = fields.iter().map(|(f, l)| {
-                let f = format_ident!("{}", f);
-                let v = layout_value(l, runtime);
+                let f = format_ident!("{}", runtime::field_name(*f));
+                let v = layout_value(l);
                 quote!(#f: #v)
             });
-            quote!(#runtime::#ty { #(#fields),* })
+            quote!(#ty { #(#fields),* })
         }
     }
 }
 
-fn layout_type(layout: &Layout, runtime: &TokenStream) -> TokenStream {
+pub(crate) fn layout_type(layout: &Layout) -> TokenStream {
     match layout {
         Layout::Value(_) => quote!(f64),
         Layout::Array(items) => {
             let n = Literal::usize_unsuffixed(items.len());
-            let inner = items
-                .first()
-                .map(|l| layout_type(l, runtime))
-                .unwrap_or(quote!(f64));
+            let inner = items.first().map(layout_type).unwrap_or(quote!(f64));
             quote!([#inner; #n])
         }
-        Layout::Struct(name, _) => {
-            let ty = format_ident!("{}", name);
-            quote!(#runtime::#ty)
-        }
+        Layout::Struct(record, _) => runtime::record_path(*record),
     }
 }
 
 /// Statistics of one emitted function.
 #[derive(Debug, Clone)]
 pub struct FunctionStats {
-    /// The function's name.
+    /// The function's Rust name.
     pub name: &'static str,
     /// Number of output values.
     pub outputs: usize,
@@ -175,18 +168,24 @@ pub fn function(
     f: &FunctionIr,
     program: &Program,
 ) -> Result<(TokenStream, FunctionStats), CodegenError> {
-    let runtime: TokenStream = RUNTIME.parse().expect("a valid path");
+    let rust_name = runtime::function_name(f.name);
     let err = |what: String| CodegenError::Emit {
         model: model.into(),
-        function: f.name.into(),
+        function: rust_name.into(),
         what,
     };
-    let name = format_ident!("{}", f.name);
+    runtime::check_layout(&f.layout).map_err(|what| CodegenError::Contract {
+        model: model.into(),
+        function: rust_name.into(),
+        what,
+    })?;
+    let name = format_ident!("{}", rust_name);
+    let trig_type = runtime::trig_path();
     let mut ops = program.count();
 
     // Bind the parameters that the program reads.
     let mut prelude = Vec::new();
-    for (kind, field) in ["sin", "cos", "angle"].iter().enumerate() {
+    for (kind, field) in runtime::TRIG_FIELDS.iter().enumerate() {
         let field = format_ident!("{}", field);
         for k in 0..DOF {
             let i = kind * DOF + k;
@@ -218,8 +217,8 @@ pub fn function(
         .map(statement)
         .collect::<Result<Vec<_>, _>>()
         .map_err(err)?;
-    let value = layout_value(&f.layout, &runtime);
-    let ret = layout_type(&f.layout, &runtime);
+    let value = layout_value(&f.layout);
+    let ret = layout_type(&f.layout);
     let doc = format!(" {}", f.doc);
     let inputs_doc = if f.uses_rates {
         " Inputs: `trig`, the sines, cosines and values of the absolute angles θ_k = q_1 + … + q_k \
@@ -233,9 +232,9 @@ pub fn function(
         ops.adds, ops.muls, ops.divs
     );
     let signature = if f.uses_rates {
-        quote!(pub fn #name(trig: &#runtime::Trig, w: &[f64; 6]) -> #ret)
+        quote!(pub fn #name(trig: &#trig_type, w: &[f64; 6]) -> #ret)
     } else {
-        quote!(pub fn #name(trig: &#runtime::Trig) -> #ret)
+        quote!(pub fn #name(trig: &#trig_type) -> #ret)
     };
     let tokens = quote! {
         #[doc = #doc]
@@ -255,98 +254,11 @@ pub fn function(
     Ok((
         tokens,
         FunctionStats {
-            name: f.name,
+            name: rust_name,
             outputs: program.outputs,
             ops,
         },
     ))
-}
-
-/// Emits the model's parameter constant and its type implementing the runtime's `BipedModel`.
-pub fn model_items(model: &Model, functions: &[&FunctionIr]) -> TokenStream {
-    let runtime: TokenStream = RUNTIME.parse().expect("a valid path");
-    let type_name = format_ident!("{}", camel(&model.name));
-    let name = &model.name;
-    let f = |x: f64| literal(x);
-    let segment = |s: &crate::model::Segment| {
-        let (m, l, c, i) = (f(s.mass), f(s.length), f(s.com), f(s.inertia));
-        quote!(#runtime::SegmentParameters { mass: #m, length: #l, com: #c, inertia: #i })
-    };
-    let (shank, thigh, trunk) = (
-        segment(&model.shank),
-        segment(&model.thigh),
-        segment(&model.trunk),
-    );
-    let (fm, fx, fy, fi) = (
-        f(model.foot.mass),
-        f(model.foot.com_x),
-        f(model.foot.com_y),
-        f(model.foot.inertia),
-    );
-    let (g, xmin, xmax, total) = (
-        f(model.gravity),
-        f(model.footprint_min),
-        f(model.footprint_max),
-        f(model.total_mass()),
-    );
-    let source = model
-        .source
-        .as_ref()
-        .and_then(|p| p.file_name())
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let hash = &model.source_hash;
-    let methods = functions.iter().map(|func| {
-        let n = format_ident!("{}", func.name);
-        let ret = layout_type(&func.layout, &runtime);
-        if func.uses_rates {
-            quote!(fn #n(&self, trig: &#runtime::Trig, w: &[f64; 6]) -> #ret { #n(trig, w) })
-        } else {
-            quote!(fn #n(&self, trig: &#runtime::Trig) -> #ret { #n(trig) })
-        }
-    });
-    let type_doc = format!(
-        " The `{name}` biped of `models/{source}`, as a `BipedModel`: every method calls the \
-         generated function of the same name in this module."
-    );
-    quote! {
-        /// The body parameters this module was generated from (SI units).
-        pub const PARAMETERS: #runtime::ModelParameters = #runtime::ModelParameters {
-            name: #name,
-            source: #source,
-            source_sha256: #hash,
-            gravity: #g,
-            shank: #shank,
-            thigh: #thigh,
-            trunk: #trunk,
-            foot: #runtime::FootParameters { mass: #fm, com_x: #fx, com_y: #fy, inertia: #fi },
-            footprint_min: #xmin,
-            footprint_max: #xmax,
-            total_mass: #total,
-        };
-
-        #[doc = #type_doc]
-        #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
-        pub struct #type_name;
-
-        impl #runtime::BipedModel for #type_name {
-            fn parameters(&self) -> &'static #runtime::ModelParameters { &PARAMETERS }
-            #(#methods)*
-        }
-    }
-}
-
-/// `paper_v2` → `PaperV2`.
-pub fn camel(name: &str) -> String {
-    name.split('_')
-        .filter(|p| !p.is_empty())
-        .map(|p| {
-            let mut c = p.chars();
-            c.next()
-                .map(|f| f.to_ascii_uppercase().to_string() + c.as_str())
-                .unwrap_or_default()
-        })
-        .collect()
 }
 
 /// Parses emitted tokens with syn and pretty-prints them.

@@ -1,4 +1,4 @@
-//! Errors of the controller crate: bad scenario files.
+//! Errors of the simulation crate: bad scenario files.
 
 use std::path::PathBuf;
 
@@ -29,6 +29,20 @@ pub enum ScenarioError {
         /// The dotted field name.
         field: String,
         /// The value found.
+        value: String,
+        /// Why, and what would be valid.
+        reason: String,
+    },
+    /// A value given on the command line in place of the file's is invalid.
+    #[error("{flag} {value}: invalid (it replaces field `{field}` of {file}): {reason}")]
+    Override {
+        /// The command-line flag.
+        flag: &'static str,
+        /// The scenario file.
+        file: PathBuf,
+        /// The field it replaces.
+        field: String,
+        /// The value given.
         value: String,
         /// Why, and what would be valid.
         reason: String,

@@ -14,7 +14,7 @@
 use nalgebra::{SMatrix, SVector};
 
 use super::plant::JointState;
-use crate::model::{BipedModel, DOF, Trig, absolute, relative};
+use controller::{BipedModel, DOF, Trig, absolute, relative};
 
 /// What happened at one touch-down.
 #[derive(Debug, Clone, Copy, PartialEq)]

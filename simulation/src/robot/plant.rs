@@ -2,8 +2,9 @@
 //! integrated by a fourth-order Runge–Kutta–Nyström method ([`rkn_step`]) with the torques held
 //! constant over the step (a zero-order hold, as a real controller's output).
 
+use controller::{BipedModel, DOF, Trig, relative, zmp};
+
 use super::ldlt::Ldlt;
-use crate::model::{BipedModel, DOF, Trig, relative};
 
 /// Joint state: angles q (rad) and rates ω (rad/s), q1..q6.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -42,38 +43,107 @@ pub fn forward_dynamics_at(
     w: &[f64; DOF],
     torques: &[f64; DOF],
 ) -> Option<[f64; DOF]> {
-    // borrowed from the Option, not moved out of it: moving the 336-byte factor is a memcpy
-    // whose wide loads stall on the narrow stores just made (store-to-load forwarding fails);
-    // measured: the whole walk 7.9 → 7.3 ms
+    // borrowed from the Option, not moved out of it (a large memcpy; see benches/README.md)
     let m = Ldlt::new(&model.absolute_mass_matrix(trig));
-    let dw = joint_accelerations(m.as_ref()?, &model.absolute_forces(trig, w), torques);
+    let dw = relative(&absolute_accelerations(
+        m.as_ref()?,
+        &model.absolute_forces(trig, w),
+        torques,
+    ));
     dw.iter().all(|v| v.is_finite()).then_some(dw)
 }
 
-/// ω̇ from the factorised M_θ, f_θ and the joint torques T: θ̈ = M_θ⁻¹ (f_θ + T_θ) with
+/// θ̈ = M_θ⁻¹ (f_θ + T_θ) from the factorised M_θ, f_θ and the joint torques T, with
 /// T_θ,k = T_k − T_(k+1) (the torque of joint k turns body k, that of joint k+1 turns it back).
 /// Unchecked: NaN or ∞ propagate to the caller's check.
 #[inline]
-fn joint_accelerations(m: &Ldlt, f_abs: &[f64; DOF], torques: &[f64; DOF]) -> [f64; DOF] {
+fn absolute_accelerations(m: &Ldlt, f_abs: &[f64; DOF], torques: &[f64; DOF]) -> [f64; DOF] {
     let b: [f64; DOF] = core::array::from_fn(|k| {
         let next = if k + 1 < DOF { torques[k + 1] } else { 0.0 };
         f_abs[k] + torques[k] - next
     });
-    relative(&m.solve_unchecked(&b))
+    m.solve_unchecked(&b)
+}
+
+/// The ground reaction on the welded stance foot over the stages of integrator steps with the
+/// torques held: the range of the ZMP (m, relative to the stance ankle) and the smallest
+/// vertical force (N).
+///
+/// The moment about the ankle O is the foot's moment balance: the foot is at rest, so the
+/// ground's moment about O equals the ankle torque T1 (which the foot exerts on the shank) plus
+/// the moment of the foot's weight, M_O = T1 + m_f g x_f — constant while T is held (tested
+/// against the generated ZMP coefficients). F_y = m (ÿ_cm + g) changes with the motion: it is
+/// evaluated at every stage ([`BipedModel::absolute_vertical_reaction`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StanceReaction {
+    /// Smallest ZMP x, m (∞ when no stage had F_y > 0).
+    pub zmp_min: f64,
+    /// Largest ZMP x, m (−∞ when no stage had F_y > 0).
+    pub zmp_max: f64,
+    /// Smallest vertical force F_y, N.
+    pub vertical_min: f64,
+}
+
+impl Default for StanceReaction {
+    fn default() -> Self {
+        StanceReaction {
+            zmp_min: f64::INFINITY,
+            zmp_max: f64::NEG_INFINITY,
+            vertical_min: f64::INFINITY,
+        }
+    }
+}
+
+impl StanceReaction {
+    /// Adds a ground reaction with moment `moment` about O (N m) and vertical force `vertical`
+    /// (N).
+    #[inline]
+    pub fn include(&mut self, moment: f64, vertical: f64) {
+        self.vertical_min = self.vertical_min.min(vertical);
+        if let Some(x) = zmp(moment, vertical) {
+            self.zmp_min = self.zmp_min.min(x);
+            self.zmp_max = self.zmp_max.max(x);
+        }
+    }
+
+    /// The union of two ranges.
+    #[inline]
+    pub fn merge(self, other: StanceReaction) -> StanceReaction {
+        StanceReaction {
+            zmp_min: self.zmp_min.min(other.zmp_min),
+            zmp_max: self.zmp_max.max(other.zmp_max),
+            vertical_min: self.vertical_min.min(other.vertical_min),
+        }
+    }
+}
+
+/// M_O = T1 + m_f g x_f: the ground's moment about the stance ankle for ankle torque `t1` (N m)
+/// (see [`StanceReaction`]).
+#[inline]
+pub fn stance_moment(model: &(impl BipedModel + ?Sized), t1: f64) -> f64 {
+    let p = model.parameters();
+    t1 + p.foot.mass * p.gravity * p.foot.com_x
 }
 
 /// One step of length `h` (s) with the torques held, by the fourth-order Runge–Kutta–Nyström
 /// method for q̈ = φ(q, q̇); `None` if the dynamics fail (M not positive definite, or a
-/// non-finite state).
+/// non-finite state). Also returns the stance foot's ground reaction over the step's stages,
+/// its start included.
 pub fn rkn_step(
     model: &(impl BipedModel + ?Sized),
     state: &JointState,
     torques: &[f64; DOF],
     h: f64,
-) -> Option<JointState> {
+) -> Option<(JointState, StanceReaction)> {
     let trig = Trig::new(&state.q);
     let dw0 = forward_dynamics_at(model, &trig, &state.w, torques)?;
-    rkn_step_from(model, state, &trig, torques, h, &dw0)
+    let (next, mut reaction) = rkn_step_from(model, state, &trig, torques, h, &dw0)?;
+    let vertical = model.absolute_vertical_reaction(&trig, &state.w);
+    reaction.include(
+        stance_moment(model, torques[0]),
+        vertical.at(&controller::absolute(&dw0)),
+    );
+    Some((next, reaction))
 }
 
 /// [`rkn_step`] with the sines and cosines (`trig`) and the accelerations (`dw0`) at the start
@@ -95,6 +165,9 @@ pub fn rkn_step(
 /// It is of order four for velocity-dependent φ, like the classical Runge–Kutta method applied
 /// to (q, ω), but its stages 2 and 3 are taken at the same q: they share the sines and cosines,
 /// M(q) and its factorisation, so a step costs two factorisations of M instead of three.
+///
+/// Returns the stance foot's ground reaction at stages 2, 3 and 4 (the start's is the
+/// caller's, who has it).
 pub fn rkn_step_from(
     model: &(impl BipedModel + ?Sized),
     state: &JointState,
@@ -102,28 +175,36 @@ pub fn rkn_step_from(
     torques: &[f64; DOF],
     h: f64,
     dw0: &[f64; DOF],
-) -> Option<JointState> {
+) -> Option<(JointState, StanceReaction)> {
     let (q, w) = (&state.q, &state.w);
     let a1 = dw0;
     let dq2: [f64; DOF] = core::array::from_fn(|i| h * (0.5 * w[i] + h / 8.0 * a1[i]));
     let trig2 = trig.advanced(q, &dq2);
     let m2 = Ldlt::new(&model.absolute_mass_matrix(&trig2));
     let m2 = m2.as_ref()?; // borrowed, not moved (see forward_dynamics_at)
+    let moment = stance_moment(model, torques[0]);
+    let mut reaction = StanceReaction::default();
+    // one stage: θ̈ at (trig, ω) with the factor of M_θ there, F_y recorded; ω̇ returned
+    let mut stage = |m: &Ldlt, trig: &Trig, w: &[f64; DOF]| {
+        let ddtheta = absolute_accelerations(m, &model.absolute_forces(trig, w), torques);
+        let vertical = model.absolute_vertical_reaction(trig, w).at(&ddtheta);
+        reaction.include(moment, vertical);
+        relative(&ddtheta)
+    };
     let w2: [f64; DOF] = core::array::from_fn(|i| w[i] + 0.5 * h * a1[i]);
     // the stages are not checked one by one: NaN or ∞ reach the returned state, checked below
-    let a2 = joint_accelerations(m2, &model.absolute_forces(&trig2, &w2), torques);
+    let a2 = stage(m2, &trig2, &w2);
     let w3: [f64; DOF] = core::array::from_fn(|i| w[i] + 0.5 * h * a2[i]);
-    let a3 = joint_accelerations(m2, &model.absolute_forces(&trig2, &w3), torques);
+    let a3 = stage(m2, &trig2, &w3);
     let dq4: [f64; DOF] = core::array::from_fn(|i| h * (w[i] + 0.5 * h * a3[i]));
     let w4: [f64; DOF] = core::array::from_fn(|i| w[i] + h * a3[i]);
-    // as forward_dynamics_at, without its check of ω̇ (and without returning ω̇ in an Option:
-    // measured 1.5 % slower on the walk)
+    // as forward_dynamics_at, without its check of ω̇ (inline: see benches/README.md)
     let trig4 = trig.advanced(q, &dq4);
     let m4 = Ldlt::new(&model.absolute_mass_matrix(&trig4));
-    let a4 = joint_accelerations(m4.as_ref()?, &model.absolute_forces(&trig4, &w4), torques);
+    let a4 = stage(m4.as_ref()?, &trig4, &w4);
     let next = JointState {
         q: core::array::from_fn(|i| q[i] + h * (w[i] + h / 6.0 * (a1[i] + a2[i] + a3[i]))),
         w: core::array::from_fn(|i| w[i] + h / 6.0 * (a1[i] + 2.0 * a2[i] + 2.0 * a3[i] + a4[i])),
     };
-    next.is_finite().then_some(next)
+    next.is_finite().then_some((next, reaction))
 }

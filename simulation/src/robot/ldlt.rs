@@ -4,9 +4,9 @@
 //! Cholesky, as stable for a symmetric positive definite matrix, with one division per column
 //! and no square root. The factor is kept apart from the
 //! solve so that stages of the integrator at the same q share it (see
-//! [`crate::robot::plant::rkn_step`]). Fixed size, fully unrolled by the compiler, no allocation.
+//! [`crate::rkn_step`]). Fixed size, fully unrolled by the compiler, no allocation.
 
-use crate::model::DOF;
+use controller::DOF;
 
 /// The factors of M = L D Lᵀ of a symmetric positive definite 6×6 matrix.
 #[derive(Debug, Clone, Copy, PartialEq)]

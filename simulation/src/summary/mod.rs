@@ -4,9 +4,14 @@
 
 use serde::Serialize;
 
-use super::run::{Outcome, Run};
-use super::scenario::Scenario;
-use crate::model::DOF;
+mod statistics;
+
+pub use statistics::{PhaseStatistics, Statistics};
+
+use controller::{DOF, equilibrium_trunk_angle};
+
+use crate::run::{Outcome, Run};
+use crate::scenario::{Phase, Scenario};
 
 /// Summary of one phase of the scenario.
 #[derive(Debug, Clone, Serialize)]
@@ -23,14 +28,37 @@ pub struct PhaseSummary {
     pub mean_pelvis_vx: Option<f64>,
     /// Mean CM vx over the same steps, m/s.
     pub mean_cm_vx: Option<f64>,
-    /// Smallest ZMP x in the phase, m.
+    /// Smallest ZMP x in the phase at the ticks, m.
     pub zmp_min: f64,
-    /// Largest ZMP x in the phase, m.
+    /// Largest ZMP x in the phase at the ticks, m.
     pub zmp_max: f64,
+    /// ZMP range in the phase over every integrator stage (between ticks, torques held), m.
+    pub zmp_between: [f64; 2],
+    /// Smallest vertical ground reaction in the phase, N.
+    pub vertical_min: f64,
     /// Fraction of ticks in which the projection acted.
     pub projection_active: f64,
     /// Largest |T| per joint, N m.
     pub max_abs_torque: [f64; DOF],
+}
+
+impl PhaseSummary {
+    fn new(phase: usize, p: &Phase, s: &PhaseStatistics) -> PhaseSummary {
+        PhaseSummary {
+            phase,
+            step: p.task.step_size,
+            speed: p.task.speed,
+            steps: s.steps,
+            mean_pelvis_vx: s.mean_pelvis_vx(),
+            mean_cm_vx: s.mean_cm_vx(),
+            zmp_min: s.zmp[0],
+            zmp_max: s.zmp[1],
+            zmp_between: s.zmp_between,
+            vertical_min: s.fy_min,
+            projection_active: s.projected as f64 / s.records.max(1) as f64,
+            max_abs_torque: s.max_abs_torque,
+        }
+    }
 }
 
 /// How the run ended.
@@ -38,6 +66,8 @@ pub struct PhaseSummary {
 pub struct FallSummary {
     /// Whether the robot fell (or the simulation failed).
     pub fell: bool,
+    /// The kind of fall ([`crate::Fall::kind`]).
+    pub kind: Option<&'static str>,
     /// Time of the fall, s.
     pub t: Option<f64>,
     /// Why.
@@ -46,6 +76,29 @@ pub struct FallSummary {
     pub q: Option<[f64; DOF]>,
     /// Joint rates then, rad/s.
     pub w: Option<[f64; DOF]>,
+}
+
+impl FallSummary {
+    fn new(outcome: &Outcome) -> FallSummary {
+        match outcome {
+            Outcome::Completed => FallSummary {
+                fell: false,
+                kind: None,
+                t: None,
+                reason: None,
+                q: None,
+                w: None,
+            },
+            Outcome::Fell { t, fall, state } => FallSummary {
+                fell: true,
+                kind: Some(fall.kind()),
+                t: Some(*t),
+                reason: Some(fall.to_string()),
+                q: Some(state.q),
+                w: Some(state.w),
+            },
+        }
+    }
 }
 
 /// The whole summary.
@@ -77,6 +130,8 @@ pub struct Summary {
     pub max_touch_down_speed: f64,
     /// Largest |foot angle| at touch-down, rad.
     pub max_touch_down_foot_angle: f64,
+    /// Largest |height| of the landing foot's lowest sole point just before touch-down, m.
+    pub max_touch_down_height: f64,
     /// Energy lost in all impacts, J.
     pub impact_energy_loss: f64,
     /// Ticks in which the acceleration solve was damped.
@@ -94,71 +149,17 @@ pub struct Summary {
 impl Summary {
     /// Summarises `run` of `scenario`.
     pub fn new(scenario: &Scenario, run: &Run) -> Summary {
-        let r = &run.records;
-        let mut phases = Vec::new();
-        for (i, p) in scenario.phases.iter().enumerate() {
-            let rows: Vec<_> = r.iter().filter(|x| x.phase == i).collect();
-            let mut steps: Vec<usize> = rows.iter().map(|x| x.step).collect();
-            steps.dedup();
-            // whole steps after the first: those that ended in a touch-down
-            let complete: Vec<usize> = steps
-                .iter()
-                .skip(1)
-                .copied()
-                .filter(|s| run.touch_downs.iter().any(|t| t.step == *s))
-                .collect();
-            let settled: Vec<_> = rows.iter().filter(|x| complete.contains(&x.step)).collect();
-            let mean = |f: &dyn Fn(&super::run::Record) -> f64| {
-                (!settled.is_empty())
-                    .then(|| settled.iter().map(|x| f(x)).sum::<f64>() / settled.len() as f64)
-            };
-            let mut max_t = [0.0f64; DOF];
-            for x in &rows {
-                for j in 0..DOF {
-                    max_t[j] = max_t[j].max(x.torques[j].abs());
-                }
-            }
-            let zmps = rows.iter().map(|x| x.zmp_x).filter(|z| z.is_finite());
-            phases.push(PhaseSummary {
-                phase: i,
-                step: p.task.step_size,
-                speed: p.task.speed,
-                steps: steps.len(),
-                mean_pelvis_vx: mean(&|x| x.pelvis[2]),
-                mean_cm_vx: mean(&|x| x.cm[2]),
-                zmp_min: zmps.clone().fold(f64::INFINITY, f64::min),
-                zmp_max: zmps.fold(f64::NEG_INFINITY, f64::max),
-                projection_active: rows.iter().filter(|x| x.projection != 0).count() as f64
-                    / rows.len().max(1) as f64,
-                max_abs_torque: max_t,
-            });
-        }
-        let fell = match &run.outcome {
-            Outcome::Completed => FallSummary {
-                fell: false,
-                t: None,
-                reason: None,
-                q: None,
-                w: None,
-            },
-            Outcome::Fell { t, reason, state } => FallSummary {
-                fell: true,
-                t: Some(*t),
-                reason: Some(reason.clone()),
-                q: Some(state.q),
-                w: Some(state.w),
-            },
-        };
-        let last = r.last();
-        let dt = 1.0 / scenario.rate;
-        let window = ((0.1 / dt).round() as usize).min(r.len().saturating_sub(1));
-        let mut final_dw: f64 = 0.0;
-        for pair in r[r.len() - window - 1..].windows(2) {
-            for j in 0..DOF {
-                final_dw = final_dw.max(((pair[1].w[j] - pair[0].w[j]) / dt).abs());
-            }
-        }
+        let stats = &run.statistics;
+        let phases = scenario
+            .phases
+            .iter()
+            .zip(stats.phases())
+            .enumerate()
+            .map(|(i, (p, s))| PhaseSummary::new(i, p, s))
+            .collect();
+        let last = stats.last();
         let tds = &run.touch_downs;
+        let first_height = scenario.phases[0].task.pelvis_height;
         Summary {
             scenario: scenario.source.display().to_string(),
             model: scenario.model.parameters().name.into(),
@@ -169,11 +170,8 @@ impl Summary {
             trunk_angle: scenario
                 .controller
                 .trunk
-                .angle(scenario.model, scenario.phases[0].task.pelvis_height),
-            equilibrium_trunk_angle: crate::blocks::geometric_parameters::equilibrium_trunk_angle(
-                scenario.model,
-                scenario.phases[0].task.pelvis_height,
-            ),
+                .angle(scenario.model, first_height),
+            equilibrium_trunk_angle: equilibrium_trunk_angle(scenario.model, first_height),
             phases,
             touch_downs: tds.len(),
             max_touch_down_speed: tds.iter().map(|t| t.touch_down.speed()).fold(0.0, f64::max),
@@ -181,14 +179,15 @@ impl Summary {
                 .iter()
                 .map(|t| t.touch_down.foot_angle.abs())
                 .fold(0.0, f64::max),
+            max_touch_down_height: tds.iter().map(|t| t.sole_height.abs()).fold(0.0, f64::max),
             impact_energy_loss: tds.iter().map(|t| t.touch_down.energy_loss).sum(),
-            ik_damped_ticks: r.iter().filter(|x| x.ik_damped).count(),
-            fell,
+            ik_damped_ticks: stats.ik_damped(),
+            fell: FallSummary::new(&run.outcome),
             final_zmp_cm_distance: last.map_or(f64::NAN, |x| (x.zmp_x - x.cm[0]).abs()),
             final_max_abs_w: last.map_or(f64::NAN, |x| {
                 x.w.iter().fold(0.0, |m: f64, v| m.max(v.abs()))
             }),
-            final_max_abs_dw: final_dw,
+            final_max_abs_dw: stats.final_max_abs_dw(),
         }
     }
 
@@ -209,7 +208,8 @@ impl Summary {
             let f = |v: Option<f64>| v.map_or("  —  ".into(), |v| format!("{v:.3}"));
             s += &format!(
                 "phase {}: step {} m at {} m/s, {} steps: mean vx pelvis {} CM {} m/s; \
-                 ZMP [{:.4}, {:.4}] m; projection active {:.1} %; max |T| {:.0} N m\n",
+                 ZMP [{:.4}, {:.4}] m ([{:.4}, {:.4}] between ticks); projection active \
+                 {:.1} %; max |T| {:.0} N m\n",
                 p.phase,
                 p.step,
                 p.speed,
@@ -218,13 +218,19 @@ impl Summary {
                 f(p.mean_cm_vx),
                 p.zmp_min,
                 p.zmp_max,
+                p.zmp_between[0],
+                p.zmp_between[1],
                 100.0 * p.projection_active,
                 p.max_abs_torque.iter().fold(0.0f64, |a, &b| a.max(b)),
             );
         }
         s += &format!(
-            "{} touch-downs, largest swing-foot speed {:.2e} m/s; impacts lost {:.3} J\n",
-            self.touch_downs, self.max_touch_down_speed, self.impact_energy_loss
+            "{} touch-downs, largest swing-foot speed {:.2e} m/s and sole height {:.2e} m; \
+             impacts lost {:.3} J\n",
+            self.touch_downs,
+            self.max_touch_down_speed,
+            self.max_touch_down_height,
+            self.impact_energy_loss
         );
         match &self.fell.reason {
             Some(r) => {

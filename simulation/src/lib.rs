@@ -1,0 +1,36 @@
+//! # simulation
+//!
+//! The simulated robot and the experiment of Kondak & Hommel sec. 6: the plant (forward
+//! dynamics of the generated model, a fourth-order Runge–Kutta–Nyström integrator, the impact
+//! and leg exchange at touch-down), scenario files, the closed loop of controller and robot
+//! ([`simulate`]), its typed [`Fall`]s and the [`Summary`] of a run.
+//!
+//! Data flow: [`Scenario`] (a validated TOML file) → [`simulate`] (the `controller` crate's
+//! [`controller::Controller`] at its rate, the plant in between, records streamed to an
+//! [`Observer`]) → [`Run`] (touch-downs, outcome, bounded statistics) → [`Summary`].
+//!
+//! Conventions as in the `controller` crate: +x forward, +y up, angles counter-clockwise
+//! positive, SI units, positions relative to the stance ankle.
+
+#![deny(missing_docs)]
+// Index loops read like the matrix formulas they implement.
+#![allow(clippy::needless_range_loop)]
+// `!(x > 0.0)` is meant: it is true for NaN, which must count as "not positive".
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
+mod error;
+mod robot;
+mod run;
+mod scenario;
+mod summary;
+
+pub use error::ScenarioError;
+pub use robot::ldlt::Ldlt;
+pub use robot::plant::{
+    JointState, StanceReaction, forward_dynamics, forward_dynamics_at, rkn_step, rkn_step_from,
+    stance_moment,
+};
+pub use robot::touch_down::{TouchDown, touch_down};
+pub use run::{Edge, Fall, Observer, Outcome, Record, Recorded, Run, TouchDownEvent, simulate};
+pub use scenario::{MAX_INTEGRATOR_STEPS, Overrides, PAPER, Phase, Scenario, TouchDownRule};
+pub use summary::{FallSummary, PhaseStatistics, PhaseSummary, Statistics, Summary};

@@ -1,0 +1,375 @@
+//! The closed loop of Fig. 2 in simulation: the controller at its rate, the torques held over
+//! the tick, the plant integrated by the Runge–Kutta–Nyström method in `substeps` steps per
+//! tick, the legs exchanged at the end of every step, and the run ended as a [`Fall`] when the
+//! robot would tip, lift off, collapse or the numbers stop being finite.
+//!
+//! The run streams its records to an [`Observer`] and keeps only bounded state (the summary's
+//! statistics, the touch-downs), so memory does not grow with the duration.
+
+mod fall;
+mod record;
+
+pub use fall::{Edge, Fall, Outcome};
+pub use record::{Observer, Record, Recorded};
+
+use controller::{BipedModel, Controller, DOF, Tick, TickTerms, Trig, dot, sigma_min};
+
+use crate::robot::ldlt::Ldlt;
+use crate::robot::plant::{JointState, StanceReaction, rkn_step, rkn_step_from, stance_moment};
+use crate::robot::touch_down::{TouchDown, touch_down};
+use crate::scenario::{Scenario, TouchDownRule};
+use crate::summary::Statistics;
+
+/// A touch-down, with its time and step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TouchDownEvent {
+    /// Time, s.
+    pub t: f64,
+    /// The step that ended.
+    pub step: usize,
+    /// Height of the landing foot's lowest sole point just before impact, m.
+    pub sole_height: f64,
+    /// What happened.
+    pub touch_down: TouchDown,
+}
+
+/// A simulated run: how it ended and what the summary needs (bounded: one entry per step, not
+/// per tick).
+#[derive(Debug, Clone)]
+pub struct Run {
+    /// Every touch-down.
+    pub touch_downs: Vec<TouchDownEvent>,
+    /// How it ended.
+    pub outcome: Outcome,
+    /// Absolute floor x of the stance ankle for every step.
+    pub stance_positions: Vec<f64>,
+    /// Ticks simulated (records made).
+    pub ticks: usize,
+    /// The running statistics of the records (for [`crate::Summary`]).
+    pub statistics: Statistics,
+}
+
+/// The plant's model terms at a tick's state.
+struct PlantTerms {
+    trig: Trig,
+    terms: TickTerms,
+    mass: Option<Ldlt>,
+}
+
+/// The plant's side of one tick: its model terms, its accelerations under the tick's torques
+/// and its ground reaction.
+struct PlantTick {
+    trig: Trig,
+    terms: TickTerms,
+    dw: [f64; DOF],
+    zmp: f64,
+    fy: f64,
+}
+
+/// Simulates `scenario` from its initial state, streaming one [`Record`] per tick to
+/// `observer`.
+pub fn simulate(scenario: &Scenario, observer: &mut impl Observer) -> Run {
+    let mut sim = Simulation::new(scenario);
+    let ticks = scenario.ticks();
+    for k in 0..=ticks {
+        let t = k as f64 / scenario.rate;
+        if k % 500 == 0 {
+            observer.progress(k as f64 / ticks.max(1) as f64);
+        }
+        if let Err(fall) = sim.tick(t, k == ticks, observer) {
+            sim.outcome = Outcome::Fell {
+                t,
+                fall,
+                state: sim.state,
+            };
+            break;
+        }
+    }
+    observer.progress(1.0);
+    Run {
+        touch_downs: sim.touch_downs,
+        outcome: sim.outcome,
+        stance_positions: sim.stance_positions,
+        ticks: sim.statistics.ticks(),
+        statistics: sim.statistics,
+    }
+}
+
+/// The state of a run between ticks.
+struct Simulation<'s> {
+    scenario: &'s Scenario,
+    controller: Controller<'static, dyn BipedModel>,
+    state: JointState,
+    stance: u8,
+    stance_x: f64,
+    phase: usize,
+    touch_downs: Vec<TouchDownEvent>,
+    stance_positions: Vec<f64>,
+    statistics: Statistics,
+    outcome: Outcome,
+    /// Models generated from the same file have the same functions: one evaluation serves both.
+    same_model: bool,
+}
+
+impl<'s> Simulation<'s> {
+    fn new(scenario: &'s Scenario) -> Simulation<'s> {
+        Simulation {
+            scenario,
+            controller: Controller::new(
+                scenario.model,
+                scenario.controller,
+                scenario.task_at(0.0),
+                0.0,
+            ),
+            state: JointState {
+                q: scenario.initial,
+                w: [0.0; DOF],
+            },
+            stance: 0,
+            stance_x: 0.0,
+            phase: 0,
+            touch_downs: Vec::new(),
+            stance_positions: vec![0.0],
+            statistics: Statistics::new(scenario),
+            outcome: Outcome::Completed,
+            same_model: scenario.model.parameters().source_sha256
+                == scenario.plant.parameters().source_sha256,
+        }
+    }
+
+    /// One controller tick at `t`: leg exchange if due, controller, plant reaction, record,
+    /// fall checks, and (unless `last`) the plant integrated to the next tick.
+    fn tick(&mut self, t: f64, last: bool, observer: &mut impl Observer) -> Result<(), Fall> {
+        self.controller.set_task(self.scenario.task_at(t));
+        if self.controller.step_due(t)
+            && landing(
+                self.scenario.plant,
+                &self.state,
+                t - self.controller.plan().end,
+                &self.scenario.touch_down,
+            )
+        {
+            self.exchange_legs(t)?;
+        }
+        let plant = self.plant_tick_terms();
+        let tick = if self.same_model {
+            self.controller
+                .tick_with_terms(t, &plant.terms, &self.state.w)
+        } else {
+            let terms = self.scenario.model.tick_terms(&plant.trig, &self.state.w);
+            self.controller.tick_with_terms(t, &terms, &self.state.w)
+        };
+        if !tick.torques.iter().all(|x| x.is_finite()) {
+            return Err(Fall::NonFiniteTorques);
+        }
+        let plant = self.plant_reaction(plant, &tick.torques)?;
+        let (next, between) = if last {
+            (self.state, StanceReaction::default())
+        } else {
+            self.integrate(&plant, &tick.torques)?
+        };
+        let record = self.record(t, &plant, &tick, between);
+        self.statistics.observe(&record);
+        observer.record(&record);
+        self.check_fall(&record)?;
+        self.state = next;
+        Ok(())
+    }
+
+    /// The plant's terms at the tick's state and the factor of its M (independent of the
+    /// torques, so the processor overlaps it with the controller); sin/cos of q do not depend
+    /// on the model, so one `Trig` serves the controller too.
+    fn plant_tick_terms(&self) -> PlantTerms {
+        let trig = Trig::new(&self.state.q);
+        let terms = self.scenario.plant.tick_terms(&trig, &self.state.w);
+        PlantTerms {
+            mass: Ldlt::new(&terms.mass),
+            trig,
+            terms,
+        }
+    }
+
+    /// The plant's accelerations and ground reaction under `torques`: the robot's own ZMP (the
+    /// plant may differ from the controller's model).
+    fn plant_reaction(&self, plant: PlantTerms, torques: &[f64; DOF]) -> Result<PlantTick, Fall> {
+        let PlantTerms { trig, terms, mass } = plant;
+        let force: [f64; DOF] = core::array::from_fn(|i| terms.forces[i] + torques[i]);
+        let dw = mass
+            .as_ref()
+            .and_then(|m| m.solve(&force))
+            .ok_or(Fall::Diverged)?;
+        let fy = terms.zmp.vertical_at(&dw);
+        let zmp = terms.zmp.zmp_at(&dw).unwrap_or(f64::NAN);
+        Ok(PlantTick {
+            trig,
+            terms,
+            dw,
+            zmp,
+            fy,
+        })
+    }
+
+    /// The plant integrated over one tick with the torques held; the ground reaction over its
+    /// integrator stages.
+    fn integrate(
+        &self,
+        plant: &PlantTick,
+        torques: &[f64; DOF],
+    ) -> Result<(JointState, StanceReaction), Fall> {
+        let s = self.scenario;
+        let h = 1.0 / (s.rate * s.substeps as f64);
+        let mut reaction = StanceReaction::default();
+        reaction.include(stance_moment(s.plant, torques[0]), plant.fy);
+        // the first substep starts from this tick's state, whose accelerations are known
+        let (mut next, first) =
+            rkn_step_from(s.plant, &self.state, &plant.trig, torques, h, &plant.dw)
+                .ok_or(Fall::Diverged)?;
+        reaction = reaction.merge(first);
+        for _ in 1..s.substeps {
+            let (state, stages) = rkn_step(s.plant, &next, torques, h).ok_or(Fall::Diverged)?;
+            next = state;
+            reaction = reaction.merge(stages);
+        }
+        Ok((next, reaction))
+    }
+
+    /// The touch-down: impact map, legs relabelled, the next step begun.
+    fn exchange_legs(&mut self, t: f64) -> Result<(), Fall> {
+        let plant = self.scenario.plant;
+        let sole_height = swing_sole(plant, &Trig::new(&self.state.q));
+        let td = touch_down(plant, &self.state).ok_or(Fall::SingularContact)?;
+        self.touch_downs.push(TouchDownEvent {
+            t,
+            step: self.controller.plan().index,
+            sole_height,
+            touch_down: td,
+        });
+        self.state = td.state;
+        self.stance ^= 1;
+        self.stance_x += td.ankle[0];
+        self.stance_positions.push(self.stance_x);
+        self.phase = self.scenario.phase_at(t);
+        self.controller.begin_step(t);
+        Ok(())
+    }
+
+    fn record(&self, t: f64, plant: &PlantTick, tick: &Tick, between: StanceReaction) -> Record {
+        let p = self.scenario.plant;
+        let fp = p.parameters();
+        let w = &self.state.w;
+        let com = p.centre_of_mass(&plant.trig, w);
+        // the plant's geometry, not the controller's (they differ under model error)
+        let foot_velocity = [
+            dot(&plant.terms.jacobian[3], w),
+            dot(&plant.terms.jacobian[4], w),
+        ];
+        // ½ ωᵀ M ω + g m y_cm: the generated `energy`, from terms already at hand (the identity
+        // is tested in tests/walk.rs)
+        let energy = 0.5 * quadratic_form(&plant.terms.mass, w)
+            + fp.gravity * fp.total_mass * com.position[1];
+        let at_tick = [plant.zmp, plant.zmp];
+        Record {
+            t,
+            step: self.controller.plan().index,
+            phase: self.phase,
+            stance: self.stance,
+            stance_x: self.stance_x,
+            q: self.state.q,
+            w: *w,
+            torques: tick.torques,
+            zmp_x: plant.zmp,
+            zmp_range: [
+                between.zmp_min.min(at_tick[0]),
+                between.zmp_max.max(at_tick[1]),
+            ],
+            fy: plant.fy,
+            fy_min: between.vertical_min.min(plant.fy),
+            cm: [com.position[0], com.position[1], com.velocity[0]],
+            pelvis: [
+                plant.terms.task[0],
+                plant.terms.task[1],
+                dot(&plant.terms.jacobian[0], w),
+            ],
+            trunk_angle: plant.terms.task[2],
+            foot: [plant.terms.task[3], plant.terms.task[4]],
+            foot_velocity,
+            swing_sole: swing_sole(p, &plant.trig),
+            projection: tick.zmp.active.map_or(0, controller::Projection::code),
+            ik_damped: tick.ik_damped,
+            sigma_min: sigma_min(&tick.leg_blocks),
+            energy,
+        }
+    }
+
+    /// The physical ends of a run: lift-off, tipping (the ZMP between ticks included) and
+    /// collapse.
+    fn check_fall(&self, r: &Record) -> Result<(), Fall> {
+        let fp = self.scenario.plant.parameters();
+        if !(r.fy_min > 0.0) {
+            return Err(Fall::LiftOff { vertical: r.fy_min });
+        }
+        if !self.scenario.assume_no_tipping {
+            let tol = 1e-6;
+            let footprint = [fp.footprint_min, fp.footprint_max];
+            if r.zmp_range[0] < footprint[0] - tol {
+                let zmp = r.zmp_range[0];
+                return Err(Fall::Tipping {
+                    edge: Edge::Heel,
+                    zmp,
+                    footprint,
+                });
+            }
+            if r.zmp_range[1] > footprint[1] + tol {
+                let zmp = r.zmp_range[1];
+                return Err(Fall::Tipping {
+                    edge: Edge::Toe,
+                    zmp,
+                    footprint,
+                });
+            }
+        }
+        if r.pelvis[1] < 0.4 * fp.leg_length() {
+            return Err(Fall::Collapse {
+                pelvis_height: r.pelvis[1],
+            });
+        }
+        Ok(())
+    }
+}
+
+/// Height of the swing foot's lowest sole point (heel or toe), m above the floor.
+fn swing_sole(model: &(impl BipedModel + ?Sized), trig: &Trig) -> f64 {
+    let points = model.body_points(trig);
+    points[5][1].min(points[6][1])
+}
+
+/// Whether the swing foot lands now, `late` s after the planned end of its step (see
+/// [`TouchDownRule`]).
+fn landing(
+    model: &(impl BipedModel + ?Sized),
+    state: &JointState,
+    late: f64,
+    rule: &TouchDownRule,
+) -> bool {
+    if late >= rule.max_delay {
+        return true;
+    }
+    let j = model.task_jacobian(&Trig::new(&state.q));
+    let vx = dot(&j[3], &state.w);
+    let vy = dot(&j[4], &state.w);
+    vx.hypot(vy) < rule.speed
+}
+
+/// ωᵀ M ω for the symmetric M.
+#[inline]
+fn quadratic_form(m: &[[f64; DOF]; DOF], w: &[f64; DOF]) -> f64 {
+    let mut s = 0.0;
+    for i in 0..DOF {
+        let mut row = 0.5 * m[i][i] * w[i];
+        for j in i + 1..DOF {
+            row += m[i][j] * w[j];
+        }
+        s += 2.0 * row * w[i];
+    }
+    s
+}

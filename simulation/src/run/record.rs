@@ -1,0 +1,102 @@
+//! One row of a run's trajectory, and the observers that receive the rows as they are made.
+
+use controller::DOF;
+
+/// One row of the trajectory: the state at a controller tick and what the controller did.
+/// Positions are relative to the current stance ankle unless named absolute.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Record {
+    /// Time, s.
+    pub t: f64,
+    /// Step number, from 0.
+    pub step: usize,
+    /// Index of the phase whose task parameters this step uses.
+    pub phase: usize,
+    /// Which foot stands: 0 the foot that stood first, 1 the other.
+    pub stance: u8,
+    /// Absolute floor x of the stance ankle, m.
+    pub stance_x: f64,
+    /// Joint angles, rad.
+    pub q: [f64; DOF],
+    /// Joint rates, rad/s.
+    pub w: [f64; DOF],
+    /// Applied joint torques, N m.
+    pub torques: [f64; DOF],
+    /// x of the ZMP of the robot (plant) under these torques at the tick, m.
+    pub zmp_x: f64,
+    /// Smallest and largest ZMP x of the plant from this tick to the next (every integrator
+    /// stage, torques held), m.
+    pub zmp_range: [f64; 2],
+    /// Vertical ground reaction of the plant at the tick, N.
+    pub fy: f64,
+    /// Smallest vertical ground reaction from this tick to the next, N.
+    pub fy_min: f64,
+    /// Centre of mass (x, y), m, and its horizontal velocity, m/s.
+    pub cm: [f64; 3],
+    /// Pelvis (hip) x, y (m) and vx (m/s).
+    pub pelvis: [f64; 3],
+    /// Trunk absolute angle θ3, rad.
+    pub trunk_angle: f64,
+    /// Swing ankle x, y, m.
+    pub foot: [f64; 2],
+    /// Swing ankle velocity (vx, vy), m/s.
+    pub foot_velocity: [f64; 2],
+    /// Height of the swing foot's lowest sole point (heel or toe) above the floor, m.
+    pub swing_sole: f64,
+    /// 0 when the ZMP check passed, else the code of the operator that acted
+    /// ([`controller::Projection::code`]).
+    pub projection: u8,
+    /// Whether the acceleration inverse kinematics was damped.
+    pub ik_damped: bool,
+    /// Smallest singular values of the stance-leg and swing-leg Jacobian blocks, m.
+    pub sigma_min: [f64; 2],
+    /// Total energy of the plant, J.
+    pub energy: f64,
+}
+
+/// Receives a run's records as they are made (the run keeps none) and its progress.
+pub trait Observer {
+    /// One record per controller tick, in time order.
+    fn record(&mut self, _record: &Record) {}
+    /// The fraction of the run done, 0 to 1.
+    fn progress(&mut self, _fraction: f64) {}
+}
+
+/// Observes nothing.
+impl Observer for () {}
+
+/// Keeps every `every`-th record (the first included), for tests and figures: memory grows with
+/// the run divided by `every`.
+#[derive(Debug, Clone)]
+pub struct Recorded {
+    /// Keep one record in this many.
+    pub every: usize,
+    /// The records kept.
+    pub records: Vec<Record>,
+    seen: usize,
+}
+
+impl Recorded {
+    /// Keeps every record.
+    pub fn all() -> Recorded {
+        Recorded::every(1)
+    }
+
+    /// Keeps one record in `every` (at least 1).
+    pub fn every(every: usize) -> Recorded {
+        Recorded {
+            every: every.max(1),
+            records: Vec::new(),
+            seen: 0,
+        }
+    }
+}
+
+impl Observer for Recorded {
+    fn record(&mut self, record: &Record) {
+        if self.seen.is_multiple_of(self.every) {
+            self.records.push(*record);
+        }
+        self.seen += 1;
+    }
+}

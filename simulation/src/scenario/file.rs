@@ -1,0 +1,42 @@
+//! The scenario file as written (TOML), before validation.
+
+use serde::Deserialize;
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct ScenarioFile {
+    pub model: String,
+    pub plant: Option<String>,
+    pub duration: f64,
+    pub rate: f64,
+    pub substeps: Option<u32>,
+    pub projection: Option<String>,
+    pub dt_min: Option<f64>,
+    pub zmp_margin: Option<f64>,
+    pub ik_epsilon: Option<f64>,
+    pub trunk: Option<toml::Value>,
+    pub assume_no_tipping: Option<bool>,
+    pub touch_down_speed: Option<f64>,
+    pub touch_down_max_delay: Option<f64>,
+    pub initial: InitialFile,
+    pub phase: Vec<PhaseFile>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct InitialFile {
+    pub pelvis_x: f64,
+    pub pelvis_y: f64,
+    pub trunk: f64,
+    pub swing_x: Option<f64>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct PhaseFile {
+    pub start: f64,
+    pub step: f64,
+    pub speed: f64,
+    pub pelvis_height: f64,
+    pub swing_height: Option<f64>,
+}

@@ -1,0 +1,229 @@
+//! Scenario files: which models, the task parameters over time, the controller and integrator
+//! settings, the initial state and the duration of a simulated experiment (TOML).
+
+mod file;
+mod validate;
+
+use std::path::{Path, PathBuf};
+
+use controller::{BipedModel, ControllerConfig, DOF, TaskParameters};
+
+use crate::error::ScenarioError;
+use file::ScenarioFile;
+use validate::Check;
+pub use validate::MAX_INTEGRATOR_STEPS;
+
+/// The default scenario: the experiment of paper sec. 6 (`scenarios/paper.toml`).
+pub const PAPER: &str = include_str!("../../../scenarios/paper.toml");
+
+/// Values given on the command line in place of the scenario file's: they pass the same
+/// validation as the file's (an error names the flag).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Overrides {
+    /// `--projection`: the operator's name.
+    pub projection: Option<String>,
+    /// `--rate`: the controller rate, Hz.
+    pub rate: Option<f64>,
+    /// `--substeps`: plant integrator steps per tick.
+    pub substeps: Option<u32>,
+}
+
+impl Overrides {
+    /// Writes the overrides into the raw file.
+    fn apply(&self, raw: &mut ScenarioFile) {
+        if let Some(p) = &self.projection {
+            raw.projection = Some(p.clone());
+        }
+        if let Some(r) = self.rate {
+            raw.rate = r;
+        }
+        if let Some(n) = self.substeps {
+            raw.substeps = Some(n);
+        }
+    }
+
+    /// The command-line flag that overrides `field`, if it was given.
+    fn flag(&self, field: &str) -> Option<&'static str> {
+        match field {
+            "projection" if self.projection.is_some() => Some("--projection"),
+            "rate" if self.rate.is_some() => Some("--rate"),
+            "substeps" if self.substeps.is_some() => Some("--substeps"),
+            _ => None,
+        }
+    }
+}
+
+/// One phase: task parameters commanded from `start` on (they take effect at the next step).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Phase {
+    /// Time from which these parameters are commanded, s.
+    pub start: f64,
+    /// The task parameters.
+    pub task: TaskParameters,
+}
+
+/// When the legs are exchanged. The paper exchanges them at the planned end of the step; a real
+/// foot lands when it reaches the floor at rest. A step therefore ends at its planned end time
+/// if the swing ankle is slower than `speed` then, or as soon as it is, but no later than
+/// `max_delay` after the planned end (meanwhile eq. (5), floored at Δt_min, holds every task
+/// coordinate on its end state, extrapolated along its end velocity). `max_delay = 0` is the
+/// paper's rule.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TouchDownRule {
+    /// Largest swing-ankle speed at which the foot lands, m/s.
+    pub speed: f64,
+    /// Longest extension of a step past its planned end, s.
+    pub max_delay: f64,
+}
+
+/// A validated scenario.
+#[derive(Debug, Clone)]
+pub struct Scenario {
+    /// The controller's nominal model.
+    pub model: &'static dyn BipedModel,
+    /// The simulated robot's model.
+    pub plant: &'static dyn BipedModel,
+    /// Simulated time, s.
+    pub duration: f64,
+    /// Controller rate, Hz (torques held between ticks).
+    pub rate: f64,
+    /// Plant integrator steps (Runge–Kutta–Nyström, [`crate::rkn_step`]) per
+    /// controller tick.
+    pub substeps: u32,
+    /// The controller's settings.
+    pub controller: ControllerConfig,
+    /// With `true` a ZMP outside the footprint is recorded but the robot is assumed not to tip
+    /// (the study of sec. 5); with `false` it ends the run as a fall.
+    pub assume_no_tipping: bool,
+    /// When the legs are exchanged.
+    pub touch_down: TouchDownRule,
+    /// Initial joint angles (velocities are zero), rad.
+    pub initial: [f64; DOF],
+    /// The phases, in order of start time; the first starts at 0.
+    pub phases: Vec<Phase>,
+    /// The file it was read from (for messages).
+    pub source: PathBuf,
+}
+
+impl Scenario {
+    /// Reads and validates a scenario file.
+    pub fn from_path(path: &Path) -> Result<Scenario, ScenarioError> {
+        Scenario::from_path_with(path, &Overrides::default())
+    }
+
+    /// Reads a scenario file, applies `overrides` and validates the result.
+    pub fn from_path_with(path: &Path, overrides: &Overrides) -> Result<Scenario, ScenarioError> {
+        let text = std::fs::read_to_string(path).map_err(|e| ScenarioError::Read {
+            file: path.to_path_buf(),
+            message: e.to_string(),
+        })?;
+        Scenario::from_toml_with(&text, path, overrides)
+    }
+
+    /// The default scenario (the paper's experiment).
+    pub fn paper() -> Scenario {
+        Scenario::from_toml(PAPER, Path::new("scenarios/paper.toml"))
+            .expect("the bundled scenario is valid (tested)")
+    }
+
+    /// Parses and validates a scenario from TOML text; `file` names it in messages.
+    pub fn from_toml(text: &str, file: &Path) -> Result<Scenario, ScenarioError> {
+        Scenario::from_toml_with(text, file, &Overrides::default())
+    }
+
+    /// [`Scenario::from_toml`] with command-line `overrides` applied before validation.
+    pub fn from_toml_with(
+        text: &str,
+        file: &Path,
+        overrides: &Overrides,
+    ) -> Result<Scenario, ScenarioError> {
+        let mut raw: ScenarioFile = toml::from_str(text).map_err(|e| ScenarioError::Syntax {
+            file: file.to_path_buf(),
+            // toml's message names the line and column and shows the line
+            message: e.to_string().trim_end().to_string(),
+        })?;
+        overrides.apply(&mut raw);
+        Scenario::validate(&raw, file).map_err(|e| match e {
+            ScenarioError::Invalid {
+                file,
+                field,
+                value,
+                reason,
+            } => match overrides.flag(&field) {
+                Some(flag) => ScenarioError::Override {
+                    flag,
+                    file,
+                    field,
+                    value,
+                    reason,
+                },
+                None => ScenarioError::Invalid {
+                    file,
+                    field,
+                    value,
+                    reason,
+                },
+            },
+            other => other,
+        })
+    }
+
+    fn validate(raw: &ScenarioFile, file: &Path) -> Result<Scenario, ScenarioError> {
+        let check = Check { file };
+        let model = check.model("model", &raw.model)?;
+        let plant = check.model("plant", raw.plant.as_deref().unwrap_or(&raw.model))?;
+        let (duration, rate, substeps) = check.integrator(raw)?;
+        let controller = check.controller(raw, model)?;
+        let touch_down = check.touch_down(raw)?;
+        if raw.phase.is_empty() {
+            return Err(check.invalid(
+                "phase",
+                "[]".into(),
+                "at least one [[phase]] is needed".into(),
+            ));
+        }
+        let leg = model.parameters().leg_length();
+        let mut phases: Vec<Phase> = Vec::with_capacity(raw.phase.len());
+        for (i, p) in raw.phase.iter().enumerate() {
+            let previous = phases.last().map(|p| p.start);
+            let (start, task) = check.phase(i, p, previous, duration, leg)?;
+            phases.push(Phase { start, task });
+        }
+        Ok(Scenario {
+            model,
+            plant,
+            duration,
+            rate,
+            substeps,
+            controller,
+            assume_no_tipping: raw.assume_no_tipping.unwrap_or(false),
+            touch_down,
+            initial: check.initial(&raw.initial, model)?,
+            phases,
+            source: file.to_path_buf(),
+        })
+    }
+
+    /// The number of controller ticks after the first (the run has `ticks() + 1` records).
+    pub fn ticks(&self) -> usize {
+        (self.duration * self.rate).round() as usize
+    }
+
+    /// The task parameters commanded at time `t`.
+    pub fn task_at(&self, t: f64) -> TaskParameters {
+        self.phases
+            .iter()
+            .rev()
+            .find(|p| p.start <= t + 1e-12)
+            .unwrap_or(&self.phases[0])
+            .task
+    }
+
+    /// The index of the phase commanded at time `t`.
+    pub fn phase_at(&self, t: f64) -> usize {
+        self.phases
+            .iter()
+            .rposition(|p| p.start <= t + 1e-12)
+            .unwrap_or(0)
+    }
+}

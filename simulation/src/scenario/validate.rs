@@ -1,0 +1,378 @@
+//! Validation of a scenario file, one function per section: every value is checked, and an
+//! error names the file, the field and the value.
+
+use std::path::Path;
+
+use controller::{
+    BipedModel, ControllerConfig, DOF, Projection, TaskParameters, TrunkRule, models, standing_pose,
+};
+
+use super::TouchDownRule;
+use super::file::{InitialFile, PhaseFile, ScenarioFile};
+use crate::error::ScenarioError;
+
+/// The most integrator steps (duration × rate × substeps) one run may take: about a minute of
+/// computation on this project's machine (see README), and a bound on any input.
+pub const MAX_INTEGRATOR_STEPS: f64 = 2e8;
+
+/// Builds the errors of one file.
+pub(crate) struct Check<'f> {
+    pub file: &'f Path,
+}
+
+impl Check<'_> {
+    pub fn invalid(&self, field: &str, value: String, reason: String) -> ScenarioError {
+        ScenarioError::Invalid {
+            file: self.file.to_path_buf(),
+            field: field.into(),
+            value,
+            reason,
+        }
+    }
+
+    /// `v` if finite and in [lo, hi], else an error with `what`.
+    pub fn number(
+        &self,
+        field: &str,
+        v: f64,
+        lo: f64,
+        hi: f64,
+        what: &str,
+    ) -> Result<f64, ScenarioError> {
+        if v.is_finite() && v >= lo && v <= hi {
+            Ok(v)
+        } else {
+            Err(self.invalid(field, v.to_string(), what.to_string()))
+        }
+    }
+
+    /// The generated model named in `field`.
+    pub fn model(&self, field: &str, name: &str) -> Result<&'static dyn BipedModel, ScenarioError> {
+        models::by_name(name).ok_or_else(|| {
+            self.invalid(
+                field,
+                format!("{name:?}"),
+                format!(
+                    "no such model; the generated models are: {}",
+                    models::names().collect::<Vec<_>>().join(", ")
+                ),
+            )
+        })
+    }
+
+    /// Duration (s), controller rate (Hz) and plant steps per tick, and the work they make.
+    pub fn integrator(&self, raw: &ScenarioFile) -> Result<(f64, f64, u32), ScenarioError> {
+        let duration = self.number(
+            "duration",
+            raw.duration,
+            1e-3,
+            3600.0,
+            "must be a time in s between 0.001 and 3600",
+        )?;
+        let rate = self.number(
+            "rate",
+            raw.rate,
+            50.0,
+            1e6,
+            "must be a controller rate in Hz between 50 and 1e6",
+        )?;
+        let substeps = raw.substeps.unwrap_or(4);
+        if !(1..=1000).contains(&substeps) {
+            return Err(self.invalid(
+                "substeps",
+                substeps.to_string(),
+                "must be a whole number of integrator steps per tick, 1 to 1000".into(),
+            ));
+        }
+        let h = 1.0 / (rate * substeps as f64);
+        if h > 2e-3 {
+            return Err(self.invalid(
+                "substeps",
+                substeps.to_string(),
+                format!(
+                    "with rate = {rate} Hz an integrator step of {:.3} ms is too coarse for the \
+                     plant integrator on this model; use rate × substeps ≥ 500 Hz (substeps ≥ {})",
+                    h * 1e3,
+                    (500.0 / rate).ceil()
+                ),
+            ));
+        }
+        let steps = duration * rate * substeps as f64;
+        if steps > MAX_INTEGRATOR_STEPS {
+            return Err(self.invalid(
+                "rate",
+                rate.to_string(),
+                format!(
+                    "duration × rate × substeps = {duration} s × {rate} Hz × {substeps} = {steps:.3e} \
+                     integrator steps, more than the {MAX_INTEGRATOR_STEPS:.0e} a run may take \
+                     (about a minute of computation); shorten the duration or lower the rate"
+                ),
+            ));
+        }
+        Ok((duration, rate, substeps))
+    }
+
+    /// The controller's settings.
+    pub fn controller(
+        &self,
+        raw: &ScenarioFile,
+        model: &dyn BipedModel,
+    ) -> Result<ControllerConfig, ScenarioError> {
+        let defaults = ControllerConfig::default();
+        let config = ControllerConfig {
+            projection: self.projection(raw.projection.as_deref())?,
+            dt_min: self.number(
+                "dt_min",
+                raw.dt_min.unwrap_or(defaults.dt_min),
+                1e-4,
+                1.0,
+                "must be a time in s between 1e-4 and 1",
+            )?,
+            zmp_margin: self.number(
+                "zmp_margin",
+                raw.zmp_margin.unwrap_or(defaults.zmp_margin),
+                0.0,
+                0.05,
+                "must be a distance in m between 0 and 0.05",
+            )?,
+            ik_epsilon: self.number(
+                "ik_epsilon",
+                raw.ik_epsilon.unwrap_or(defaults.ik_epsilon),
+                1e-6,
+                0.5,
+                "must be a singular-value threshold in m between 1e-6 and 0.5",
+            )?,
+            trunk: self.trunk(raw.trunk.as_ref())?,
+        };
+        let mp = model.parameters();
+        if (mp.footprint_max - mp.footprint_min) <= 2.0 * config.zmp_margin {
+            return Err(self.invalid(
+                "zmp_margin",
+                config.zmp_margin.to_string(),
+                "leaves no room in the footprint".into(),
+            ));
+        }
+        Ok(config)
+    }
+
+    fn projection(&self, name: Option<&str>) -> Result<Projection, ScenarioError> {
+        match name {
+            None => Ok(Projection::Perpendicular),
+            Some(name) => Projection::from_name(name).ok_or_else(|| {
+                self.invalid(
+                    "projection",
+                    format!("{name:?}"),
+                    "must be one of \"perpendicular\", \"scale\", \"single\", \
+                     \"swing-protected\", \"off\""
+                        .into(),
+                )
+            }),
+        }
+    }
+
+    fn trunk(&self, value: Option<&toml::Value>) -> Result<TrunkRule, ScenarioError> {
+        match value {
+            None => Ok(TrunkRule::Equilibrium),
+            Some(toml::Value::String(s)) if s == "equilibrium" => Ok(TrunkRule::Equilibrium),
+            Some(toml::Value::Float(a)) => Ok(TrunkRule::Fixed(self.number(
+                "trunk",
+                *a,
+                -1.0,
+                1.0,
+                "must be \"equilibrium\" or an angle in rad between -1 and 1",
+            )?)),
+            Some(other) => Err(self.invalid(
+                "trunk",
+                other.to_string(),
+                "must be \"equilibrium\" or an angle in rad (a float, e.g. 0.23)".into(),
+            )),
+        }
+    }
+
+    /// When the legs are exchanged.
+    pub fn touch_down(&self, raw: &ScenarioFile) -> Result<TouchDownRule, ScenarioError> {
+        Ok(TouchDownRule {
+            speed: self.number(
+                "touch_down_speed",
+                raw.touch_down_speed.unwrap_or(0.005),
+                0.0,
+                10.0,
+                "must be a speed in m/s between 0 and 10",
+            )?,
+            max_delay: self.number(
+                "touch_down_max_delay",
+                raw.touch_down_max_delay.unwrap_or(0.0),
+                0.0,
+                0.5,
+                "must be a time in s between 0 (the paper's rule) and 0.5",
+            )?,
+        })
+    }
+
+    /// Phase `i`: its start (after `previous`, within `duration`) and task parameters that
+    /// the legs (`leg` m long) can walk.
+    pub fn phase(
+        &self,
+        i: usize,
+        p: &PhaseFile,
+        previous: Option<f64>,
+        duration: f64,
+        leg: f64,
+    ) -> Result<(f64, TaskParameters), ScenarioError> {
+        let f = |name: &str| format!("phase[{i}].{name}");
+        let start = self.number(
+            &f("start"),
+            p.start,
+            0.0,
+            duration,
+            "must lie within the run",
+        )?;
+        if i == 0 && start != 0.0 {
+            return Err(self.invalid(
+                &f("start"),
+                start.to_string(),
+                "the first phase must start at 0".into(),
+            ));
+        }
+        if let Some(prev) = previous
+            && start <= prev
+        {
+            return Err(self.invalid(
+                &f("start"),
+                start.to_string(),
+                format!("phases must be in increasing order of start (previous: {prev})"),
+            ));
+        }
+        let speed = self.number(
+            &f("speed"),
+            p.speed,
+            0.0,
+            5.0,
+            "must be a speed in m/s, 0 to 5",
+        )?;
+        let step = self.number(
+            &f("step"),
+            p.step,
+            0.0,
+            2.0 * leg,
+            "must be a step size in m ≥ 0",
+        )?;
+        let height = self.pelvis_height(&f("pelvis_height"), p.pelvis_height, leg)?;
+        self.reach(&f("step"), step, height, leg)?;
+        self.step_timing(&f("speed"), step, speed)?;
+        let swing_height = self.number(
+            &f("swing_height"),
+            p.swing_height.unwrap_or(0.0),
+            0.0,
+            0.3 * leg,
+            "must be a height in m between 0 and 0.3 × leg length",
+        )?;
+        Ok((
+            start,
+            TaskParameters {
+                step_size: step,
+                speed,
+                pelvis_height: height,
+                swing_height,
+            },
+        ))
+    }
+
+    fn pelvis_height(&self, field: &str, v: f64, leg: f64) -> Result<f64, ScenarioError> {
+        let height = self.number(
+            field,
+            v,
+            0.3 * leg,
+            leg,
+            &format!(
+                "must be a pelvis height in m between {:.3} and the leg length {leg}",
+                0.3 * leg
+            ),
+        )?;
+        if height >= 0.999 * leg {
+            return Err(self.invalid(
+                field,
+                height.to_string(),
+                format!(
+                    "the legs ({leg} m) would have to be straight; use less than {:.3}",
+                    0.999 * leg
+                ),
+            ));
+        }
+        Ok(height)
+    }
+
+    /// At the end of a step the hip is step/2 ahead of one ankle and behind the other.
+    fn reach(&self, field: &str, step: f64, height: f64, leg: f64) -> Result<(), ScenarioError> {
+        let reach = ((step / 2.0).powi(2) + height * height).sqrt();
+        if reach >= 0.999 * leg {
+            return Err(self.invalid(
+                field,
+                step.to_string(),
+                format!(
+                    "the legs cannot reach: at the end of a step the hip would be {reach:.3} m \
+                     from each ankle (step/2 ahead of one, behind the other, at height \
+                     {height}), but a leg is {leg} m long; the largest step at this height is \
+                     {:.3} m",
+                    2.0 * ((0.999 * leg).powi(2) - height * height).sqrt()
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    fn step_timing(&self, field: &str, step: f64, speed: f64) -> Result<(), ScenarioError> {
+        if (step > 0.0) != (speed > 0.0) {
+            return Err(self.invalid(
+                field,
+                speed.to_string(),
+                "step and speed must both be zero (stop) or both be positive".into(),
+            ));
+        }
+        if step > 0.0 && !(0.2..=5.0).contains(&(step / speed)) {
+            return Err(self.invalid(
+                field,
+                speed.to_string(),
+                format!(
+                    "the step duration step/speed = {:.3} s must be between 0.2 and 5 s",
+                    step / speed
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// The initial joint angles of the standing pose in `init`.
+    pub fn initial(
+        &self,
+        init: &InitialFile,
+        model: &dyn BipedModel,
+    ) -> Result<[f64; DOF], ScenarioError> {
+        let leg = model.parameters().leg_length();
+        let swing_x = init.swing_x.unwrap_or(0.0);
+        for (field, v) in [
+            ("initial.pelvis_x", init.pelvis_x),
+            ("initial.pelvis_y", init.pelvis_y),
+            ("initial.trunk", init.trunk),
+            ("initial.swing_x", swing_x),
+        ] {
+            self.number(
+                field,
+                v,
+                -2.0 * leg,
+                2.0 * leg,
+                "must be a finite position (m) or angle (rad)",
+            )?;
+        }
+        standing_pose(model, [init.pelvis_x, init.pelvis_y], init.trunk, swing_x).ok_or_else(|| {
+            self.invalid(
+                "initial",
+                format!(
+                    "pelvis ({}, {}), swing ankle x {}",
+                    init.pelvis_x, init.pelvis_y, swing_x
+                ),
+                format!("the legs ({leg} m) cannot reach this pose"),
+            )
+        })
+    }
+}

@@ -1,0 +1,192 @@
+//! Running statistics of a run's records: what the summary needs, in bounded memory (per
+//! phase, per step and a window of 0.1 s), whatever the run's duration.
+
+use std::collections::VecDeque;
+
+use controller::DOF;
+
+use crate::run::Record;
+use crate::scenario::Scenario;
+
+/// Per-phase running sums and extremes.
+#[derive(Debug, Clone, Default)]
+pub struct PhaseStatistics {
+    /// Steps that began in this phase.
+    pub steps: usize,
+    /// Σ pelvis vx over the records of whole steps after the phase's first, m/s.
+    settled_pelvis_vx: f64,
+    /// Σ CM vx over the same records, m/s.
+    settled_cm_vx: f64,
+    /// Number of those records.
+    settled: usize,
+    /// ZMP range at the ticks, m.
+    pub zmp: [f64; 2],
+    /// ZMP range between ticks (every integrator stage), m.
+    pub zmp_between: [f64; 2],
+    /// Smallest vertical ground reaction, N.
+    pub fy_min: f64,
+    /// Records in this phase.
+    pub records: usize,
+    /// Records in which the projection acted.
+    pub projected: usize,
+    /// Largest |T| per joint, N m.
+    pub max_abs_torque: [f64; DOF],
+}
+
+impl PhaseStatistics {
+    fn new() -> PhaseStatistics {
+        PhaseStatistics {
+            zmp: [f64::INFINITY, f64::NEG_INFINITY],
+            zmp_between: [f64::INFINITY, f64::NEG_INFINITY],
+            fy_min: f64::INFINITY,
+            ..PhaseStatistics::default()
+        }
+    }
+
+    /// Mean pelvis vx over the whole steps after the first (settling) step, m/s.
+    pub fn mean_pelvis_vx(&self) -> Option<f64> {
+        (self.settled > 0).then(|| self.settled_pelvis_vx / self.settled as f64)
+    }
+
+    /// Mean CM vx over the same steps, m/s.
+    pub fn mean_cm_vx(&self) -> Option<f64> {
+        (self.settled > 0).then(|| self.settled_cm_vx / self.settled as f64)
+    }
+}
+
+/// The step being walked: its sums until it ends (a step ends in a touch-down when the next
+/// begins; the run's last step is incomplete and not counted).
+#[derive(Debug, Clone, Default)]
+struct OpenStep {
+    step: usize,
+    phase: usize,
+    first_of_phase: bool,
+    pelvis_vx: f64,
+    cm_vx: f64,
+    records: usize,
+}
+
+/// Running statistics of a run.
+#[derive(Debug, Clone)]
+pub struct Statistics {
+    phases: Vec<PhaseStatistics>,
+    open: Option<OpenStep>,
+    ik_damped: usize,
+    ticks: usize,
+    last: Option<Record>,
+    /// max_i |ω_i(k) − ω_i(k−1)| / Δt of the last ticks, rad/s² (at most 0.1 s of them).
+    recent_dw: VecDeque<f64>,
+    window: usize,
+    dt: f64,
+}
+
+impl Statistics {
+    /// Empty statistics for a run of `scenario`.
+    pub fn new(scenario: &Scenario) -> Statistics {
+        let window = ((0.1 * scenario.rate).round() as usize).max(1);
+        Statistics {
+            phases: vec![PhaseStatistics::new(); scenario.phases.len()],
+            open: None,
+            ik_damped: 0,
+            ticks: 0,
+            last: None,
+            recent_dw: VecDeque::with_capacity(window),
+            window,
+            dt: 1.0 / scenario.rate,
+        }
+    }
+
+    /// Adds one record.
+    pub fn observe(&mut self, r: &Record) {
+        self.ticks += 1;
+        self.ik_damped += usize::from(r.ik_damped);
+        self.track_step(r);
+        let p = self.phase_mut(r.phase);
+        p.records += 1;
+        p.projected += usize::from(r.projection != 0);
+        if r.zmp_x.is_finite() {
+            p.zmp = [p.zmp[0].min(r.zmp_x), p.zmp[1].max(r.zmp_x)];
+        }
+        p.zmp_between = [
+            p.zmp_between[0].min(r.zmp_range[0]),
+            p.zmp_between[1].max(r.zmp_range[1]),
+        ];
+        p.fy_min = p.fy_min.min(r.fy_min);
+        for j in 0..DOF {
+            p.max_abs_torque[j] = p.max_abs_torque[j].max(r.torques[j].abs());
+        }
+        if let Some(prev) = &self.last {
+            let dw = (0..DOF).fold(0.0f64, |m, j| m.max(((r.w[j] - prev.w[j]) / self.dt).abs()));
+            if self.recent_dw.len() == self.window {
+                self.recent_dw.pop_front();
+            }
+            self.recent_dw.push_back(dw);
+        }
+        self.last = Some(*r);
+    }
+
+    fn track_step(&mut self, r: &Record) {
+        let starts = self.open.as_ref().is_none_or(|o| o.step != r.step);
+        if starts {
+            if let Some(done) = self.open.take() {
+                self.close(done);
+            }
+            let p = self.phase_mut(r.phase);
+            p.steps += 1;
+            self.open = Some(OpenStep {
+                step: r.step,
+                phase: r.phase,
+                first_of_phase: p.steps == 1,
+                ..OpenStep::default()
+            });
+        }
+        if let Some(o) = &mut self.open {
+            o.pelvis_vx += r.pelvis[2];
+            o.cm_vx += r.cm[2];
+            o.records += 1;
+        }
+    }
+
+    /// A step that ended in a touch-down: its records count toward the phase's means unless it
+    /// was the phase's first (settling) step.
+    fn close(&mut self, done: OpenStep) {
+        if done.first_of_phase {
+            return;
+        }
+        let p = self.phase_mut(done.phase);
+        p.settled_pelvis_vx += done.pelvis_vx;
+        p.settled_cm_vx += done.cm_vx;
+        p.settled += done.records;
+    }
+
+    /// The statistics of phase `i` (a scenario has at least one phase).
+    fn phase_mut(&mut self, i: usize) -> &mut PhaseStatistics {
+        let last = self.phases.len() - 1;
+        &mut self.phases[i.min(last)]
+    }
+
+    /// Per phase.
+    pub fn phases(&self) -> &[PhaseStatistics] {
+        &self.phases
+    }
+
+    /// Records seen.
+    pub fn ticks(&self) -> usize {
+        self.ticks
+    }
+
+    /// Ticks in which the acceleration solve was damped.
+    pub fn ik_damped(&self) -> usize {
+        self.ik_damped
+    }
+
+    /// The last record.
+    pub fn last(&self) -> Option<&Record> {
+        self.last.as_ref()
+    }
+
+    /// Largest |ω̇_i| over the last 0.1 s (by differences of ω), rad/s².
+    pub fn final_max_abs_dw(&self) -> f64 {
+        self.recent_dw.iter().copied().fold(0.0, f64::max)
+    }
+}

@@ -213,3 +213,55 @@ fn leg_exchange_preserves_geometry_and_energy() {
         assert!((new[3] + old[3]).abs() < 1e-12 && (new[4] + old[4]).abs() < 1e-12);
     }
 }
+
+/// Fig. 3's ω̇*₁: the scale operator changes only the length of ω̇ — ω̇* = s ω̇ for one
+/// scalar s — and lands on the ZMP-plane.
+#[test]
+fn scale_projection_keeps_the_direction_of_the_accelerations() {
+    let mut rng = Rng(29);
+    let mut scaled = 0;
+    for model in models() {
+        let p = model.parameters();
+        for _ in 0..2000 {
+            let q = rng.six(-0.5, 0.5);
+            let w = rng.six(-1.0, 1.0);
+            let dw = rng.six(-3.0, 3.0);
+            let trig = Trig::new(&q);
+            let z = model.zmp_coefficients(&trig, &w).plane();
+            let jac = model.task_jacobian(&trig);
+            let out = nonlinear_ctrl(
+                &z,
+                &dw,
+                p.footprint_min,
+                p.footprint_max,
+                Projection::Scale,
+                &jac,
+            );
+            if out.active.is_none() || out.infeasible {
+                continue;
+            }
+            // s from the largest component, then every component must follow
+            let k = (0..DOF)
+                .max_by(|&a, &b| dw[a].abs().total_cmp(&dw[b].abs()))
+                .unwrap();
+            let s = out.dw[k] / dw[k];
+            let parallel = (0..DOF)
+                .all(|i| (out.dw[i] - s * dw[i]).abs() < 1e-9 * (1.0 + dw[i].abs() * s.abs()));
+            if parallel {
+                scaled += 1;
+            } else {
+                // the documented fallback: ω̇ (nearly) parallel to the plane, no scale reaches it
+                let n: [f64; DOF] = std::array::from_fn(|i| z.moment[i] - out.zmp * z.vertical[i]);
+                let nd: f64 = (0..DOF).map(|i| n[i] * dw[i]).sum();
+                let nn: f64 = n.iter().map(|v| v * v).sum();
+                let dd: f64 = dw.iter().map(|v| v * v).sum();
+                assert!(
+                    nd.abs() <= 1e-9 * nn.sqrt() * (1.0 + dd.sqrt()),
+                    "not parallel: {dw:?} → {:?}",
+                    out.dw
+                );
+            }
+        }
+    }
+    assert!(scaled > 100, "scaled projections checked: {scaled}");
+}

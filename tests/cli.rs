@@ -193,3 +193,97 @@ fn an_unwritable_output_folder_is_named() {
         "{err}"
     );
 }
+
+/// Resources stay bounded: an output that would be too large, and a run that would take too
+/// long, are refused before the run with the numbers and the way out; command-line overrides
+/// pass the file's validation.
+#[test]
+fn oversized_runs_and_bad_overrides_are_refused_before_the_run() {
+    let dir = std::env::temp_dir().join(format!("biped-bounds-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let hour = simulation::PAPER.replace("duration = 13.0", "duration = 3600.0");
+    let cases = [
+        (
+            "hour",
+            hour.clone(),
+            vec![],
+            vec!["GB", "--record-every", "N ≥ 2"],
+        ),
+        (
+            "megahertz",
+            hour.replace("rate = 1000.0", "rate = 1e6"),
+            vec![],
+            vec!["rate", "3.600e9", "integrator steps"],
+        ),
+        (
+            "rate-50",
+            simulation::PAPER.to_string(),
+            vec!["--rate", "50"],
+            vec!["substeps", "20.000 ms", "substeps ≥ 10"],
+        ),
+        (
+            "rate-0",
+            simulation::PAPER.to_string(),
+            vec!["--rate", "0"],
+            vec!["--rate 0", "field `rate`", "between 50 and 1e6"],
+        ),
+        (
+            "projection",
+            simulation::PAPER.to_string(),
+            vec!["--projection", "sideways"],
+            vec!["--projection", "sideways", "perpendicular"],
+        ),
+    ];
+    for (name, text, extra, expect) in cases {
+        let path = dir.join(format!("{name}.toml"));
+        std::fs::write(&path, text).unwrap();
+        let out = dir.join(format!("out-{name}"));
+        let mut args = vec![
+            "walk",
+            "--scenario",
+            path.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        args.extend(extra);
+        let started = std::time::Instant::now();
+        let (ok, _, err) = biped(&args);
+        assert!(!ok, "{name}: should fail");
+        assert!(
+            started.elapsed().as_secs_f64() < 5.0,
+            "{name}: refused before the run"
+        );
+        for e in expect {
+            assert!(err.contains(e), "{name}: {err:?} should mention {e:?}");
+        }
+        assert!(
+            !out.join("trajectory.csv").exists(),
+            "{name}: nothing written"
+        );
+    }
+}
+
+/// `--record-every N` writes one row in N ticks; the summary still sees every tick.
+#[test]
+fn record_every_decimates_the_trajectory_only() {
+    let dir = std::env::temp_dir().join(format!("biped-every-{}", std::process::id()));
+    let (ok, _, err) = biped(&[
+        "walk",
+        "--out",
+        dir.to_str().unwrap(),
+        "--record-every",
+        "10",
+        "--no-figures",
+    ]);
+    assert!(ok, "{err}");
+    let csv = std::fs::read_to_string(dir.join("trajectory.csv")).unwrap();
+    assert_eq!(
+        csv.lines().count(),
+        1 + 1301,
+        "header + ticks 0, 10, …, 13000"
+    );
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["touch_downs"], 11);
+    assert_eq!(summary["fell"]["fell"], false);
+}

@@ -126,6 +126,6 @@ pub fn run(args: &EvalArgs) -> Result<(), CliError> {
         path: "<stdout>".into(),
         message: e.to_string(),
     })?;
-    println!("{text}");
+    crate::say(&(text + "\n"));
     Ok(())
 }

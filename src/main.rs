@@ -52,7 +52,7 @@ fn main() -> ExitCode {
         Command::Eval(args) => eval::run(&args),
         Command::Scenario { print_default } => {
             if print_default {
-                print!("{}", simulation::PAPER);
+                say(simulation::PAPER);
                 Ok(())
             } else {
                 Err(CliError::Usage(
@@ -64,10 +64,17 @@ fn main() -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e}");
+            use std::io::Write;
+            let _ = writeln!(std::io::stderr(), "error: {e}");
             ExitCode::FAILURE
         }
     }
+}
+
+/// Writes `text` to standard output; a closed pipe (`biped walk | head`) is not an error.
+fn say(text: &str) {
+    use std::io::Write;
+    let _ = std::io::stdout().write_all(text.as_bytes());
 }
 
 /// The output folder, created if missing.

@@ -90,17 +90,21 @@ pub fn run(args: &WalkArgs) -> Result<(), CliError> {
         path: json_path.clone(),
         message: e.to_string(),
     })?;
-    print!("{}", summary.text());
-    println!("wrote {} and {}", csv_path.display(), json_path.display());
+    crate::say(&summary.text());
+    crate::say(&format!(
+        "wrote {} and {}\n",
+        csv_path.display(),
+        json_path.display()
+    ));
     if !args.no_figures {
         let records = &observer.figures.records;
         let files = output::figures::write(&scenario, records, &args.out)?;
         let html = output::animation::write(&scenario, records, &args.out, 0.02)?;
-        println!(
-            "wrote {} figure files (fig4..fig7, SVG and PNG) and {}",
+        crate::say(&format!(
+            "wrote {} figure files (fig4..fig7, SVG and PNG) and {}\n",
             files.len(),
             html.display()
-        );
+        ));
     }
     Ok(())
 }

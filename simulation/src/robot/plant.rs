@@ -117,6 +117,26 @@ impl StanceReaction {
     }
 }
 
+/// One integrator stage: θ̈ at (trig, ω) from the factor `m` of M_θ there; the stance foot's
+/// ground reaction added to `reaction`; ω̇ returned (unchecked).
+#[inline(always)]
+fn stage(
+    model: &(impl BipedModel + ?Sized),
+    m: &Ldlt,
+    trig: &Trig,
+    w: &[f64; DOF],
+    torques: &[f64; DOF],
+    moment: f64,
+    reaction: &mut StanceReaction,
+) -> [f64; DOF] {
+    let ddtheta = absolute_accelerations(m, &model.absolute_forces(trig, w), torques);
+    reaction.include(
+        moment,
+        model.absolute_vertical_reaction(trig, w).at(&ddtheta),
+    );
+    relative(&ddtheta)
+}
+
 /// M_O = T1 + m_f g x_f: the ground's moment about the stance ankle for ankle torque `t1` (N m)
 /// (see [`StanceReaction`]).
 #[inline]
@@ -184,24 +204,25 @@ pub fn rkn_step_from(
     let m2 = m2.as_ref()?; // borrowed, not moved (see forward_dynamics_at)
     let moment = stance_moment(model, torques[0]);
     let mut reaction = StanceReaction::default();
-    // one stage: θ̈ at (trig, ω) with the factor of M_θ there, F_y recorded; ω̇ returned
-    let mut stage = |m: &Ldlt, trig: &Trig, w: &[f64; DOF]| {
-        let ddtheta = absolute_accelerations(m, &model.absolute_forces(trig, w), torques);
-        let vertical = model.absolute_vertical_reaction(trig, w).at(&ddtheta);
-        reaction.include(moment, vertical);
-        relative(&ddtheta)
-    };
     let w2: [f64; DOF] = core::array::from_fn(|i| w[i] + 0.5 * h * a1[i]);
     // the stages are not checked one by one: NaN or ∞ reach the returned state, checked below
-    let a2 = stage(m2, &trig2, &w2);
+    let a2 = stage(model, m2, &trig2, &w2, torques, moment, &mut reaction);
     let w3: [f64; DOF] = core::array::from_fn(|i| w[i] + 0.5 * h * a2[i]);
-    let a3 = stage(m2, &trig2, &w3);
+    let a3 = stage(model, m2, &trig2, &w3, torques, moment, &mut reaction);
     let dq4: [f64; DOF] = core::array::from_fn(|i| h * (w[i] + 0.5 * h * a3[i]));
     let w4: [f64; DOF] = core::array::from_fn(|i| w[i] + h * a3[i]);
     // as forward_dynamics_at, without its check of ω̇ (inline: see benches/README.md)
     let trig4 = trig.advanced(q, &dq4);
     let m4 = Ldlt::new(&model.absolute_mass_matrix(&trig4));
-    let a4 = stage(m4.as_ref()?, &trig4, &w4);
+    let a4 = stage(
+        model,
+        m4.as_ref()?,
+        &trig4,
+        &w4,
+        torques,
+        moment,
+        &mut reaction,
+    );
     let next = JointState {
         q: core::array::from_fn(|i| q[i] + h * (w[i] + h / 6.0 * (a1[i] + a2[i] + a3[i]))),
         w: core::array::from_fn(|i| w[i] + h / 6.0 * (a1[i] + 2.0 * a2[i] + 2.0 * a3[i] + a4[i])),

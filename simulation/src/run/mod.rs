@@ -56,11 +56,8 @@ struct PlantTerms {
     mass: Option<Ldlt>,
 }
 
-/// The plant's side of one tick: its model terms, its accelerations under the tick's torques
-/// and its ground reaction.
+/// The plant's response to one tick's torques: its accelerations and ground reaction.
 struct PlantTick {
-    trig: Trig,
-    terms: TickTerms,
     dw: [f64; DOF],
     zmp: f64,
     fy: f64,
@@ -162,13 +159,13 @@ impl<'s> Simulation<'s> {
         if !tick.torques.iter().all(|x| x.is_finite()) {
             return Err(Fall::NonFiniteTorques);
         }
-        let plant = self.plant_reaction(plant, &tick.torques)?;
+        let response = self.plant_reaction(&plant, &tick.torques)?;
         let (next, between) = if last {
             (self.state, StanceReaction::default())
         } else {
-            self.integrate(&plant, &tick.torques)?
+            self.integrate(&plant, &response, &tick.torques)?
         };
-        let record = self.record(t, &plant, &tick, between);
+        let record = self.record(t, &plant, &response, &tick, between);
         self.statistics.observe(&record);
         observer.record(&record);
         self.check_fall(&record)?;
@@ -191,21 +188,19 @@ impl<'s> Simulation<'s> {
 
     /// The plant's accelerations and ground reaction under `torques`: the robot's own ZMP (the
     /// plant may differ from the controller's model).
-    fn plant_reaction(&self, plant: PlantTerms, torques: &[f64; DOF]) -> Result<PlantTick, Fall> {
-        let PlantTerms { trig, terms, mass } = plant;
+    fn plant_reaction(&self, plant: &PlantTerms, torques: &[f64; DOF]) -> Result<PlantTick, Fall> {
+        let terms = &plant.terms;
         let force: [f64; DOF] = core::array::from_fn(|i| terms.forces[i] + torques[i]);
-        let dw = mass
+        // borrowed, not moved: a moved factor is a large memcpy (benches/README.md)
+        let dw = plant
+            .mass
             .as_ref()
             .and_then(|m| m.solve(&force))
             .ok_or(Fall::Diverged)?;
-        let fy = terms.zmp.vertical_at(&dw);
-        let zmp = terms.zmp.zmp_at(&dw).unwrap_or(f64::NAN);
         Ok(PlantTick {
-            trig,
-            terms,
+            fy: terms.zmp.vertical_at(&dw),
+            zmp: terms.zmp.zmp_at(&dw).unwrap_or(f64::NAN),
             dw,
-            zmp,
-            fy,
         })
     }
 
@@ -213,16 +208,17 @@ impl<'s> Simulation<'s> {
     /// integrator stages.
     fn integrate(
         &self,
-        plant: &PlantTick,
+        plant: &PlantTerms,
+        response: &PlantTick,
         torques: &[f64; DOF],
     ) -> Result<(JointState, StanceReaction), Fall> {
         let s = self.scenario;
         let h = 1.0 / (s.rate * s.substeps as f64);
         let mut reaction = StanceReaction::default();
-        reaction.include(stance_moment(s.plant, torques[0]), plant.fy);
+        reaction.include(stance_moment(s.plant, torques[0]), response.fy);
         // the first substep starts from this tick's state, whose accelerations are known
         let (mut next, first) =
-            rkn_step_from(s.plant, &self.state, &plant.trig, torques, h, &plant.dw)
+            rkn_step_from(s.plant, &self.state, &plant.trig, torques, h, &response.dw)
                 .ok_or(Fall::Diverged)?;
         reaction = reaction.merge(first);
         for _ in 1..s.substeps {
@@ -253,7 +249,14 @@ impl<'s> Simulation<'s> {
         Ok(())
     }
 
-    fn record(&self, t: f64, plant: &PlantTick, tick: &Tick, between: StanceReaction) -> Record {
+    fn record(
+        &self,
+        t: f64,
+        plant: &PlantTerms,
+        response: &PlantTick,
+        tick: &Tick,
+        between: StanceReaction,
+    ) -> Record {
         let p = self.scenario.plant;
         let fp = p.parameters();
         let w = &self.state.w;
@@ -267,7 +270,7 @@ impl<'s> Simulation<'s> {
         // is tested in tests/walk.rs)
         let energy = 0.5 * quadratic_form(&plant.terms.mass, w)
             + fp.gravity * fp.total_mass * com.position[1];
-        let at_tick = [plant.zmp, plant.zmp];
+        let at_tick = [response.zmp, response.zmp];
         Record {
             t,
             step: self.controller.plan().index,
@@ -277,13 +280,13 @@ impl<'s> Simulation<'s> {
             q: self.state.q,
             w: *w,
             torques: tick.torques,
-            zmp_x: plant.zmp,
+            zmp_x: response.zmp,
             zmp_range: [
                 between.zmp_min.min(at_tick[0]),
                 between.zmp_max.max(at_tick[1]),
             ],
-            fy: plant.fy,
-            fy_min: between.vertical_min.min(plant.fy),
+            fy: response.fy,
+            fy_min: between.vertical_min.min(response.fy),
             cm: [com.position[0], com.position[1], com.velocity[0]],
             pelvis: [
                 plant.terms.task[0],

@@ -6,7 +6,7 @@ use serde::Serialize;
 
 mod statistics;
 
-pub use statistics::{PhaseStatistics, Statistics};
+pub use statistics::{Last, PhaseStatistics, Statistics};
 
 use controller::{DOF, equilibrium_trunk_angle};
 
@@ -183,7 +183,7 @@ impl Summary {
             impact_energy_loss: tds.iter().map(|t| t.touch_down.energy_loss).sum(),
             ik_damped_ticks: stats.ik_damped(),
             fell: FallSummary::new(&run.outcome),
-            final_zmp_cm_distance: last.map_or(f64::NAN, |x| (x.zmp_x - x.cm[0]).abs()),
+            final_zmp_cm_distance: last.map_or(f64::NAN, |x| (x.zmp_x - x.cm_x).abs()),
             final_max_abs_w: last.map_or(f64::NAN, |x| {
                 x.w.iter().fold(0.0, |m: f64, v| m.max(v.abs()))
             }),

@@ -66,6 +66,19 @@ struct OpenStep {
     records: usize,
 }
 
+/// What the summary needs of the last record.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Last {
+    /// Time, s.
+    pub t: f64,
+    /// ZMP x at the tick, m.
+    pub zmp_x: f64,
+    /// CM x, m.
+    pub cm_x: f64,
+    /// Joint rates, rad/s.
+    pub w: [f64; DOF],
+}
+
 /// Running statistics of a run.
 #[derive(Debug, Clone)]
 pub struct Statistics {
@@ -73,7 +86,7 @@ pub struct Statistics {
     open: Option<OpenStep>,
     ik_damped: usize,
     ticks: usize,
-    last: Option<Record>,
+    last: Option<Last>,
     /// max_i |ω_i(k) − ω_i(k−1)| / Δt of the last ticks, rad/s² (at most 0.1 s of them).
     recent_dw: VecDeque<f64>,
     window: usize,
@@ -122,7 +135,12 @@ impl Statistics {
             }
             self.recent_dw.push_back(dw);
         }
-        self.last = Some(*r);
+        self.last = Some(Last {
+            t: r.t,
+            zmp_x: r.zmp_x,
+            cm_x: r.cm[0],
+            w: r.w,
+        });
     }
 
     fn track_step(&mut self, r: &Record) {
@@ -180,8 +198,8 @@ impl Statistics {
         self.ik_damped
     }
 
-    /// The last record.
-    pub fn last(&self) -> Option<&Record> {
+    /// The last record's time, ZMP, CM and rates.
+    pub fn last(&self) -> Option<&Last> {
         self.last.as_ref()
     }
 

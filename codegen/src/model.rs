@@ -186,7 +186,7 @@ impl Model {
             footprint_min: raw.footprint.x_min,
             footprint_max: raw.footprint.x_max,
             source: path.map(Path::to_path_buf),
-            source_hash: sha256_hex(text.as_bytes()),
+            source_hash: biped_codegen_header::sha256_hex(text.as_bytes()),
         })
     }
 
@@ -285,10 +285,4 @@ fn is_identifier(s: &str) -> bool {
             s,
             "self" | "super" | "crate" | "mod" | "fn" | "type" | "impl"
         )
-}
-
-fn sha256_hex(bytes: &[u8]) -> String {
-    use sha2::Digest;
-    let digest = sha2::Sha256::digest(bytes);
-    digest.iter().map(|b| format!("{b:02x}")).collect()
 }

@@ -2,6 +2,7 @@
 //!
 //! ```text
 //! cargo run --release -p biped-codegen -- --model models/paper.toml --out paper.rs --stats
+//! cargo run --release -p biped-codegen -- --models models --out-dir controller/generated
 //! ```
 
 use std::path::PathBuf;
@@ -16,8 +17,15 @@ use clap::Parser;
 #[command(version, about)]
 struct Args {
     /// The model file (TOML), e.g. models/paper.toml.
+    #[arg(long, required_unless_present = "models", conflicts_with = "models")]
+    model: Option<PathBuf>,
+    /// Every `*.toml` of this folder, written with the index `models.rs` into `--out-dir` (the
+    /// committed code of controller/generated/).
+    #[arg(long, requires = "out_dir")]
+    models: Option<PathBuf>,
+    /// The folder for `--models`.
     #[arg(long)]
-    model: PathBuf,
+    out_dir: Option<PathBuf>,
     /// Where to write the generated Rust; without it, the source goes to standard output.
     #[arg(long)]
     out: Option<PathBuf>,
@@ -35,7 +43,27 @@ struct Args {
 fn main() -> ExitCode {
     let args = Args::parse();
     biped_codegen::hide_banner();
-    let result = Model::from_path(&args.model)
+    if let (Some(models), Some(out_dir)) = (&args.models, &args.out_dir) {
+        return match biped_codegen::write_models(models, out_dir) {
+            Ok(generated) => {
+                if args.stats {
+                    for g in &generated {
+                        eprint!("{}", g.report());
+                    }
+                }
+                ExitCode::SUCCESS
+            }
+            Err(e) => {
+                eprintln!("error: {e}");
+                ExitCode::FAILURE
+            }
+        };
+    }
+    let Some(model) = &args.model else {
+        eprintln!("error: give --model FILE or --models DIR --out-dir DIR");
+        return ExitCode::FAILURE;
+    };
+    let result = Model::from_path(model)
         .map_err(biped_codegen::CodegenError::from)
         .and_then(|model| {
             let settings = Settings {

@@ -250,6 +250,14 @@ pub fn index_source(names: &[String]) -> String {
             "#[doc = \"The `{n}` model (models/{n}.toml).\"]\npub mod {n} {{\n    include!(concat!(env!(\"OUT_DIR\"), \"/{n}.rs\"));\n\n    /// The generated source of this module, as written to OUT_DIR.\n    pub const SOURCE: &str = include_str!(concat!(env!(\"OUT_DIR\"), \"/{n}.rs\"));\n}}\n\n"
         );
     }
+    s += "/// The source of this index, as written to OUT_DIR.\n";
+    s += "pub const INDEX_SOURCE: &str = include_str!(concat!(env!(\"OUT_DIR\"), \"/models.rs\"));\n\n";
+    s += "/// The generated source of every model, by name, in the order of their file names.\n";
+    s += "pub static SOURCES: &[(&str, &str)] = &[";
+    for n in names {
+        s += &format!("(\"{n}\", {n}::SOURCE), ");
+    }
+    s += "];\n\n";
     s += "/// Every generated model, in the order of their file names.\n";
     s += &format!("pub static ALL: &[&dyn {MODULE}::BipedModel] = &[");
     for n in names {

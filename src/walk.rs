@@ -68,8 +68,14 @@ pub fn run(args: &WalkArgs) -> Result<(), CliError> {
     })?;
     let rows = scenario.ticks() + 1;
     let mut observer = WalkObserver {
+        statistics: simulation::Statistics::new(&scenario),
         csv: output::csv::Writer::new(std::io::BufWriter::new(file), args.record_every),
-        figures: Recorded::every(rows.div_ceil(FIGURE_RECORDS)),
+        // with --no-figures nothing needs the rows: keep one in more than there are
+        figures: Recorded::every(if args.no_figures {
+            rows + 1
+        } else {
+            rows.div_ceil(FIGURE_RECORDS)
+        }),
         bar: progress_bar(),
     };
     let run = simulate(&scenario, &mut observer);
@@ -80,7 +86,7 @@ pub fn run(args: &WalkArgs) -> Result<(), CliError> {
         path: csv_path.clone(),
         message: e.to_string(),
     })?;
-    let summary = Summary::new(&scenario, &run);
+    let summary = Summary::new(&scenario, &run, &observer.statistics);
     let json_path = args.out.join("summary.json");
     let json = serde_json::to_string_pretty(&summary).map_err(|e| CliError::Write {
         path: json_path.clone(),
@@ -142,6 +148,7 @@ fn progress_bar() -> Option<indicatif::ProgressBar> {
 
 /// Where `walk` sends the records: the CSV as they come, a bounded record for the figures.
 struct WalkObserver<W: Write> {
+    statistics: simulation::Statistics,
     csv: output::csv::Writer<W>,
     figures: Recorded,
     bar: Option<indicatif::ProgressBar>,
@@ -149,6 +156,7 @@ struct WalkObserver<W: Write> {
 
 impl<W: Write> Observer for WalkObserver<W> {
     fn record(&mut self, record: &Record) {
+        self.statistics.observe(record);
         self.csv.record(record);
         self.figures.record(record);
     }

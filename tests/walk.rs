@@ -1,7 +1,7 @@
 //! The paper's experiment (sec. 6) end to end: the default scenario, simulated in full, judged
 //! by the plant's geometry and ground reaction (not the controller's bookkeeping).
 
-use simulation::{Fall, Outcome, Recorded, Run, Scenario, Summary, simulate};
+use simulation::{Fall, Outcome, Recorded, Run, Scenario, Statistics, Summary, simulate};
 
 /// The footprint [-0.05, 0.2] m of both models.
 const FOOTPRINT: [f64; 2] = [-0.05, 0.2];
@@ -10,6 +10,14 @@ fn recorded(s: &Scenario) -> (Run, Recorded) {
     let mut rec = Recorded::all();
     let run = simulate(s, &mut rec);
     (run, rec)
+}
+
+/// The run, its records and its summary (the statistics observing the same run).
+fn summarised(s: &Scenario) -> (Run, Recorded, Summary) {
+    let (mut rec, mut stats) = (Recorded::all(), Statistics::new(s));
+    let run = simulate(s, &mut (&mut rec, &mut stats));
+    let summary = Summary::new(s, &run, &stats);
+    (run, rec, summary)
 }
 
 fn scenario(replacements: &[(&str, &str)], name: &str) -> Scenario {
@@ -24,7 +32,7 @@ fn scenario(replacements: &[(&str, &str)], name: &str) -> Scenario {
 #[test]
 fn paper_experiment_walks_stops_and_stands() {
     let scenario = Scenario::paper();
-    let (run, rec) = recorded(&scenario);
+    let (run, rec, summary) = summarised(&scenario);
     assert_eq!(run.outcome, Outcome::Completed, "{:?}", run.outcome);
     let last = rec.records.last().expect("records");
     assert!((last.t - 13.0).abs() < 1e-9);
@@ -42,7 +50,6 @@ fn paper_experiment_walks_stops_and_stands() {
         assert!(r.zmp_range[0] <= r.zmp_x && r.zmp_x <= r.zmp_range[1]);
         assert!(r.fy_min > 0.0, "t = {}: F_y = {}", r.t, r.fy_min);
     }
-    let summary = Summary::new(&scenario, &run);
     // after the settling step of each walking phase, the mean speeds are within 3 %
     for (phase, speed) in [(0, 0.4), (1, 0.8)] {
         let p = &summary.phases[phase];
@@ -86,8 +93,8 @@ fn paper_experiment_walks_stops_and_stands() {
         summary.final_max_abs_w
     );
     assert!(
-        summary.final_max_abs_dw < 1e-4,
-        "{}",
+        summary.final_max_abs_dw.is_some_and(|v| v < 1e-4),
+        "{:?}",
         summary.final_max_abs_dw
     );
     assert!(summary.final_zmp_cm_distance < 1e-3);
@@ -179,7 +186,7 @@ fn model_mismatch_ends_in_a_reported_fall() {
         &[("# plant = \"paper\"", "plant = \"heavy\"")],
         "mismatch.toml",
     );
-    let (run, rec) = recorded(&s);
+    let (run, rec, summary) = summarised(&s);
     let Outcome::Fell { t, fall, state } = &run.outcome else {
         panic!("expected a fall, got {:?}", run.outcome);
     };
@@ -193,7 +200,6 @@ fn model_mismatch_ends_in_a_reported_fall() {
     );
     assert!(state.is_finite());
     assert!((rec.records.last().unwrap().t - t).abs() < 2e-3);
-    let summary = Summary::new(&s, &run);
     assert!(summary.fell.fell && summary.fell.kind == Some(fall.kind()));
     assert_eq!(summary.fell.reason, Some(fall.to_string()));
 }
@@ -229,8 +235,7 @@ fn halving_the_integrator_step_changes_the_walk_by_less_than_a_microradian() {
 #[test]
 fn streamed_summary_equals_the_summary_of_the_records() {
     let scenario = Scenario::paper();
-    let (run, rec) = recorded(&scenario);
-    let summary = Summary::new(&scenario, &run);
+    let (run, rec, summary) = summarised(&scenario);
     // phase 1: whole steps after its first
     let steps: Vec<usize> = {
         let mut s: Vec<usize> = rec

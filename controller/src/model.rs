@@ -55,11 +55,17 @@ impl Trig {
             return Trig::new(&core::array::from_fn(|i| q[i] + dq[i]));
         }
         let (sd, cd) = crate::trig::sin_cos_small_n(&delta);
-        Trig {
-            sin: core::array::from_fn(|k| self.sin[k] * cd[k] + self.cos[k] * sd[k]),
-            cos: core::array::from_fn(|k| self.cos[k] * cd[k] - self.sin[k] * sd[k]),
-            angle: core::array::from_fn(|k| self.angle[k] + delta[k]),
+        let mut next = Trig {
+            sin: [0.0; DOF],
+            cos: [0.0; DOF],
+            angle: [0.0; DOF],
+        };
+        for k in 0..DOF {
+            next.sin[k] = self.sin[k] * cd[k] + self.cos[k] * sd[k];
+            next.cos[k] = self.cos[k] * cd[k] - self.sin[k] * sd[k];
+            next.angle[k] = self.angle[k] + delta[k];
         }
+        next
     }
 }
 

@@ -7,7 +7,7 @@
 //!
 //! Data flow: [`Scenario`] (a validated TOML file) → [`simulate`] (the `controller` crate's
 //! [`controller::Controller`] at its rate, the plant in between, records streamed to an
-//! [`Observer`]) → [`Run`] (touch-downs, outcome, bounded statistics) → [`Summary`].
+//! [`Observer`]s such as [`Statistics`]) → [`Run`] (touch-downs, outcome) → [`Summary`].
 //!
 //! Conventions as in the `controller` crate: +x forward, +y up, angles counter-clockwise
 //! positive, SI units, positions relative to the stance ankle.

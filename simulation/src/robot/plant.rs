@@ -66,54 +66,62 @@ fn absolute_accelerations(m: &Ldlt, f_abs: &[f64; DOF], torques: &[f64; DOF]) ->
 }
 
 /// The ground reaction on the welded stance foot over the stages of integrator steps with the
-/// torques held: the range of the ZMP (m, relative to the stance ankle) and the smallest
-/// vertical force (N).
+/// torques held: the range of the vertical force F_y (N), and from it the range of the ZMP.
 ///
 /// The moment about the ankle O is the foot's moment balance: the foot is at rest, so the
 /// ground's moment about O equals the ankle torque T1 (which the foot exerts on the shank) plus
 /// the moment of the foot's weight, M_O = T1 + m_f g x_f — constant while T is held (tested
 /// against the generated ZMP coefficients). F_y = m (ÿ_cm + g) changes with the motion: it is
-/// evaluated at every stage ([`BipedModel::absolute_vertical_reaction`]).
+/// evaluated at every stage ([`BipedModel::absolute_vertical_reaction`]). With M_O constant,
+/// x_zmp = M_O / F_y is monotonic in F_y > 0, so the ZMP's range follows from F_y's
+/// ([`StanceReaction::zmp_range`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StanceReaction {
-    /// Smallest ZMP x, m (∞ when no stage had F_y > 0).
-    pub zmp_min: f64,
-    /// Largest ZMP x, m (−∞ when no stage had F_y > 0).
-    pub zmp_max: f64,
-    /// Smallest vertical force F_y, N.
+    /// M_O, N m, held over the stages.
+    pub moment: f64,
+    /// Smallest vertical force F_y, N (∞ before any stage).
     pub vertical_min: f64,
-}
-
-impl Default for StanceReaction {
-    fn default() -> Self {
-        StanceReaction {
-            zmp_min: f64::INFINITY,
-            zmp_max: f64::NEG_INFINITY,
-            vertical_min: f64::INFINITY,
-        }
-    }
+    /// Largest vertical force F_y, N (−∞ before any stage).
+    pub vertical_max: f64,
 }
 
 impl StanceReaction {
-    /// Adds a ground reaction with moment `moment` about O (N m) and vertical force `vertical`
-    /// (N).
+    /// No stage yet, for moment `moment` (N m) about O.
     #[inline]
-    pub fn include(&mut self, moment: f64, vertical: f64) {
-        self.vertical_min = self.vertical_min.min(vertical);
-        if let Some(x) = zmp(moment, vertical) {
-            self.zmp_min = self.zmp_min.min(x);
-            self.zmp_max = self.zmp_max.max(x);
+    pub fn new(moment: f64) -> StanceReaction {
+        StanceReaction {
+            moment,
+            vertical_min: f64::INFINITY,
+            vertical_max: f64::NEG_INFINITY,
         }
     }
 
-    /// The union of two ranges.
+    /// Adds a stage with vertical force `vertical` (N).
+    #[inline]
+    pub fn include(&mut self, vertical: f64) {
+        self.vertical_min = self.vertical_min.min(vertical);
+        self.vertical_max = self.vertical_max.max(vertical);
+    }
+
+    /// The union of two ranges at the same moment.
     #[inline]
     pub fn merge(self, other: StanceReaction) -> StanceReaction {
         StanceReaction {
-            zmp_min: self.zmp_min.min(other.zmp_min),
-            zmp_max: self.zmp_max.max(other.zmp_max),
+            moment: self.moment,
             vertical_min: self.vertical_min.min(other.vertical_min),
+            vertical_max: self.vertical_max.max(other.vertical_max),
         }
+    }
+
+    /// [smallest, largest] ZMP x over the stages, m; `None` when F_y ≤ 0 at some stage (or
+    /// there was none).
+    #[inline]
+    pub fn zmp_range(&self) -> Option<[f64; 2]> {
+        let (lo, hi) = (
+            zmp(self.moment, self.vertical_max)?,
+            zmp(self.moment, self.vertical_min)?,
+        );
+        Some([lo.min(hi), lo.max(hi)])
     }
 }
 
@@ -126,14 +134,10 @@ fn stage(
     trig: &Trig,
     w: &[f64; DOF],
     torques: &[f64; DOF],
-    moment: f64,
     reaction: &mut StanceReaction,
 ) -> [f64; DOF] {
     let ddtheta = absolute_accelerations(m, &model.absolute_forces(trig, w), torques);
-    reaction.include(
-        moment,
-        model.absolute_vertical_reaction(trig, w).at(&ddtheta),
-    );
+    reaction.include(model.absolute_vertical_reaction(trig, w).at(&ddtheta));
     relative(&ddtheta)
 }
 
@@ -159,10 +163,7 @@ pub fn rkn_step(
     let dw0 = forward_dynamics_at(model, &trig, &state.w, torques)?;
     let (next, mut reaction) = rkn_step_from(model, state, &trig, torques, h, &dw0)?;
     let vertical = model.absolute_vertical_reaction(&trig, &state.w);
-    reaction.include(
-        stance_moment(model, torques[0]),
-        vertical.at(&controller::absolute(&dw0)),
-    );
+    reaction.include(vertical.at(&controller::absolute(&dw0)));
     Some((next, reaction))
 }
 
@@ -202,27 +203,18 @@ pub fn rkn_step_from(
     let trig2 = trig.advanced(q, &dq2);
     let m2 = Ldlt::new(&model.absolute_mass_matrix(&trig2));
     let m2 = m2.as_ref()?; // borrowed, not moved (see forward_dynamics_at)
-    let moment = stance_moment(model, torques[0]);
-    let mut reaction = StanceReaction::default();
+    let mut reaction = StanceReaction::new(stance_moment(model, torques[0]));
     let w2: [f64; DOF] = core::array::from_fn(|i| w[i] + 0.5 * h * a1[i]);
     // the stages are not checked one by one: NaN or ∞ reach the returned state, checked below
-    let a2 = stage(model, m2, &trig2, &w2, torques, moment, &mut reaction);
+    let a2 = stage(model, m2, &trig2, &w2, torques, &mut reaction);
     let w3: [f64; DOF] = core::array::from_fn(|i| w[i] + 0.5 * h * a2[i]);
-    let a3 = stage(model, m2, &trig2, &w3, torques, moment, &mut reaction);
+    let a3 = stage(model, m2, &trig2, &w3, torques, &mut reaction);
     let dq4: [f64; DOF] = core::array::from_fn(|i| h * (w[i] + 0.5 * h * a3[i]));
     let w4: [f64; DOF] = core::array::from_fn(|i| w[i] + h * a3[i]);
     // as forward_dynamics_at, without its check of ω̇ (inline: see benches/README.md)
     let trig4 = trig.advanced(q, &dq4);
     let m4 = Ldlt::new(&model.absolute_mass_matrix(&trig4));
-    let a4 = stage(
-        model,
-        m4.as_ref()?,
-        &trig4,
-        &w4,
-        torques,
-        moment,
-        &mut reaction,
-    );
+    let a4 = stage(model, m4.as_ref()?, &trig4, &w4, torques, &mut reaction);
     let next = JointState {
         q: core::array::from_fn(|i| q[i] + h * (w[i] + h / 6.0 * (a1[i] + a2[i] + a3[i]))),
         w: core::array::from_fn(|i| w[i] + h / 6.0 * (a1[i] + 2.0 * a2[i] + 2.0 * a3[i] + a4[i])),

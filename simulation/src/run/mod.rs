@@ -3,8 +3,9 @@
 //! tick, the legs exchanged at the end of every step, and the run ended as a [`Fall`] when the
 //! robot would tip, lift off, collapse or the numbers stop being finite.
 //!
-//! The run streams its records to an [`Observer`] and keeps only bounded state (the summary's
-//! statistics, the touch-downs), so memory does not grow with the duration.
+//! The run streams its records to an [`Observer`] and keeps only bounded state (the
+//! touch-downs), so memory does not grow with the duration; the summary's statistics are an
+//! observer too ([`crate::Statistics`]), paid for by the callers that want them.
 
 mod fall;
 mod record;
@@ -18,7 +19,6 @@ use crate::robot::ldlt::Ldlt;
 use crate::robot::plant::{JointState, StanceReaction, rkn_step, rkn_step_from, stance_moment};
 use crate::robot::touch_down::{TouchDown, touch_down};
 use crate::scenario::{Scenario, TouchDownRule};
-use crate::summary::Statistics;
 
 /// A touch-down, with its time and step.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -45,15 +45,15 @@ pub struct Run {
     pub stance_positions: Vec<f64>,
     /// Ticks simulated (records made).
     pub ticks: usize,
-    /// The running statistics of the records (for [`crate::Summary`]).
-    pub statistics: Statistics,
 }
 
-/// The plant's model terms at a tick's state.
-struct PlantTerms {
-    trig: Trig,
-    terms: TickTerms,
-    mass: Option<Ldlt>,
+/// The plant's model terms at a tick's state: sin/cos of q, the terms and the factor of M
+/// (`None`: not positive definite).
+#[derive(Clone, Copy)]
+struct PlantTerms<'a> {
+    trig: &'a Trig,
+    terms: &'a TickTerms,
+    mass: Option<&'a Ldlt>,
 }
 
 /// The plant's response to one tick's torques: its accelerations and ground reaction.
@@ -87,8 +87,7 @@ pub fn simulate(scenario: &Scenario, observer: &mut impl Observer) -> Run {
         touch_downs: sim.touch_downs,
         outcome: sim.outcome,
         stance_positions: sim.stance_positions,
-        ticks: sim.statistics.ticks(),
-        statistics: sim.statistics,
+        ticks: sim.ticks,
     }
 }
 
@@ -102,7 +101,7 @@ struct Simulation<'s> {
     phase: usize,
     touch_downs: Vec<TouchDownEvent>,
     stance_positions: Vec<f64>,
-    statistics: Statistics,
+    ticks: usize,
     outcome: Outcome,
     /// Models generated from the same file have the same functions: one evaluation serves both.
     same_model: bool,
@@ -127,7 +126,7 @@ impl<'s> Simulation<'s> {
             phase: 0,
             touch_downs: Vec::new(),
             stance_positions: vec![0.0],
-            statistics: Statistics::new(scenario),
+            ticks: 0,
             outcome: Outcome::Completed,
             same_model: scenario.model.parameters().source_sha256
                 == scenario.plant.parameters().source_sha256,
@@ -148,12 +147,21 @@ impl<'s> Simulation<'s> {
         {
             self.exchange_legs(t)?;
         }
-        let plant = self.plant_tick_terms();
+        // built in place (a returned struct of the terms and the factor was a 1 kB copy)
+        let trig = Trig::new(&self.state.q);
+        let terms = self.scenario.plant.tick_terms(&trig, &self.state.w);
+        // factorised before the controller runs: independent of the torques, so the processor
+        // overlaps the two
+        let mass = Ldlt::new(&terms.mass);
+        let plant = PlantTerms {
+            trig: &trig,
+            terms: &terms,
+            mass: mass.as_ref(),
+        };
         let tick = if self.same_model {
-            self.controller
-                .tick_with_terms(t, &plant.terms, &self.state.w)
+            self.controller.tick_with_terms(t, &terms, &self.state.w)
         } else {
-            let terms = self.scenario.model.tick_terms(&plant.trig, &self.state.w);
+            let terms = self.scenario.model.tick_terms(&trig, &self.state.w);
             self.controller.tick_with_terms(t, &terms, &self.state.w)
         };
         if !tick.torques.iter().all(|x| x.is_finite()) {
@@ -161,40 +169,28 @@ impl<'s> Simulation<'s> {
         }
         let response = self.plant_reaction(&plant, &tick.torques)?;
         let (next, between) = if last {
-            (self.state, StanceReaction::default())
+            let mut at_tick =
+                StanceReaction::new(stance_moment(self.scenario.plant, tick.torques[0]));
+            at_tick.include(response.fy);
+            (self.state, at_tick)
         } else {
             self.integrate(&plant, &response, &tick.torques)?
         };
         let record = self.record(t, &plant, &response, &tick, between);
-        self.statistics.observe(&record);
+        self.ticks += 1;
         observer.record(&record);
         self.check_fall(&record)?;
         self.state = next;
         Ok(())
     }
 
-    /// The plant's terms at the tick's state and the factor of its M (independent of the
-    /// torques, so the processor overlaps it with the controller); sin/cos of q do not depend
-    /// on the model, so one `Trig` serves the controller too.
-    fn plant_tick_terms(&self) -> PlantTerms {
-        let trig = Trig::new(&self.state.q);
-        let terms = self.scenario.plant.tick_terms(&trig, &self.state.w);
-        PlantTerms {
-            mass: Ldlt::new(&terms.mass),
-            trig,
-            terms,
-        }
-    }
-
     /// The plant's accelerations and ground reaction under `torques`: the robot's own ZMP (the
     /// plant may differ from the controller's model).
     fn plant_reaction(&self, plant: &PlantTerms, torques: &[f64; DOF]) -> Result<PlantTick, Fall> {
-        let terms = &plant.terms;
+        let terms = plant.terms;
         let force: [f64; DOF] = core::array::from_fn(|i| terms.forces[i] + torques[i]);
-        // borrowed, not moved: a moved factor is a large memcpy (benches/README.md)
         let dw = plant
             .mass
-            .as_ref()
             .and_then(|m| m.solve(&force))
             .ok_or(Fall::Diverged)?;
         Ok(PlantTick {
@@ -205,7 +201,7 @@ impl<'s> Simulation<'s> {
     }
 
     /// The plant integrated over one tick with the torques held; the ground reaction over its
-    /// integrator stages.
+    /// integrator stages, the tick's own included.
     fn integrate(
         &self,
         plant: &PlantTerms,
@@ -214,11 +210,11 @@ impl<'s> Simulation<'s> {
     ) -> Result<(JointState, StanceReaction), Fall> {
         let s = self.scenario;
         let h = 1.0 / (s.rate * s.substeps as f64);
-        let mut reaction = StanceReaction::default();
-        reaction.include(stance_moment(s.plant, torques[0]), response.fy);
+        let mut reaction = StanceReaction::new(stance_moment(s.plant, torques[0]));
+        reaction.include(response.fy);
         // the first substep starts from this tick's state, whose accelerations are known
         let (mut next, first) =
-            rkn_step_from(s.plant, &self.state, &plant.trig, torques, h, &response.dw)
+            rkn_step_from(s.plant, &self.state, plant.trig, torques, h, &response.dw)
                 .ok_or(Fall::Diverged)?;
         reaction = reaction.merge(first);
         for _ in 1..s.substeps {
@@ -260,7 +256,7 @@ impl<'s> Simulation<'s> {
         let p = self.scenario.plant;
         let fp = p.parameters();
         let w = &self.state.w;
-        let com = p.centre_of_mass(&plant.trig, w);
+        let com = p.centre_of_mass(plant.trig, w);
         // the plant's geometry, not the controller's (they differ under model error)
         let foot_velocity = [
             dot(&plant.terms.jacobian[3], w),
@@ -270,7 +266,6 @@ impl<'s> Simulation<'s> {
         // is tested in tests/walk.rs)
         let energy = 0.5 * quadratic_form(&plant.terms.mass, w)
             + fp.gravity * fp.total_mass * com.position[1];
-        let at_tick = [response.zmp, response.zmp];
         Record {
             t,
             step: self.controller.plan().index,
@@ -281,12 +276,13 @@ impl<'s> Simulation<'s> {
             w: *w,
             torques: tick.torques,
             zmp_x: response.zmp,
-            zmp_range: [
-                between.zmp_min.min(at_tick[0]),
-                between.zmp_max.max(at_tick[1]),
-            ],
+            // the tick's ZMP from the generated coefficients, the stages' from the foot balance
+            // (equal at the tick to rounding): the range holds both
+            zmp_range: between.zmp_range().map_or([f64::NAN; 2], |[lo, hi]| {
+                [lo.min(response.zmp), hi.max(response.zmp)]
+            }),
             fy: response.fy,
-            fy_min: between.vertical_min.min(response.fy),
+            fy_min: between.vertical_min,
             cm: [com.position[0], com.position[1], com.velocity[0]],
             pelvis: [
                 plant.terms.task[0],
@@ -296,7 +292,7 @@ impl<'s> Simulation<'s> {
             trunk_angle: plant.terms.task[2],
             foot: [plant.terms.task[3], plant.terms.task[4]],
             foot_velocity,
-            swing_sole: swing_sole(p, &plant.trig),
+            swing_sole: swing_sole(p, plant.trig),
             projection: tick.zmp.active.map_or(0, controller::Projection::code),
             ik_damped: tick.ik_damped,
             sigma_min: sigma_min(&tick.leg_blocks),

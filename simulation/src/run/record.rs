@@ -65,6 +65,27 @@ pub trait Observer {
 /// Observes nothing.
 impl Observer for () {}
 
+impl<T: Observer + ?Sized> Observer for &mut T {
+    fn record(&mut self, record: &Record) {
+        (**self).record(record);
+    }
+    fn progress(&mut self, fraction: f64) {
+        (**self).progress(fraction);
+    }
+}
+
+/// Both observers, in order.
+impl<A: Observer, B: Observer> Observer for (A, B) {
+    fn record(&mut self, record: &Record) {
+        self.0.record(record);
+        self.1.record(record);
+    }
+    fn progress(&mut self, fraction: f64) {
+        self.0.progress(fraction);
+        self.1.progress(fraction);
+    }
+}
+
 /// Keeps every `every`-th record (the first included), for tests and figures: memory grows with
 /// the run divided by `every`.
 #[derive(Debug, Clone)]

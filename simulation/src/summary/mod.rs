@@ -142,14 +142,15 @@ pub struct Summary {
     pub final_zmp_cm_distance: f64,
     /// Largest |ω_i| at the last tick, rad/s.
     pub final_max_abs_w: f64,
-    /// Largest |ω̇_i| over the last 0.1 s (by differences of ω), rad/s².
-    pub final_max_abs_dw: f64,
+    /// Largest |ω̇_i| over the last 0.1 s of the scheduled run (by differences of ω), rad/s²
+    /// (null when the run fell before).
+    pub final_max_abs_dw: Option<f64>,
 }
 
 impl Summary {
-    /// Summarises `run` of `scenario`.
-    pub fn new(scenario: &Scenario, run: &Run) -> Summary {
-        let stats = &run.statistics;
+    /// Summarises `run` of `scenario` from the statistics `stats` of its records (a
+    /// [`Statistics`] that observed the run).
+    pub fn new(scenario: &Scenario, run: &Run, stats: &Statistics) -> Summary {
         let phases = scenario
             .phases
             .iter()
@@ -242,8 +243,11 @@ impl Summary {
             None => s += "did not fall\n",
         }
         s += &format!(
-            "at the end: |zmp_x - cm_x| = {:.2e} m, max |ω| = {:.2e} rad/s, max |ω̇| = {:.2e} rad/s²\n",
-            self.final_zmp_cm_distance, self.final_max_abs_w, self.final_max_abs_dw
+            "at the end: |zmp_x - cm_x| = {:.2e} m, max |ω| = {:.2e} rad/s, max |ω̇| = {} rad/s²\n",
+            self.final_zmp_cm_distance,
+            self.final_max_abs_w,
+            self.final_max_abs_dw
+                .map_or("—".into(), |v| format!("{v:.2e}"))
         );
         s
     }

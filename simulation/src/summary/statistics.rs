@@ -1,11 +1,9 @@
 //! Running statistics of a run's records: what the summary needs, in bounded memory (per
-//! phase, per step and a window of 0.1 s), whatever the run's duration.
-
-use std::collections::VecDeque;
+//! phase, per step), whatever the run's duration. An [`Observer`] of the run.
 
 use controller::DOF;
 
-use crate::run::Record;
+use crate::run::{Observer, Record};
 use crate::scenario::Scenario;
 
 /// Per-phase running sums and extremes.
@@ -87,29 +85,34 @@ pub struct Statistics {
     ik_damped: usize,
     ticks: usize,
     last: Option<Last>,
-    /// max_i |ω_i(k) − ω_i(k−1)| / Δt of the last ticks, rad/s² (at most 0.1 s of them).
-    recent_dw: VecDeque<f64>,
-    window: usize,
+    /// Largest max_i |ω_i(k) − ω_i(k−1)| / Δt over the ticks of the scheduled run's last 0.1 s,
+    /// rad/s² (`None` before that window).
+    final_dw: Option<f64>,
+    /// Time from which `final_dw` is taken, s.
+    window_start: f64,
+    /// ω of the previous tick, rad/s.
+    previous_w: Option<[f64; DOF]>,
     dt: f64,
 }
 
 impl Statistics {
     /// Empty statistics for a run of `scenario`.
     pub fn new(scenario: &Scenario) -> Statistics {
-        let window = ((0.1 * scenario.rate).round() as usize).max(1);
+        let dt = 1.0 / scenario.rate;
         Statistics {
             phases: vec![PhaseStatistics::new(); scenario.phases.len()],
             open: None,
             ik_damped: 0,
             ticks: 0,
             last: None,
-            recent_dw: VecDeque::with_capacity(window),
-            window,
-            dt: 1.0 / scenario.rate,
+            final_dw: None,
+            window_start: scenario.duration - 0.1 - 0.5 * dt,
+            previous_w: None,
+            dt,
         }
     }
 
-    /// Adds one record.
+    /// Adds one record (what [`Observer::record`] does).
     pub fn observe(&mut self, r: &Record) {
         self.ticks += 1;
         self.ik_damped += usize::from(r.ik_damped);
@@ -128,13 +131,13 @@ impl Statistics {
         for j in 0..DOF {
             p.max_abs_torque[j] = p.max_abs_torque[j].max(r.torques[j].abs());
         }
-        if let Some(prev) = &self.last {
-            let dw = (0..DOF).fold(0.0f64, |m, j| m.max(((r.w[j] - prev.w[j]) / self.dt).abs()));
-            if self.recent_dw.len() == self.window {
-                self.recent_dw.pop_front();
-            }
-            self.recent_dw.push_back(dw);
+        if let Some(prev) = &self.previous_w
+            && r.t >= self.window_start
+        {
+            let dw = (0..DOF).fold(0.0f64, |m, j| m.max(((r.w[j] - prev[j]) / self.dt).abs()));
+            self.final_dw = Some(self.final_dw.map_or(dw, |m| m.max(dw)));
         }
+        self.previous_w = Some(r.w);
         self.last = Some(Last {
             t: r.t,
             zmp_x: r.zmp_x,
@@ -203,8 +206,15 @@ impl Statistics {
         self.last.as_ref()
     }
 
-    /// Largest |ω̇_i| over the last 0.1 s (by differences of ω), rad/s².
-    pub fn final_max_abs_dw(&self) -> f64 {
-        self.recent_dw.iter().copied().fold(0.0, f64::max)
+    /// Largest |ω̇_i| over the last 0.1 s of the scheduled run (by differences of ω), rad/s²;
+    /// `None` when the run ended (fell) before that window.
+    pub fn final_max_abs_dw(&self) -> Option<f64> {
+        self.final_dw
+    }
+}
+
+impl Observer for Statistics {
+    fn record(&mut self, record: &Record) {
+        self.observe(record);
     }
 }

@@ -5,8 +5,8 @@ use std::io::Write;
 
 use simulation::Record;
 
-/// An upper estimate of one row's length, bytes (the default walk's rows average about 455
-/// bytes, the longest 480), for refusing outputs that would be too large before the run.
+/// An upper estimate of one row's length, bytes (the default walk's rows average about 470
+/// bytes, the longest 482), for refusing outputs that would be too large before the run.
 pub const BYTES_PER_ROW: u64 = 500;
 
 /// The column names, in order.

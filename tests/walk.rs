@@ -259,3 +259,20 @@ fn streamed_summary_equals_the_summary_of_the_records() {
     assert!((mean - streamed).abs() < 1e-12, "{mean} vs {streamed}");
     assert_eq!(summary.phases[1].steps, steps.len());
 }
+
+/// Observing a run does not change it: without an observer (no records built) the outcome and
+/// the touch-downs are those of a recorded run — for the walk and for a fall.
+#[test]
+fn observing_does_not_change_the_run() {
+    let mismatch = scenario(
+        &[("# plant = \"paper\"", "plant = \"heavy\"")],
+        "mismatch.toml",
+    );
+    for s in [Scenario::paper(), mismatch] {
+        let bare = simulate(&s, &mut ());
+        let (seen, rec) = recorded(&s);
+        assert_eq!(bare.outcome, seen.outcome);
+        assert_eq!(bare.touch_downs, seen.touch_downs);
+        assert_eq!(bare.ticks, rec.records.len());
+    }
+}

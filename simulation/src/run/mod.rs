@@ -56,6 +56,28 @@ struct PlantTerms<'a> {
     mass: Option<&'a Ldlt>,
 }
 
+/// The plant's ground reaction from one tick to the next: what the fall checks judge.
+struct Ground {
+    /// Smallest and largest ZMP x, m.
+    zmp_range: [f64; 2],
+    /// Smallest F_y, N.
+    fy_min: f64,
+}
+
+impl Ground {
+    /// From the stages' range and the tick's ZMP `zmp` (m): the tick's from the generated
+    /// coefficients, the stages' from the foot balance (equal at the tick to rounding), so the
+    /// range holds both.
+    fn new(between: &StanceReaction, zmp: f64) -> Ground {
+        Ground {
+            zmp_range: between
+                .zmp_range()
+                .map_or([f64::NAN; 2], |[lo, hi]| [lo.min(zmp), hi.max(zmp)]),
+            fy_min: between.vertical_min,
+        }
+    }
+}
+
 /// The plant's response to one tick's torques: its accelerations and ground reaction.
 struct PlantTick {
     dw: [f64; DOF],
@@ -176,10 +198,12 @@ impl<'s> Simulation<'s> {
         } else {
             self.integrate(&plant, &response, &tick.torques)?
         };
-        let record = self.record(t, &plant, &response, &tick, between);
+        let ground = Ground::new(&between, response.zmp);
         self.ticks += 1;
-        observer.record(&record);
-        self.check_fall(&record)?;
+        if observer.wants_records() {
+            observer.record(&self.record(t, &plant, &response, &tick, &ground));
+        }
+        self.check_fall(&ground, terms.task[1])?;
         self.state = next;
         Ok(())
     }
@@ -251,7 +275,7 @@ impl<'s> Simulation<'s> {
         plant: &PlantTerms,
         response: &PlantTick,
         tick: &Tick,
-        between: StanceReaction,
+        ground: &Ground,
     ) -> Record {
         let p = self.scenario.plant;
         let fp = p.parameters();
@@ -276,13 +300,9 @@ impl<'s> Simulation<'s> {
             w: *w,
             torques: tick.torques,
             zmp_x: response.zmp,
-            // the tick's ZMP from the generated coefficients, the stages' from the foot balance
-            // (equal at the tick to rounding): the range holds both
-            zmp_range: between.zmp_range().map_or([f64::NAN; 2], |[lo, hi]| {
-                [lo.min(response.zmp), hi.max(response.zmp)]
-            }),
+            zmp_range: ground.zmp_range,
             fy: response.fy,
-            fy_min: between.vertical_min,
+            fy_min: ground.fy_min,
             cm: [com.position[0], com.position[1], com.velocity[0]],
             pelvis: [
                 plant.terms.task[0],
@@ -301,8 +321,8 @@ impl<'s> Simulation<'s> {
     }
 
     /// The physical ends of a run: lift-off, tipping (the ZMP between ticks included) and
-    /// collapse.
-    fn check_fall(&self, r: &Record) -> Result<(), Fall> {
+    /// collapse (the pelvis at height `pelvis_y`, m).
+    fn check_fall(&self, r: &Ground, pelvis_y: f64) -> Result<(), Fall> {
         let fp = self.scenario.plant.parameters();
         if !(r.fy_min > 0.0) {
             return Err(Fall::LiftOff { vertical: r.fy_min });
@@ -327,9 +347,9 @@ impl<'s> Simulation<'s> {
                 });
             }
         }
-        if r.pelvis[1] < 0.4 * fp.leg_length() {
+        if pelvis_y < 0.4 * fp.leg_length() {
             return Err(Fall::Collapse {
-                pelvis_height: r.pelvis[1],
+                pelvis_height: pelvis_y,
             });
         }
         Ok(())

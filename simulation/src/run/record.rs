@@ -60,14 +60,26 @@ pub trait Observer {
     fn record(&mut self, _record: &Record) {}
     /// The fraction of the run done, 0 to 1.
     fn progress(&mut self, _fraction: f64) {}
+    /// Whether [`Observer::record`] wants the records; `false` spares the run building them
+    /// (the plant's geometry, energy and centre of mass of every tick).
+    fn wants_records(&self) -> bool {
+        true
+    }
 }
 
-/// Observes nothing.
-impl Observer for () {}
+/// Observes nothing: the run builds no records.
+impl Observer for () {
+    fn wants_records(&self) -> bool {
+        false
+    }
+}
 
 impl<T: Observer + ?Sized> Observer for &mut T {
     fn record(&mut self, record: &Record) {
         (**self).record(record);
+    }
+    fn wants_records(&self) -> bool {
+        (**self).wants_records()
     }
     fn progress(&mut self, fraction: f64) {
         (**self).progress(fraction);
@@ -83,6 +95,9 @@ impl<A: Observer, B: Observer> Observer for (A, B) {
     fn progress(&mut self, fraction: f64) {
         self.0.progress(fraction);
         self.1.progress(fraction);
+    }
+    fn wants_records(&self) -> bool {
+        self.0.wants_records() || self.1.wants_records()
     }
 }
 

@@ -18,7 +18,7 @@
 //! The check also reports F_y: with F_y ≤ 0 the foot would lift off and no ZMP exists.
 
 use crate::blocks::forward_kinematics::TASK_COLUMNS;
-use crate::model::{DOF, ZmpPlane, dot};
+use crate::model::{DOF, ZmpPlane, dot, zmp};
 
 /// The projection operator of Fig. 3.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -106,7 +106,7 @@ pub fn nonlinear_ctrl(
     jacobian: &[[f64; DOF]; DOF],
 ) -> ZmpControl {
     let fy = coefficients.vertical_at(dw);
-    let requested = coefficients.zmp_at(dw).unwrap_or(f64::NAN);
+    let requested = zmp(coefficients.moment_at(dw), fy).unwrap_or(f64::NAN);
     let mut out = ZmpControl {
         dw: *dw,
         zmp_requested: requested,

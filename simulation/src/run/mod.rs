@@ -190,13 +190,13 @@ impl<'s> Simulation<'s> {
             return Err(Fall::NonFiniteTorques);
         }
         let response = self.plant_reaction(&plant, &tick.torques)?;
-        let (next, between) = if last {
-            let mut at_tick =
-                StanceReaction::new(stance_moment(self.scenario.plant, tick.torques[0]));
-            at_tick.include(response.fy);
-            (self.state, at_tick)
+        // the ground reaction from this tick to the next, the tick's own included
+        let mut between = StanceReaction::new(stance_moment(self.scenario.plant, tick.torques[0]));
+        between.include(response.fy);
+        let next = if last {
+            self.state
         } else {
-            self.integrate(&plant, &response, &tick.torques)?
+            self.integrate(&plant, &response, &tick.torques, &mut between)?
         };
         let ground = Ground::new(&between, response.zmp);
         self.ticks += 1;
@@ -224,29 +224,28 @@ impl<'s> Simulation<'s> {
         })
     }
 
-    /// The plant integrated over one tick with the torques held; the ground reaction over its
-    /// integrator stages, the tick's own included.
+    /// The plant integrated over one tick with the torques held; the ground reaction of its
+    /// integrator stages added to `reaction`.
     fn integrate(
         &self,
         plant: &PlantTerms,
         response: &PlantTick,
         torques: &[f64; DOF],
-    ) -> Result<(JointState, StanceReaction), Fall> {
+        reaction: &mut StanceReaction,
+    ) -> Result<JointState, Fall> {
         let s = self.scenario;
         let h = 1.0 / (s.rate * s.substeps as f64);
-        let mut reaction = StanceReaction::new(stance_moment(s.plant, torques[0]));
-        reaction.include(response.fy);
         // the first substep starts from this tick's state, whose accelerations are known
         let (mut next, first) =
             rkn_step_from(s.plant, &self.state, plant.trig, torques, h, &response.dw)
                 .ok_or(Fall::Diverged)?;
-        reaction = reaction.merge(first);
+        *reaction = reaction.merge(first);
         for _ in 1..s.substeps {
             let (state, stages) = rkn_step(s.plant, &next, torques, h).ok_or(Fall::Diverged)?;
             next = state;
-            reaction = reaction.merge(stages);
+            *reaction = reaction.merge(stages);
         }
-        Ok((next, reaction))
+        Ok(next)
     }
 
     /// The touch-down: impact map, legs relabelled, the next step begun.
@@ -330,18 +329,16 @@ impl<'s> Simulation<'s> {
         if !self.scenario.assume_no_tipping {
             let tol = 1e-6;
             let footprint = [fp.footprint_min, fp.footprint_max];
-            if r.zmp_range[0] < footprint[0] - tol {
-                let zmp = r.zmp_range[0];
+            let over = if r.zmp_range[0] < footprint[0] - tol {
+                Some((Edge::Heel, r.zmp_range[0]))
+            } else if r.zmp_range[1] > footprint[1] + tol {
+                Some((Edge::Toe, r.zmp_range[1]))
+            } else {
+                None
+            };
+            if let Some((edge, zmp)) = over {
                 return Err(Fall::Tipping {
-                    edge: Edge::Heel,
-                    zmp,
-                    footprint,
-                });
-            }
-            if r.zmp_range[1] > footprint[1] + tol {
-                let zmp = r.zmp_range[1];
-                return Err(Fall::Tipping {
-                    edge: Edge::Toe,
+                    edge,
                     zmp,
                     footprint,
                 });

@@ -83,7 +83,6 @@ pub struct Statistics {
     phases: Vec<PhaseStatistics>,
     open: Option<OpenStep>,
     ik_damped: usize,
-    ticks: usize,
     last: Option<Last>,
     /// Largest max_i |ω_i(k) − ω_i(k−1)| / Δt over the ticks of the scheduled run's last 0.1 s,
     /// rad/s² (`None` before that window).
@@ -103,7 +102,6 @@ impl Statistics {
             phases: vec![PhaseStatistics::new(); scenario.phases.len()],
             open: None,
             ik_damped: 0,
-            ticks: 0,
             last: None,
             final_dw: None,
             window_start: scenario.duration - 0.1 - 0.5 * dt,
@@ -114,7 +112,6 @@ impl Statistics {
 
     /// Adds one record (what [`Observer::record`] does).
     pub fn observe(&mut self, r: &Record) {
-        self.ticks += 1;
         self.ik_damped += usize::from(r.ik_damped);
         self.track_step(r);
         let p = self.phase_mut(r.phase);
@@ -189,11 +186,6 @@ impl Statistics {
     /// Per phase.
     pub fn phases(&self) -> &[PhaseStatistics] {
         &self.phases
-    }
-
-    /// Records seen.
-    pub fn ticks(&self) -> usize {
-        self.ticks
     }
 
     /// Ticks in which the acceleration solve was damped.

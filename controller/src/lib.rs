@@ -44,6 +44,7 @@ mod blocks;
 mod controller;
 mod model;
 pub mod models;
+mod qp;
 mod trig;
 
 pub use blocks::ctrl::{DT_MIN, Horizon, time_law};
@@ -60,4 +61,5 @@ pub use model::{
     BipedModel, CentreOfMass, DOF, Energy, FootParameters, ModelParameters, SegmentParameters,
     TickTerms, Trig, VerticalReaction, ZmpCoefficients, ZmpPlane, absolute, dot, relative, zmp,
 };
+pub use qp::{Inequalities, MAX_ROWS, QpError, QpSolution, Weight, solve_qp};
 pub use trig::{sin_cos, sin_cos_n};

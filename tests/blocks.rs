@@ -21,7 +21,7 @@ fn each_projection_lands_on_the_zmp_plane() {
             let q = rng.six(-0.5, 0.5);
             let w = rng.six(-1.0, 1.0);
             let dw = rng.six(-3.0, 3.0);
-            let z = model.zmp_coefficients(&Trig::new(&q), &w).plane();
+            let z = model.zmp_coefficients(&Trig::new(&q), &w);
             let jac = model.task_jacobian(&Trig::new(&q));
             for op in [
                 Projection::Scale,
@@ -227,7 +227,7 @@ fn scale_projection_keeps_the_direction_of_the_accelerations() {
             let w = rng.six(-1.0, 1.0);
             let dw = rng.six(-3.0, 3.0);
             let trig = Trig::new(&q);
-            let z = model.zmp_coefficients(&trig, &w).plane();
+            let z = model.zmp_coefficients(&trig, &w);
             let jac = model.task_jacobian(&trig);
             let out = nonlinear_ctrl(
                 &z,

@@ -41,6 +41,18 @@ struct FootprintFile {
     x_max: f64,
 }
 
+/// The joint limits, as written in the model file.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct LimitsFile {
+    ankle: [f64; 2],
+    knee: [f64; 2],
+    hip: [f64; 2],
+    ankle_torque: f64,
+    knee_torque: f64,
+    hip_torque: f64,
+}
+
 /// The whole model file.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -52,6 +64,7 @@ struct ModelFile {
     trunk: SegmentFile,
     foot: FootFile,
     footprint: FootprintFile,
+    limits: LimitsFile,
 }
 
 /// A straight segment (shank, thigh or trunk) with all derived quantities filled in.
@@ -83,6 +96,29 @@ pub struct Foot {
     pub inertia: f64,
 }
 
+/// The limits of one joint kind (both legs), in anatomical angles (see [`Limits`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct JointLimit {
+    /// Smallest and largest angle, rad.
+    pub angle: [f64; 2],
+    /// Largest |torque|, N m.
+    pub torque: f64,
+}
+
+/// The joint limits of both legs. Angles are anatomical, the same for either leg: ankle
+/// dorsiflexion (foot angle minus shank angle; + toes up), knee flexion (thigh angle minus shank
+/// angle; 0 straight, + the knee in front of the ankle–hip line), hip flexion (thigh angle minus
+/// trunk angle, the thigh taken from hip to knee; + the thigh forward).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Limits {
+    /// Ankle dorsiflexion.
+    pub ankle: JointLimit,
+    /// Knee flexion.
+    pub knee: JointLimit,
+    /// Hip flexion.
+    pub hip: JointLimit,
+}
+
 /// The validated biped model: everything the derivation needs.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Model {
@@ -102,6 +138,8 @@ pub struct Model {
     pub footprint_min: f64,
     /// Front edge of the footprint, x in the foot frame, m (the paper's x_max, eq. 6).
     pub footprint_max: f64,
+    /// Joint angle and torque limits.
+    pub limits: Limits,
     /// The file this model was read from (for messages), if any.
     pub source: Option<PathBuf>,
     /// SHA-256 of the file's bytes, lowercase hex (empty when built in memory).
@@ -171,7 +209,9 @@ impl Model {
                 reason: "the footprint must contain the ankle (x_min <= 0 <= x_max)".into(),
             });
         }
+        let limits = check.limits(&raw.limits)?;
         Ok(Model {
+            limits,
             name: raw.name,
             gravity: raw.gravity,
             shank,
@@ -235,6 +275,31 @@ impl Checker<'_> {
         } else {
             Err(self.invalid(field, value, "must be greater than zero"))
         }
+    }
+
+    fn limits(&self, raw: &LimitsFile) -> Result<Limits, ModelError> {
+        let joint = |name: &str, angle: [f64; 2], torque: f64| -> Result<JointLimit, ModelError> {
+            let field = format!("limits.{name}");
+            self.finite(&field, angle[0])?;
+            self.finite(&field, angle[1])?;
+            if angle[0] >= angle[1] || angle[0].abs() > 3.2 || angle[1].abs() > 3.2 {
+                return Err(ModelError::Invalid {
+                    file: self.file.to_path_buf(),
+                    field,
+                    value: format!("[{}, {}]", angle[0], angle[1]),
+                    reason:
+                        "must be [smallest, largest] in rad, smallest < largest, both within ±3.2"
+                            .into(),
+                });
+            }
+            let torque = self.positive(&format!("limits.{name}_torque"), torque)?;
+            Ok(JointLimit { angle, torque })
+        };
+        Ok(Limits {
+            ankle: joint("ankle", raw.ankle, raw.ankle_torque)?,
+            knee: joint("knee", raw.knee, raw.knee_torque)?,
+            hip: joint("hip", raw.hip, raw.hip_torque)?,
+        })
     }
 
     fn segment(&self, name: &str, s: &SegmentFile) -> Result<Segment, ModelError> {

@@ -11,6 +11,9 @@
 //! [`Controller::set_task`] — so task parameters may change at any moment and take effect at the
 //! next step.
 
+use crate::blocks::constraints::{
+    ConstrainedControl, ConstraintConfig, ConstraintInputs, constrained_ctrl,
+};
 use crate::blocks::ctrl::{DT_MIN, Horizon};
 use crate::blocks::forward_kinematics::{TaskState, forward_kinematics};
 use crate::blocks::geometric_parameters::{
@@ -19,7 +22,7 @@ use crate::blocks::geometric_parameters::{
 use crate::blocks::inverse_dynamics::inverse_dynamics;
 use crate::blocks::inverse_kinematics::{EPSILON, joint_accelerations};
 use crate::blocks::nonlinear_ctrl::{Projection, ZmpControl, nonlinear_ctrl};
-use crate::model::{BipedModel, DOF, TickTerms, Trig};
+use crate::model::{BipedModel, DOF, TickTerms, Trig, zmp};
 
 /// Settings of the controller.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -35,6 +38,8 @@ pub struct ControllerConfig {
     pub zmp_margin: f64,
     /// How the trunk's end orientation is chosen.
     pub trunk: TrunkRule,
+    /// The limits kept by [`Projection::Constrained`].
+    pub constraints: ConstraintConfig,
 }
 
 impl Default for ControllerConfig {
@@ -45,6 +50,7 @@ impl Default for ControllerConfig {
             ik_epsilon: EPSILON,
             zmp_margin: 0.002,
             trunk: TrunkRule::Equilibrium,
+            constraints: ConstraintConfig::default(),
         }
     }
 }
@@ -78,6 +84,10 @@ pub struct Tick {
     pub task_acceleration: [f64; DOF],
     /// Result of the ZMP block (ω̇* in `zmp.dw`).
     pub zmp: ZmpControl,
+    /// What the constraint block did ([`Projection::Constrained`]; all zero otherwise).
+    pub constraints: ConstrainedControl,
+    /// F_x of ω̇*, N: the horizontal ground reaction on the stance foot.
+    pub horizontal: f64,
     /// Whether the acceleration solve was damped (a knee nearly straight).
     pub ik_damped: bool,
     /// Determinant and squared Frobenius norm of the stance and swing leg Jacobian blocks
@@ -92,6 +102,8 @@ pub struct Controller<'m, M: BipedModel + ?Sized> {
     config: ControllerConfig,
     plan: StepPlan,
     next_task: TaskParameters,
+    /// The constraint block's active rows at the last tick (its warm start).
+    last_active: core::cell::Cell<u32>,
 }
 
 impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
@@ -109,6 +121,7 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
                 standing: false,
             },
             next_task: task,
+            last_active: core::cell::Cell::new(0),
         };
         c.plan_step(t, 0, false);
         c
@@ -174,14 +187,20 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
     /// Allocation-free. On finite input the torques are finite: the acceleration solve is
     /// damped near singular legs and the projection never divides by zero.
     pub fn tick(&self, t: f64, q: &[f64; DOF], w: &[f64; DOF]) -> Tick {
-        self.tick_with_terms(t, &self.model.tick_terms(&Trig::new(q), w), w)
+        self.tick_with_terms(t, q, &self.model.tick_terms(&Trig::new(q), w), w)
     }
 
     /// [`Self::tick`] with the model terms at (q, ω) already evaluated:
     /// `terms = model.tick_terms(&Trig::new(q), w)` for the controller's model (or for a model
     /// generated from the same file). The simulation uses it to evaluate the terms once when the
     /// simulated robot is the controller's nominal model.
-    pub fn tick_with_terms(&self, t: f64, terms: &TickTerms, w: &[f64; DOF]) -> Tick {
+    pub fn tick_with_terms(
+        &self,
+        t: f64,
+        q: &[f64; DOF],
+        terms: &TickTerms,
+        w: &[f64; DOF],
+    ) -> Tick {
         let task = forward_kinematics(terms, w);
         let mut task_acceleration = [0.0; DOF];
         let mut rhs = [0.0; DOF];
@@ -201,22 +220,77 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
         }
         let ik = joint_accelerations(&terms.jacobian, &rhs, self.config.ik_epsilon);
         let p = self.model.parameters();
-        let zmp = nonlinear_ctrl(
-            &terms.zmp,
-            &ik.dw,
+        let footprint = [
             p.footprint_min + self.config.zmp_margin,
             p.footprint_max - self.config.zmp_margin,
-            self.config.projection,
-            &terms.jacobian,
-        );
+        ];
+        let (zmp, constraints) = if self.config.projection == Projection::Constrained {
+            self.constrained(q, w, terms, &task, footprint, &ik.dw)
+        } else {
+            let zmp = nonlinear_ctrl(
+                &terms.zmp,
+                &ik.dw,
+                footprint[0],
+                footprint[1],
+                self.config.projection,
+                &terms.jacobian,
+            );
+            (zmp, ConstrainedControl::default())
+        };
         let torques = inverse_dynamics(&terms.mass, &terms.forces, &zmp.dw);
         Tick {
             torques,
             task,
             task_acceleration,
+            horizontal: terms.zmp.horizontal_at(&zmp.dw),
+            constraints,
             zmp,
             ik_damped: ik.damped,
             leg_blocks: ik.blocks,
         }
+    }
+
+    /// The constraint block on the requested ω̇ `dw`, reported as the ZMP block's result too.
+    fn constrained(
+        &self,
+        q: &[f64; DOF],
+        w: &[f64; DOF],
+        terms: &TickTerms,
+        task: &TaskState,
+        footprint: [f64; 2],
+        dw: &[f64; DOF],
+    ) -> (ZmpControl, ConstrainedControl) {
+        let inputs = ConstraintInputs {
+            q,
+            w,
+            mass: &terms.mass,
+            forces: &terms.forces,
+            reaction: &terms.zmp,
+            jacobian: &terms.jacobian,
+            task,
+            task_bias: &terms.task_bias,
+            model: self.model.parameters(),
+            footprint,
+        };
+        let c = constrained_ctrl(
+            &inputs,
+            &self.config.constraints,
+            dw,
+            self.last_active.get(),
+        );
+        self.last_active.set(c.active);
+        let requested = zmp(terms.zmp.moment_at(dw), terms.zmp.vertical_at(dw));
+        let vertical = terms.zmp.vertical_at(&c.dw);
+        let out = zmp(terms.zmp.moment_at(&c.dw), vertical);
+        let zmp = ZmpControl {
+            dw: c.dw,
+            zmp_requested: requested.unwrap_or(f64::NAN),
+            zmp: out.unwrap_or(f64::NAN),
+            vertical,
+            active: (c.violated != 0).then_some(Projection::Constrained),
+            infeasible: c.infeasible
+                || !out.is_some_and(|x| x >= footprint[0] - 1e-9 && x <= footprint[1] + 1e-9),
+        };
+        (zmp, c)
     }
 }

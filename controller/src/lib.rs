@@ -47,6 +47,10 @@ pub mod models;
 mod qp;
 mod trig;
 
+pub use blocks::constraints::{
+    CONSTRAINT_ROWS, ConstrainedControl, ConstraintConfig, ConstraintInputs, RowClass, Weighting,
+    constrained_ctrl, constraint_rows,
+};
 pub use blocks::ctrl::{DT_MIN, Horizon, time_law};
 pub use blocks::forward_kinematics::{TASK_COLUMNS, TaskState, forward_kinematics};
 pub use blocks::geometric_parameters::{
@@ -58,8 +62,9 @@ pub use blocks::inverse_kinematics::{EPSILON, JointAccelerations, joint_accelera
 pub use blocks::nonlinear_ctrl::{Projection, ZmpControl, nonlinear_ctrl};
 pub use controller::{Controller, ControllerConfig, StepPlan, Tick};
 pub use model::{
-    BipedModel, CentreOfMass, DOF, Energy, FootParameters, ModelParameters, SegmentParameters,
-    TickTerms, Trig, VerticalReaction, ZmpCoefficients, ZmpPlane, absolute, dot, relative, zmp,
+    BipedModel, CentreOfMass, DOF, Energy, FootParameters, JointLimit, JointLimits,
+    ModelParameters, SegmentParameters, TickTerms, Trig, VerticalReaction, ZmpCoefficients,
+    absolute, dot, relative, zmp,
 };
 pub use qp::{Inequalities, MAX_ROWS, QpError, QpSolution, Weight, solve_qp};
 pub use trig::{sin_cos, sin_cos_n};

@@ -118,58 +118,6 @@ impl ZmpCoefficients {
     /// The moment about O, N m, for accelerations `dw` (rad/s²).
     #[inline]
     pub fn moment_at(&self, dw: &[f64; DOF]) -> f64 {
-        self.plane().moment_at(dw)
-    }
-
-    /// The vertical ground reaction F_y, N, for accelerations `dw`.
-    #[inline]
-    pub fn vertical_at(&self, dw: &[f64; DOF]) -> f64 {
-        self.plane().vertical_at(dw)
-    }
-
-    /// The horizontal ground reaction F_x, N, for accelerations `dw`.
-    #[inline]
-    pub fn horizontal_at(&self, dw: &[f64; DOF]) -> f64 {
-        dot(&self.horizontal, dw) + self.horizontal0
-    }
-
-    /// x of the zero-moment point, m relative to O, or `None` when F_y ≤ 0 (the foot would lift).
-    #[inline]
-    pub fn zmp_at(&self, dw: &[f64; DOF]) -> Option<f64> {
-        self.plane().zmp_at(dw)
-    }
-
-    /// The moment and vertical-force coefficients, all the ZMP check needs.
-    #[inline]
-    pub fn plane(&self) -> ZmpPlane {
-        ZmpPlane {
-            moment: self.moment,
-            moment0: self.moment0,
-            vertical: self.vertical,
-            vertical0: self.vertical0,
-        }
-    }
-}
-
-/// The part of [`ZmpCoefficients`] that defines the ZMP and its ZMP-planes (paper eq. 7):
-/// M_O = moment·ω̇ + moment0 (N m) and F_y = vertical·ω̇ + vertical0 (N), so that
-/// x_zmp = M_O / F_y (m, relative to O).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct ZmpPlane {
-    /// ∂M_O/∂ω̇_j, N m s².
-    pub moment: [f64; DOF],
-    /// M_O at ω̇ = 0, N m.
-    pub moment0: f64,
-    /// ∂F_y/∂ω̇_j, N s².
-    pub vertical: [f64; DOF],
-    /// F_y at ω̇ = 0, N.
-    pub vertical0: f64,
-}
-
-impl ZmpPlane {
-    /// The moment about O, N m, for accelerations `dw` (rad/s²).
-    #[inline]
-    pub fn moment_at(&self, dw: &[f64; DOF]) -> f64 {
         dot(&self.moment, dw) + self.moment0
     }
 
@@ -179,7 +127,13 @@ impl ZmpPlane {
         dot(&self.vertical, dw) + self.vertical0
     }
 
-    /// x of the zero-moment point, m relative to O, or `None` when F_y ≤ 0.
+    /// The horizontal ground reaction F_x, N, for accelerations `dw`.
+    #[inline]
+    pub fn horizontal_at(&self, dw: &[f64; DOF]) -> f64 {
+        dot(&self.horizontal, dw) + self.horizontal0
+    }
+
+    /// x of the zero-moment point, m relative to O, or `None` when F_y ≤ 0 (the foot would lift).
     #[inline]
     pub fn zmp_at(&self, dw: &[f64; DOF]) -> Option<f64> {
         zmp(self.moment_at(dw), self.vertical_at(dw))
@@ -255,8 +209,8 @@ pub struct TickTerms {
     pub mass: [[f64; DOF]; DOF],
     /// f(q, ω) of eq. (1), N m.
     pub forces: [f64; DOF],
-    /// ZMP-plane coefficients (moment and vertical force).
-    pub zmp: ZmpPlane,
+    /// Ground-reaction coefficients (moment, vertical and horizontal force; the ZMP-planes).
+    pub zmp: ZmpCoefficients,
 }
 
 /// Mass and geometry of one straight segment, as generated from the model file.
@@ -285,6 +239,50 @@ pub struct FootParameters {
     pub inertia: f64,
 }
 
+/// The limits of one joint kind of both legs (see [`JointLimits`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct JointLimit {
+    /// Smallest and largest anatomical angle, rad.
+    pub angle: [f64; 2],
+    /// Largest |torque|, N m.
+    pub torque: f64,
+}
+
+/// The joint limits of both legs, from the model file's `[limits]`. Angles are anatomical, the
+/// same for either leg: ankle dorsiflexion (foot angle minus shank angle, + toes up), knee
+/// flexion (thigh angle minus shank angle: 0 straight, + the knee in front of the ankle–hip
+/// line), hip flexion (thigh angle, hip to knee, minus trunk angle: + the thigh forward). See
+/// [`JointLimits::anatomical_sign`] for their relation to q1..q6.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct JointLimits {
+    /// Ankle dorsiflexion.
+    pub ankle: JointLimit,
+    /// Knee flexion.
+    pub knee: JointLimit,
+    /// Hip flexion.
+    pub hip: JointLimit,
+}
+
+impl JointLimits {
+    /// The anatomical angle of joint k is `ANATOMICAL_SIGN[k] · q_k` (stance ankle, knee, hip,
+    /// swing hip, knee, ankle): the two legs' chains run in opposite directions.
+    pub const ANATOMICAL_SIGN: [f64; DOF] = [-1.0, 1.0, -1.0, 1.0, -1.0, 1.0];
+
+    /// The limit of joint k = 0..5 (q1..q6).
+    pub fn joint(&self, k: usize) -> &JointLimit {
+        match k {
+            0 | 5 => &self.ankle,
+            1 | 4 => &self.knee,
+            _ => &self.hip,
+        }
+    }
+
+    /// The sign s_k with anatomical angle = s_k q_k (see [`Self::ANATOMICAL_SIGN`]).
+    pub fn anatomical_sign(k: usize) -> f64 {
+        Self::ANATOMICAL_SIGN[k]
+    }
+}
+
 /// The body parameters a model was generated from.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ModelParameters {
@@ -308,6 +306,8 @@ pub struct ModelParameters {
     pub footprint_min: f64,
     /// Front footprint edge, m in the foot frame (paper's x_max).
     pub footprint_max: f64,
+    /// Joint angle and torque limits.
+    pub limits: JointLimits,
     /// Sum of the seven masses, kg.
     pub total_mass: f64,
 }

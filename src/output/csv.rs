@@ -5,9 +5,9 @@ use std::io::Write;
 
 use simulation::Record;
 
-/// An upper estimate of one row's length, bytes (the default walk's rows average about 470
-/// bytes, the longest 482), for refusing outputs that would be too large before the run.
-pub const BYTES_PER_ROW: u64 = 500;
+/// An upper estimate of one row's length, bytes (the default walk's rows average about 502
+/// bytes, the longest 520), for refusing outputs that would be too large before the run.
+pub const BYTES_PER_ROW: u64 = 540;
 
 /// The column names, in order.
 pub fn header() -> String {
@@ -42,6 +42,11 @@ pub fn header() -> String {
             "sigma_stance",
             "sigma_swing",
             "energy",
+            "fx",
+            "active_rows",
+            "relaxed",
+            "knee_stance",
+            "knee_swing",
         ]
         .into_iter()
         .map(String::from),
@@ -80,8 +85,19 @@ fn row(out: &mut impl Write, r: &Record) -> std::io::Result<()> {
     }
     writeln!(
         out,
-        ",{},{:.6},{:.6},{},{:.6},{:.6},{:.6}",
-        r.projection, r.fy, r.fy_min, r.ik_damped as u8, r.sigma_min[0], r.sigma_min[1], r.energy
+        ",{},{:.6},{:.6},{},{:.6},{:.6},{:.6},{:.6},{},{},{:.6},{:.6}",
+        r.projection,
+        r.fy,
+        r.fy_min,
+        r.ik_damped as u8,
+        r.sigma_min[0],
+        r.sigma_min[1],
+        r.energy,
+        r.fx,
+        r.active_rows,
+        r.relaxed,
+        r.knee_offset[0],
+        r.knee_offset[1]
     )
 }
 

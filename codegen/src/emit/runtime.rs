@@ -61,7 +61,6 @@ pub fn function_name(q: Quantity) -> &'static str {
 pub fn record_name(r: Record) -> &'static str {
     match r {
         Record::TickTerms => "TickTerms",
-        Record::ZmpPlane => "ZmpPlane",
         Record::ZmpCoefficients => "ZmpCoefficients",
         Record::VerticalReaction => "VerticalReaction",
         Record::CentreOfMass => "CentreOfMass",
@@ -106,13 +105,7 @@ pub fn record_fields(r: Record) -> &'static [(Field, usize)] {
             (Field::TaskBias, 6),
             (Field::Mass, 36),
             (Field::Forces, 6),
-            (Field::Zmp, 14),
-        ],
-        Record::ZmpPlane => &[
-            (Field::Moment, 6),
-            (Field::Moment0, 1),
-            (Field::Vertical, 6),
-            (Field::Vertical0, 1),
+            (Field::Zmp, 21),
         ],
         Record::ZmpCoefficients => &[
             (Field::Moment, 6),
@@ -192,6 +185,15 @@ pub fn model_items(model: &Model, functions: &[&FunctionIr]) -> TokenStream {
         f(model.footprint_max),
         f(model.total_mass()),
     );
+    let joint = |j: &crate::model::JointLimit| {
+        let (lo, hi, t) = (f(j.angle[0]), f(j.angle[1]), f(j.torque));
+        quote!(#runtime::JointLimit { angle: [#lo, #hi], torque: #t })
+    };
+    let (ankle, knee, hip) = (
+        joint(&model.limits.ankle),
+        joint(&model.limits.knee),
+        joint(&model.limits.hip),
+    );
     let source = model
         .source
         .as_ref()
@@ -226,6 +228,7 @@ pub fn model_items(model: &Model, functions: &[&FunctionIr]) -> TokenStream {
             foot: #runtime::FootParameters { mass: #fm, com_x: #fx, com_y: #fy, inertia: #fi },
             footprint_min: #xmin,
             footprint_max: #xmax,
+            limits: #runtime::JointLimits { ankle: #ankle, knee: #knee, hip: #hip },
             total_mass: #total,
         };
 

@@ -52,10 +52,8 @@ pub enum Quantity {
 /// A group of named outputs returned together (the emitter maps it to a runtime struct).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Record {
-    /// p, J, J̇ω, M, f and the ZMP plane of one tick.
+    /// p, J, J̇ω, M, f and the ground-reaction coefficients of one tick.
     TickTerms,
-    /// Moment and vertical-force coefficients of the ground reaction.
-    ZmpPlane,
     /// Moment, vertical and horizontal ground-reaction coefficients.
     ZmpCoefficients,
     /// Vertical ground-reaction coefficients in the absolute angular accelerations.
@@ -272,12 +270,12 @@ fn tick_terms_fn(
     let bias = out.array(kin.bias.iter().cloned());
     let mass = out.symmetric(&dynamics.mass);
     let forces = out.array(dynamics.forces.iter().cloned());
-    let zmp_layout = zmp.plane_layout(&mut out);
+    let zmp_layout = zmp.zmp_layout(&mut out);
     out.finish(
         Quantity::TickTerms,
         "Every model term of one control tick, computed together with shared subexpressions: \
-         task coordinates, task Jacobian J, J̇ω, mass matrix M, forces f and the ZMP-plane \
-         coefficients (moment and vertical force). Each field equals the function of the same \
+         task coordinates, task Jacobian J, J̇ω, mass matrix M, forces f and the ground-reaction \
+         coefficients (moment, vertical and horizontal force). Each field equals the function of the same \
          meaning in this module."
             .into(),
         true,

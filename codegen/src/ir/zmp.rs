@@ -99,20 +99,6 @@ impl GroundReaction {
         )
     }
 
-    /// Adds the moment and vertical-force coefficients (all the ZMP needs) to `out`, as a
-    /// `ZmpPlane` struct.
-    pub fn plane_layout(&self, out: &mut Outputs) -> Layout {
-        Layout::Struct(
-            Record::ZmpPlane,
-            vec![
-                (Field::Moment, out.array(self.moment.iter().cloned())),
-                (Field::Moment0, out.value(self.moment0.clone())),
-                (Field::Vertical, out.array(self.vertical.iter().cloned())),
-                (Field::Vertical0, out.value(self.vertical0.clone())),
-            ],
-        )
-    }
-
     /// Adds the centre of mass to `out`, as a `CentreOfMass` struct.
     pub fn com_layout(&self, out: &mut Outputs) -> Layout {
         Layout::Struct(

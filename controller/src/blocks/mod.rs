@@ -3,6 +3,7 @@
 //! (accelerations) → [`nonlinear_ctrl`] (ZMP check and projection, sec. 4) →
 //! [`inverse_dynamics`] (eq. 1) → robot; [`forward_kinematics`] closes the loop.
 
+pub(crate) mod constraints;
 pub(crate) mod ctrl;
 pub(crate) mod forward_kinematics;
 pub(crate) mod geometric_parameters;

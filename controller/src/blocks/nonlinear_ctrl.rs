@@ -1,6 +1,6 @@
 //! Block *non-linear ctrl* (paper sec. 4): keep the zero-moment point inside the footprint.
 //!
-//! The ground reaction is affine in ω̇ (see [`crate::model::ZmpPlane`]): M_O = A·ω̇ + A0,
+//! The ground reaction is affine in ω̇ (see [`crate::model::ZmpCoefficients`]): M_O = A·ω̇ + A0,
 //! F_y = C·ω̇ + C0, x_zmp = M_O / F_y. For a fixed x the accelerations giving x_zmp = x form the
 //! *ZMP-plane* n·ω̇ = b with n = A - x C, b = x C0 - A0 (the paper's eq. 7, exact: the vertical
 //! accelerations in F_y are kept).
@@ -18,7 +18,7 @@
 //! The check also reports F_y: with F_y ≤ 0 the foot would lift off and no ZMP exists.
 
 use crate::blocks::forward_kinematics::TASK_COLUMNS;
-use crate::model::{DOF, ZmpPlane, dot, zmp};
+use crate::model::{DOF, ZmpCoefficients, dot, zmp};
 
 /// The projection operator of Fig. 3.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -36,6 +36,10 @@ pub enum Projection {
     /// the swing foot's acceleration unchanged (Δω̇ in the null space of the swing-foot rows of
     /// J), so that balancing never disturbs the landing foot.
     SwingProtected,
+    /// The generalisation: the nearest ω̇ (weighted) that keeps the ZMP in the footprint, the
+    /// floor pushing, the friction cone, the torque and the joint limits
+    /// ([`crate::ConstraintConfig`]).
+    Constrained,
 }
 
 impl Projection {
@@ -47,6 +51,7 @@ impl Projection {
             Projection::Perpendicular => 2,
             Projection::Single => 3,
             Projection::SwingProtected => 4,
+            Projection::Constrained => 5,
         }
     }
 
@@ -58,6 +63,7 @@ impl Projection {
             Projection::Perpendicular => "perpendicular",
             Projection::Single => "single",
             Projection::SwingProtected => "swing-protected",
+            Projection::Constrained => "constrained",
         }
     }
 
@@ -69,6 +75,7 @@ impl Projection {
             Projection::Perpendicular,
             Projection::Single,
             Projection::SwingProtected,
+            Projection::Constrained,
         ]
         .into_iter()
         .find(|p| p.name() == name)
@@ -98,7 +105,7 @@ pub struct ZmpControl {
 /// Allocation-free; never divides by zero (a degenerate plane falls back to the perpendicular
 /// operator, and a plane with n = 0 leaves ω̇ unchanged and reports `infeasible`).
 pub fn nonlinear_ctrl(
-    coefficients: &ZmpPlane,
+    coefficients: &ZmpCoefficients,
     dw: &[f64; DOF],
     x_min: f64,
     x_max: f64,
@@ -131,7 +138,9 @@ pub fn nonlinear_ctrl(
         Projection::Scale => scale(&plane, dw),
         Projection::SwingProtected => swing_protected(&plane, dw, jacobian),
         Projection::Single => single(&plane, dw),
-        Projection::Perpendicular | Projection::Off => perpendicular(&plane, dw),
+        Projection::Perpendicular | Projection::Off | Projection::Constrained => {
+            perpendicular(&plane, dw)
+        }
     };
     // ω̇* lies on the plane of `target`, so M_O = target · F_y there: only F_y is needed
     let fy = coefficients.vertical_at(&new);
@@ -148,7 +157,7 @@ pub fn nonlinear_ctrl(
 /// feasible, also restores a positive F_y.
 #[inline]
 fn violated_margin(
-    coefficients: &ZmpPlane,
+    coefficients: &ZmpCoefficients,
     dw: &[f64; DOF],
     fy: f64,
     requested: f64,
@@ -180,7 +189,7 @@ struct ZmpPlaneAt {
 
 impl ZmpPlaneAt {
     #[inline]
-    fn new(coefficients: &ZmpPlane, target: f64, dw: &[f64; DOF]) -> ZmpPlaneAt {
+    fn new(coefficients: &ZmpCoefficients, target: f64, dw: &[f64; DOF]) -> ZmpPlaneAt {
         let n: [f64; DOF] =
             core::array::from_fn(|k| coefficients.moment[k] - target * coefficients.vertical[k]);
         let b = target * coefficients.vertical0 - coefficients.moment0;

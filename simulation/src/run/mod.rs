@@ -181,10 +181,12 @@ impl<'s> Simulation<'s> {
             mass: mass.as_ref(),
         };
         let tick = if self.same_model {
-            self.controller.tick_with_terms(t, &terms, &self.state.w)
+            self.controller
+                .tick_with_terms(t, &self.state.q, &terms, &self.state.w)
         } else {
             let terms = self.scenario.model.tick_terms(&trig, &self.state.w);
-            self.controller.tick_with_terms(t, &terms, &self.state.w)
+            self.controller
+                .tick_with_terms(t, &self.state.q, &terms, &self.state.w)
         };
         if !tick.torques.iter().all(|x| x.is_finite()) {
             return Err(Fall::NonFiniteTorques);
@@ -312,6 +314,10 @@ impl<'s> Simulation<'s> {
             foot: [plant.terms.task[3], plant.terms.task[4]],
             foot_velocity,
             swing_sole: swing_sole(p, plant.trig),
+            fx: plant.terms.zmp.horizontal_at(&response.dw),
+            active_rows: tick.constraints.active,
+            relaxed: tick.constraints.relaxed,
+            knee_offset: knee_offsets(p, plant.trig),
             projection: tick.zmp.active.map_or(0, controller::Projection::code),
             ik_damped: tick.ik_damped,
             sigma_min: sigma_min(&tick.leg_blocks),
@@ -354,6 +360,23 @@ impl<'s> Simulation<'s> {
 }
 
 /// Height of the swing foot's lowest sole point (heel or toe), m above the floor.
+/// The knees' distances in front of their ankle–hip lines, m (stance, swing), from the plant's
+/// body points: positive for a knee bent forward, negative past straight.
+fn knee_offsets(model: &(impl BipedModel + ?Sized), trig: &Trig) -> [f64; 2] {
+    let points = model.body_points(trig);
+    let (stance_knee, hip, swing_knee, swing_ankle) = (points[0], points[1], points[3], points[4]);
+    let offset = |ankle: [f64; 2], knee: [f64; 2]| {
+        let (ax, ay) = (hip[0] - ankle[0], hip[1] - ankle[1]);
+        let (kx, ky) = (knee[0] - ankle[0], knee[1] - ankle[1]);
+        // −(a × k)/|a|: + when the knee lies on the forward side of the ankle→hip line
+        -(ax * ky - ay * kx) / (ax * ax + ay * ay).sqrt()
+    };
+    [
+        offset([0.0, 0.0], stance_knee),
+        offset(swing_ankle, swing_knee),
+    ]
+}
+
 fn swing_sole(model: &(impl BipedModel + ?Sized), trig: &Trig) -> f64 {
     let points = model.body_points(trig);
     points[5][1].min(points[6][1])

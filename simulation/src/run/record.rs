@@ -52,6 +52,16 @@ pub struct Record {
     pub sigma_min: [f64; 2],
     /// Total energy of the plant, J.
     pub energy: f64,
+    /// The plant's horizontal ground reaction F_x at the tick, N.
+    pub fx: f64,
+    /// The constraint block's active rows (bit i: row i of [`controller::ConstraintConfig`]'s
+    /// block; 0 for the other operators).
+    pub active_rows: u32,
+    /// Row classes the constraint block gave up at this tick (0: none).
+    pub relaxed: u8,
+    /// Knee flexion measured on the bodies, stance and swing leg: the knee's distance in front
+    /// of the ankle–hip line (m; negative: bent backwards, past straight).
+    pub knee_offset: [f64; 2],
 }
 
 /// Receives a run's records as they are made (the run keeps none) and its progress.

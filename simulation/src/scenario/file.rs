@@ -20,6 +20,21 @@ pub(crate) struct ScenarioFile {
     pub touch_down_max_delay: Option<f64>,
     pub initial: InitialFile,
     pub phase: Vec<PhaseFile>,
+    pub constraints: Option<ConstraintsFile>,
+}
+
+/// The constraint block's settings (`projection = "constrained"`).
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct ConstraintsFile {
+    pub friction: Option<f64>,
+    pub min_vertical: Option<f64>,
+    pub barrier_rate: Option<f64>,
+    pub angle_margin: Option<f64>,
+    pub torques: Option<bool>,
+    pub joint_angles: Option<bool>,
+    pub floor_clearance: Option<bool>,
+    pub weights: Option<toml::Value>,
 }
 
 #[derive(Debug, Deserialize)]

@@ -4,11 +4,12 @@
 use std::path::Path;
 
 use controller::{
-    BipedModel, ControllerConfig, DOF, Projection, TaskParameters, TrunkRule, models, standing_pose,
+    BipedModel, ConstraintConfig, ControllerConfig, DOF, Projection, TaskParameters, TrunkRule,
+    Weighting, models, standing_pose,
 };
 
 use super::TouchDownRule;
-use super::file::{InitialFile, PhaseFile, ScenarioFile};
+use super::file::{ConstraintsFile, InitialFile, PhaseFile, ScenarioFile};
 use crate::error::ScenarioError;
 
 /// The most integrator steps (duration × rate × substeps) one run may take: about a minute of
@@ -143,6 +144,7 @@ impl Check<'_> {
                 "must be a singular-value threshold in m between 1e-6 and 0.5",
             )?,
             trunk: self.trunk(raw.trunk.as_ref())?,
+            constraints: self.constraints(raw.constraints.as_ref())?,
         };
         let mp = model.parameters();
         if (mp.footprint_max - mp.footprint_min) <= 2.0 * config.zmp_margin {
@@ -163,11 +165,91 @@ impl Check<'_> {
                     "projection",
                     format!("{name:?}"),
                     "must be one of \"perpendicular\", \"scale\", \"single\", \
-                     \"swing-protected\", \"off\""
+                     \"swing-protected\", \"constrained\", \"off\""
                         .into(),
                 )
             }),
         }
+    }
+
+    /// The `[constraints]` section; every field optional, defaults of [`ConstraintConfig`].
+    fn constraints(
+        &self,
+        raw: Option<&ConstraintsFile>,
+    ) -> Result<ConstraintConfig, ScenarioError> {
+        let d = ConstraintConfig::default();
+        let Some(raw) = raw else { return Ok(d) };
+        let friction = match raw.friction {
+            None => d.friction,
+            Some(mu) => self.number(
+                "constraints.friction",
+                mu,
+                0.0,
+                10.0,
+                "must be a friction coefficient between 0 and 10",
+            )?,
+        };
+        let min_vertical = self.number(
+            "constraints.min_vertical",
+            raw.min_vertical.unwrap_or(d.min_vertical),
+            0.0,
+            1.0,
+            "must be a fraction of the weight m g between 0 and 1",
+        )?;
+        let barrier_rate = self.number(
+            "constraints.barrier_rate",
+            raw.barrier_rate.unwrap_or(d.barrier_rate),
+            0.1,
+            200.0,
+            "must be a rate in 1/s between 0.1 and 200",
+        )?;
+        let angle_margin = self.number(
+            "constraints.angle_margin",
+            raw.angle_margin.unwrap_or(d.angle_margin),
+            0.0,
+            0.2,
+            "must be an angle in rad between 0 and 0.2",
+        )?;
+        let weighting = match &raw.weights {
+            None => d.weighting,
+            Some(toml::Value::String(s)) if s == "joint" => Weighting::Joint,
+            Some(toml::Value::Array(a)) if a.len() == DOF => {
+                let mut w = [0.0; DOF];
+                for (k, v) in a.iter().enumerate() {
+                    let x = v.as_float().or_else(|| v.as_integer().map(|i| i as f64));
+                    w[k] = match x {
+                        Some(x) if x.is_finite() && x > 0.0 && x <= 1e6 => x,
+                        _ => {
+                            return Err(self.invalid(
+                                "constraints.weights",
+                                v.to_string(),
+                                format!("entry {k} must be a weight between 0 (excluded) and 1e6"),
+                            ));
+                        }
+                    };
+                }
+                Weighting::Task(w)
+            }
+            Some(v) => {
+                return Err(self.invalid(
+                    "constraints.weights",
+                    v.to_string(),
+                    "must be \"joint\" (W = I) or six task weights [pelvis x, pelvis y, trunk, \
+                     swing x, swing y, swing foot]"
+                        .into(),
+                ));
+            }
+        };
+        Ok(ConstraintConfig {
+            friction,
+            min_vertical,
+            barrier_rate,
+            angle_margin,
+            torques: raw.torques.unwrap_or(d.torques),
+            joint_angles: raw.joint_angles.unwrap_or(d.joint_angles),
+            floor_clearance: raw.floor_clearance.unwrap_or(d.floor_clearance),
+            weighting,
+        })
     }
 
     fn trunk(&self, value: Option<&toml::Value>) -> Result<TrunkRule, ScenarioError> {

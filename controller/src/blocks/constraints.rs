@@ -1,0 +1,366 @@
+//! Block *non-linear ctrl*, generalised: every limit of a real biped as a linear inequality in
+//! ω̇, and ω̇* the nearest acceleration (in the weight W) that satisfies them all:
+//!
+//! ω̇* = argmin ½ (ω̇ − ω̇_des)ᵀ W (ω̇ − ω̇_des)  subject to  the rows below,
+//!
+//! solved by [`crate::solve_qp`]. The ground reaction is affine in ω̇ (M_O = A·ω̇ + A0,
+//! F_y = C·ω̇ + C0, F_x = H·ω̇ + H0, the generated [`ZmpCoefficients`]), and so are the torques
+//! T = M ω̇ − f (eq. 1), so every row is exact, not linearised. The rows, in their fixed order
+//! (the bit positions of [`ConstrainedControl::active`]):
+//! - 0, 1 — the ZMP inside the footprint (eq. 6), M_O − x_min F_y ≥ 0 and x_max F_y − M_O ≥ 0:
+//!   the paper's two ZMP-planes (eq. 7) as half-spaces; with F_y > 0 they are x_min ≤ x_zmp ≤ x_max;
+//! - 2 — the floor pushes: F_y ≥ F_min > 0;
+//! - 3, 4 — Coulomb friction: |F_x| ≤ μ F_y;
+//! - 5 + 2k, 6 + 2k — torque limits of joint k: −T_max ≤ T_k ≤ T_max;
+//! - 17 + 2k, 18 + 2k — joint-angle limits of joint k as second-order barriers on the anatomical
+//!   angle a = s_k q_k ([`JointLimits::ANATOMICAL_SIGN`]): ä ≥ −2λ ȧ − λ² (a − a_min) and
+//!   ä ≤ −2λ ȧ + λ² (a_max − a). Under them a − a_min decays no faster than a critically
+//!   damped spring of rate λ, so a joint starting inside its range does not cross its limit;
+//! - 29, 30 — the swing foot's heel and toe stay above the floor, the same barrier on their
+//!   heights h: ḧ ≥ −2λ ḣ − λ² h (h and its derivatives from the task coordinates, the swing
+//!   ankle and foot angle: h = y_a + x_p sin θ6, ḧ = ÿ_a + x_p (cos θ6 θ̈6 − sin θ6 θ̇6²)).
+//!
+//! With only rows 0 and 1 and W = I the solution is the foot of the perpendicular onto the
+//! violated ZMP-plane: the paper's ω̇*₂ (Fig. 3's point B; tested).
+//!
+//! When no ω̇ satisfies every row, classes of rows are given up in a stated order — first the
+//! joint-angle and floor-clearance barriers, then the torque limits, then friction — and the result says how many
+//! were ([`ConstrainedControl::relaxed`]). Rationale: the contact rows (ZMP, F_min) decide
+//! whether the biped stays upright; a joint barrier only slows the approach to a limit, and an
+//! actuator saturates whatever is asked. If even the contact rows cannot hold, ω̇ is left as
+//! the paper's perpendicular projection would leave it and `infeasible` is set. Never NaN.
+
+use crate::model::{DOF, JointLimits, ModelParameters, ZmpCoefficients, dot};
+use crate::qp::{Inequalities, QpError, Weight, solve_qp};
+
+/// Number of rows of the constraint block.
+pub const CONSTRAINT_ROWS: usize = 31;
+
+/// The row classes, in the order they are given up when the rows have no common solution
+/// (the last is never given up).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RowClass {
+    /// Joint-angle and floor-clearance barriers (rows 17..31).
+    Kinematics,
+    /// Torque limits (rows 5..17).
+    Torques,
+    /// Friction cone (rows 3, 4).
+    Friction,
+    /// ZMP inside the footprint and F_y ≥ F_min (rows 0..3).
+    Contact,
+}
+
+impl RowClass {
+    /// The rows of this class.
+    pub fn rows(self) -> core::ops::Range<usize> {
+        match self {
+            RowClass::Contact => 0..3,
+            RowClass::Friction => 3..5,
+            RowClass::Torques => 5..17,
+            RowClass::Kinematics => 17..31,
+        }
+    }
+
+    /// The class of row `i`.
+    pub fn of(i: usize) -> RowClass {
+        match i {
+            0..3 => RowClass::Contact,
+            3..5 => RowClass::Friction,
+            5..17 => RowClass::Torques,
+            _ => RowClass::Kinematics,
+        }
+    }
+}
+
+/// How ω̇ may be changed: the weight W of the distance ‖ω̇ − ω̇_des‖_W.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Weighting {
+    /// W = I (the paper's perpendicular projection, Fig. 3).
+    Joint,
+    /// W = Jᵀ D J + 10⁻⁶ tr(JᵀDJ)/6 · I: the change measured in the task accelerations (pelvis
+    /// x, y, trunk, swing ankle x, y, swing foot; D = diag of these weights): what is given up
+    /// first is the task coordinate of the smallest weight. Large swing-foot weights are the
+    /// swing-protected projection as a weighting.
+    Task([f64; DOF]),
+}
+
+/// The settings of the constraint block.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ConstraintConfig {
+    /// The floor: F_y ≥ this fraction of the weight m g (the model's total mass), ≥ 0.
+    pub min_vertical: f64,
+    /// Foot–floor friction coefficient μ (≥ 0; `f64::INFINITY` drops the friction rows).
+    pub friction: f64,
+    /// Barrier rate λ of the joint-angle rows, 1/s.
+    pub barrier_rate: f64,
+    /// The joint-angle rows keep this much inside the model's ranges, rad (the drift while a
+    /// torque is held between ticks).
+    pub angle_margin: f64,
+    /// Keep the torque rows.
+    pub torques: bool,
+    /// Keep the joint-angle rows.
+    pub joint_angles: bool,
+    /// Keep the swing foot's heel and toe above the floor.
+    pub floor_clearance: bool,
+    /// The weight W.
+    pub weighting: Weighting,
+}
+
+impl Default for ConstraintConfig {
+    /// F_y ≥ 0.1 m g, μ = 0.6, λ = 20 /s, 0.01 rad inside the ranges, torque and angle rows on;
+    /// W in task space with weights 1 (pelvis x, y), 1 (trunk), 10 (swing ankle x, y),
+    /// 10 (swing foot): the balancing change taken from the pelvis and trunk first.
+    fn default() -> Self {
+        ConstraintConfig {
+            min_vertical: 0.1,
+            friction: 0.6,
+            barrier_rate: 20.0,
+            angle_margin: 0.01,
+            torques: true,
+            joint_angles: true,
+            floor_clearance: true,
+            weighting: Weighting::Task([1.0, 1.0, 1.0, 10.0, 10.0, 10.0]),
+        }
+    }
+}
+
+/// What the constraint block did.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ConstrainedControl {
+    /// ω̇*, rad/s².
+    pub dw: [f64; DOF],
+    /// Bit i: row i (module docs) is active (binding) at ω̇*.
+    pub active: u32,
+    /// Bit i: row i is violated by the requested ω̇.
+    pub violated: u32,
+    /// Row classes given up, in the order of [`RowClass`] (0: every row holds).
+    pub relaxed: u8,
+    /// Whether even the contact rows could not hold (ω̇* is then the perpendicular projection's).
+    pub infeasible: bool,
+}
+
+/// The measured state and model terms the rows are built from.
+#[derive(Debug, Clone, Copy)]
+pub struct ConstraintInputs<'a> {
+    /// Joint angles q, rad.
+    pub q: &'a [f64; DOF],
+    /// Joint rates ω, rad/s.
+    pub w: &'a [f64; DOF],
+    /// M(q).
+    pub mass: &'a [[f64; DOF]; DOF],
+    /// f(q, ω).
+    pub forces: &'a [f64; DOF],
+    /// The ground-reaction coefficients.
+    pub reaction: &'a ZmpCoefficients,
+    /// The task Jacobian J (for [`Weighting::Task`] and the floor-clearance rows).
+    pub jacobian: &'a [[f64; DOF]; DOF],
+    /// Task coordinates p and their rates J ω (m, rad, m/s, rad/s).
+    pub task: &'a crate::blocks::forward_kinematics::TaskState,
+    /// J̇ω, m/s², rad/s².
+    pub task_bias: &'a [f64; DOF],
+    /// The model's parameters (footprint is given separately; limits and mass from here).
+    pub model: &'a ModelParameters,
+    /// The footprint [x_min, x_max] the ZMP must stay in, m.
+    pub footprint: [f64; 2],
+}
+
+/// The 31 rows c·ω̇ ≥ d of the module docs; rows of classes switched off are zero rows that
+/// always hold (c = 0, d = −1), so the bit positions never move.
+pub fn constraint_rows(inputs: &ConstraintInputs, config: &ConstraintConfig) -> Inequalities {
+    let mut rows = Inequalities::new();
+    let z = inputs.reaction;
+    let (x_min, x_max) = (inputs.footprint[0], inputs.footprint[1]);
+    let combine = |a: f64, b: f64, u: &[f64; DOF], v: &[f64; DOF]| -> [f64; DOF] {
+        core::array::from_fn(|k| a * u[k] + b * v[k])
+    };
+    let mut push = |c: [f64; DOF], d: f64| {
+        if rows.push(&c, d).is_none() {
+            rows.push(&[0.0; DOF], -1.0); // non-finite input: a row that holds
+        }
+    };
+    let never = ([0.0; DOF], -1.0);
+    // 0, 1: x_min F_y ≤ M_O ≤ x_max F_y
+    push(
+        combine(1.0, -x_min, &z.moment, &z.vertical),
+        x_min * z.vertical0 - z.moment0,
+    );
+    push(
+        combine(x_max, -1.0, &z.vertical, &z.moment),
+        z.moment0 - x_max * z.vertical0,
+    );
+    // 2: F_y ≥ F_min
+    let weight = inputs.model.total_mass * inputs.model.gravity;
+    push(z.vertical, config.min_vertical * weight - z.vertical0);
+    // 3, 4: −μ F_y ≤ F_x ≤ μ F_y
+    if config.friction.is_finite() {
+        let mu = config.friction;
+        push(
+            combine(mu, -1.0, &z.vertical, &z.horizontal),
+            z.horizontal0 - mu * z.vertical0,
+        );
+        push(
+            combine(mu, 1.0, &z.vertical, &z.horizontal),
+            -z.horizontal0 - mu * z.vertical0,
+        );
+    } else {
+        push(never.0, never.1);
+        push(never.0, never.1);
+    }
+    // 5 + 2k, 6 + 2k: −T_max ≤ M_k·ω̇ − f_k ≤ T_max
+    let limits: &JointLimits = &inputs.model.limits;
+    for k in 0..DOF {
+        if config.torques {
+            let t_max = limits.joint(k).torque;
+            push(inputs.mass[k], inputs.forces[k] - t_max);
+            push(inputs.mass[k].map(|v| -v), -inputs.forces[k] - t_max);
+        } else {
+            push(never.0, never.1);
+            push(never.0, never.1);
+        }
+    }
+    // 17 + 2k, 18 + 2k: second-order barriers on a = s q_k
+    let (lambda, margin) = (config.barrier_rate, config.angle_margin);
+    for k in 0..DOF {
+        if config.joint_angles {
+            let s = JointLimits::anatomical_sign(k);
+            let [lo, hi] = limits.joint(k).angle;
+            let (a, rate) = (s * inputs.q[k], s * inputs.w[k]);
+            let mut e = [0.0; DOF];
+            e[k] = s; // ä = s ω̇_k
+            push(
+                e,
+                -2.0 * lambda * rate - lambda * lambda * (a - (lo + margin)),
+            );
+            e[k] = -s;
+            push(
+                e,
+                2.0 * lambda * rate - lambda * lambda * ((hi - margin) - a),
+            );
+        } else {
+            push(never.0, never.1);
+            push(never.0, never.1);
+        }
+    }
+    // 29, 30: heel and toe heights h ≥ 0
+    for x in [inputs.model.footprint_min, inputs.model.footprint_max] {
+        if config.floor_clearance {
+            let (c, d) = sole_barrier(inputs, x, lambda);
+            push(c, d);
+        } else {
+            push(never.0, never.1);
+        }
+    }
+    rows
+}
+
+/// The barrier row ḧ ≥ −2λ ḣ − λ² h of the swing-foot sole point at `x` (foot frame, m).
+fn sole_barrier(inputs: &ConstraintInputs, x: f64, lambda: f64) -> ([f64; DOF], f64) {
+    let (p, v) = (&inputs.task.position, &inputs.task.velocity);
+    let (s, c) = crate::trig::sin_cos(p[5]);
+    let h = p[4] + x * s;
+    let h_rate = v[4] + x * c * v[5];
+    let j = inputs.jacobian;
+    // ḧ = (J_4 + x cos θ6 J_5)·ω̇ + bias_4 + x cos θ6 bias_5 − x sin θ6 θ̇6²
+    let row = core::array::from_fn(|k| j[4][k] + x * c * j[5][k]);
+    let offset = inputs.task_bias[4] + x * c * inputs.task_bias[5] - x * s * v[5] * v[5];
+    (row, -2.0 * lambda * h_rate - lambda * lambda * h - offset)
+}
+
+/// The weight of [`Weighting`] at this tick; `None` when J is too close to singular for
+/// JᵀDJ (then the caller uses W = I).
+fn weight(weighting: &Weighting, jacobian: &[[f64; DOF]; DOF]) -> Option<Weight> {
+    match weighting {
+        Weighting::Joint => Some(Weight::IDENTITY),
+        Weighting::Task(d) => {
+            let mut w = [[0.0; DOF]; DOF];
+            for i in 0..DOF {
+                for k in 0..=i {
+                    let mut s = 0.0;
+                    for r in 0..DOF {
+                        s += jacobian[r][i] * d[r] * jacobian[r][k];
+                    }
+                    w[i][k] = s;
+                    w[k][i] = s;
+                }
+            }
+            let trace = (0..DOF).map(|i| w[i][i]).sum::<f64>();
+            for i in 0..DOF {
+                w[i][i] += 1e-6 * trace / DOF as f64;
+            }
+            Weight::new(&w)
+        }
+    }
+}
+
+/// The constraint block: ω̇* of the module docs for the requested `dw`; `hint` is the previous
+/// tick's [`ConstrainedControl::active`] (warm start). Allocation-free; at most four solves.
+pub fn constrained_ctrl(
+    inputs: &ConstraintInputs,
+    config: &ConstraintConfig,
+    dw: &[f64; DOF],
+    hint: u32,
+) -> ConstrainedControl {
+    let mut rows = constraint_rows(inputs, config);
+    let mut violated = 0u32;
+    for i in 0..rows.len() {
+        if rows.slack(i, dw) < -1e-12 * (1.0 + rows.row(i).1.abs()) {
+            violated |= 1 << i;
+        }
+    }
+    let mut out = ConstrainedControl {
+        dw: *dw,
+        active: 0,
+        violated,
+        relaxed: 0,
+        infeasible: false,
+    };
+    if violated == 0 {
+        return out;
+    }
+    let w = weight(&config.weighting, inputs.jacobian).unwrap_or(Weight::IDENTITY);
+    let order = [RowClass::Kinematics, RowClass::Torques, RowClass::Friction];
+    for relaxed in 0..=order.len() {
+        match solve_qp(&w, dw, &rows, hint) {
+            Ok(s) => {
+                out.dw = s.x;
+                out.active = s.active;
+                out.relaxed = relaxed as u8;
+                return out;
+            }
+            Err(QpError::Infeasible { .. }) | Err(QpError::IterationLimit) => {
+                if let Some(class) = order.get(relaxed) {
+                    rows = give_up(&rows, *class);
+                }
+            }
+        }
+    }
+    // not even the contact rows hold: the paper's perpendicular projection onto the violated
+    // ZMP-plane (rows 0 or 1), or ω̇ unchanged
+    out.relaxed = order.len() as u8;
+    out.infeasible = true;
+    let plane = if rows.slack(0, dw) < rows.slack(1, dw) {
+        0
+    } else {
+        1
+    };
+    let (c, d) = rows.row(plane);
+    let s = dot(c, dw) - d;
+    if s < 0.0 && dot(c, c) > 0.0 {
+        out.dw = core::array::from_fn(|k| dw[k] - s * c[k] / dot(c, c));
+    }
+    out
+}
+
+/// `rows` with the rows of `class` replaced by rows that always hold.
+fn give_up(rows: &Inequalities, class: RowClass) -> Inequalities {
+    let mut out = Inequalities::new();
+    for i in 0..rows.len() {
+        let (c, d) = rows.row(i);
+        if RowClass::of(i) == class {
+            out.push(&[0.0; DOF], -1.0);
+        } else {
+            out.push(c, d);
+        }
+    }
+    out
+}

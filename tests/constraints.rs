@@ -1,0 +1,220 @@
+#![allow(clippy::needless_range_loop)]
+//! The constraint block (the generalised non-linear ctrl): its special case is the paper's
+//! point B, and at its solution every limit holds when measured independently of the rows
+//! (torques by inverse dynamics, the ground reaction and the sole heights by finite differences
+//! of the generated centre of mass and body points along the motion).
+
+mod common;
+
+use common::{Rng, models};
+use controller::{
+    BipedModel, ConstraintConfig, ConstraintInputs, DOF, JointLimits, Projection, TickTerms, Trig,
+    Weighting, constrained_ctrl, forward_kinematics, inverse_dynamics, nonlinear_ctrl,
+};
+
+/// The state and terms one test case needs.
+struct Case {
+    q: [f64; DOF],
+    w: [f64; DOF],
+    terms: TickTerms,
+    footprint: [f64; 2],
+}
+
+impl Case {
+    fn new(model: &dyn BipedModel, q: [f64; DOF], w: [f64; DOF]) -> Case {
+        let p = model.parameters();
+        Case {
+            terms: model.tick_terms(&Trig::new(&q), &w),
+            q,
+            w,
+            footprint: [p.footprint_min, p.footprint_max],
+        }
+    }
+
+    fn solve(
+        &self,
+        model: &dyn BipedModel,
+        config: &ConstraintConfig,
+        dw: &[f64; DOF],
+    ) -> controller::ConstrainedControl {
+        let task = forward_kinematics(&self.terms, &self.w);
+        let inputs = ConstraintInputs {
+            q: &self.q,
+            w: &self.w,
+            mass: &self.terms.mass,
+            forces: &self.terms.forces,
+            reaction: &self.terms.zmp,
+            jacobian: &self.terms.jacobian,
+            task: &task,
+            task_bias: &self.terms.task_bias,
+            model: model.parameters(),
+            footprint: self.footprint,
+        };
+        constrained_ctrl(&inputs, config, dw, 0)
+    }
+}
+
+/// Only the ZMP rows (and F_y ≥ 0), W = I: the nearest point of the ZMP half-spaces is the foot
+/// of the perpendicular on the violated ZMP-plane — the paper's ω̇*₂ (Fig. 3's point B).
+#[test]
+fn with_only_the_zmp_rows_and_w_identity_the_solution_is_the_papers_point_b() {
+    let config = ConstraintConfig {
+        min_vertical: 0.0,
+        friction: f64::INFINITY,
+        torques: false,
+        joint_angles: false,
+        floor_clearance: false,
+        weighting: Weighting::Joint,
+        ..ConstraintConfig::default()
+    };
+    let mut rng = Rng(41);
+    for model in models() {
+        let mut compared = 0;
+        for _ in 0..3000 {
+            let case = Case::new(model, rng.six(-0.5, 0.5), rng.six(-1.0, 1.0));
+            let dw = rng.six(-5.0, 5.0);
+            let paper = nonlinear_ctrl(
+                &case.terms.zmp,
+                &dw,
+                case.footprint[0],
+                case.footprint[1],
+                Projection::Perpendicular,
+                &case.terms.jacobian,
+            );
+            // the paper's operator is defined for F_y > 0 on both sides
+            if paper.active.is_none() || paper.infeasible || !(paper.zmp_requested.is_finite()) {
+                continue;
+            }
+            let ours = case.solve(model, &config, &dw);
+            let scale = 1.0 + dw.iter().map(|v| v.abs()).fold(0.0, f64::max);
+            for k in 0..DOF {
+                assert!(
+                    (ours.dw[k] - paper.dw[k]).abs() < 1e-9 * scale,
+                    "{:?} vs {:?}",
+                    ours.dw,
+                    paper.dw
+                );
+            }
+            assert_eq!(ours.relaxed, 0);
+            compared += 1;
+        }
+        assert!(compared > 300, "only {compared} active projections");
+    }
+}
+
+/// Heights of the swing heel and toe at joint angles `q`, from the generated body points.
+fn sole_heights(model: &dyn BipedModel, q: &[f64; DOF]) -> [f64; 2] {
+    let points = model.body_points(&Trig::new(q));
+    [points[5][1], points[6][1]]
+}
+
+/// At the solution every row holds, measured without the rows: T = M ω̇* − f against the
+/// torque limits; F_x and F_y as m_total (a_cm + g) by a central difference of the generated
+/// centre-of-mass velocity along ω(t) = ω + ω̇* t; the sole heights' second derivative by a
+/// central difference of the body points along q(t) = q + ω t + ½ ω̇* t².
+#[test]
+fn every_limit_holds_at_the_solution_measured_independently() {
+    let config = ConstraintConfig::default();
+    let mut rng = Rng(7);
+    for model in models() {
+        let p = model.parameters();
+        let (mut checked, mut active) = (0, 0);
+        for _ in 0..3000 {
+            // standing-like states: knees bent forward, feet near the floor
+            let mut q = rng.six(-0.3, 0.3);
+            q[1] = rng.uniform(0.2, 1.0);
+            q[4] = -rng.uniform(0.2, 1.0);
+            let w = rng.six(-1.0, 1.0);
+            let case = Case::new(model, q, w);
+            let dw = rng.six(-20.0, 20.0);
+            let out = case.solve(model, &config, &dw);
+            if out.relaxed != 0 {
+                continue; // rows given up: checked by the infeasible test
+            }
+            checked += 1;
+            active += (out.active != 0) as usize;
+            let tol = 1e-7;
+            // torques
+            let t = inverse_dynamics(&case.terms.mass, &case.terms.forces, &out.dw);
+            for k in 0..DOF {
+                assert!(t[k].abs() <= p.limits.joint(k).torque * (1.0 + tol) + tol);
+            }
+            // ground reaction from the centre of mass
+            let h = 1e-5;
+            let v = |s: f64| {
+                let wq: [f64; DOF] = std::array::from_fn(|k| w[k] + s * out.dw[k]);
+                let qq: [f64; DOF] = std::array::from_fn(|k| q[k] + s * w[k]);
+                model.centre_of_mass(&Trig::new(&qq), &wq).velocity
+            };
+            let (a, b) = (v(h), v(-h));
+            let fx = p.total_mass * (a[0] - b[0]) / (2.0 * h);
+            let fy = p.total_mass * ((a[1] - b[1]) / (2.0 * h) + p.gravity);
+            let scale = 1e-5 * p.total_mass * p.gravity;
+            assert!(fy >= config.min_vertical * p.total_mass * p.gravity - scale);
+            assert!(fx.abs() <= config.friction * fy + scale, "{fx} vs μ {fy}");
+            // the ZMP
+            let zmp = case.terms.zmp.zmp_at(&out.dw).unwrap();
+            assert!(zmp >= case.footprint[0] - 1e-9 && zmp <= case.footprint[1] + 1e-9);
+            // joint barriers on the anatomical angles
+            let lambda = config.barrier_rate;
+            for k in 0..DOF {
+                let s = JointLimits::anatomical_sign(k);
+                let [lo, hi] = p.limits.joint(k).angle;
+                let (an, rate, acc) = (s * q[k], s * w[k], s * out.dw[k]);
+                let lo = lo + config.angle_margin;
+                let hi = hi - config.angle_margin;
+                assert!(acc >= -2.0 * lambda * rate - lambda * lambda * (an - lo) - 1e-7);
+                assert!(acc <= -2.0 * lambda * rate + lambda * lambda * (hi - an) + 1e-7);
+            }
+            // the swing sole's heights
+            let d = 1e-4;
+            let at = |s: f64| {
+                let qq: [f64; DOF] =
+                    std::array::from_fn(|k| q[k] + s * w[k] + 0.5 * s * s * out.dw[k]);
+                sole_heights(model, &qq)
+            };
+            let (up, mid, down) = (at(d), at(0.0), at(-d));
+            for i in 0..2 {
+                let height = mid[i];
+                let rate = (up[i] - down[i]) / (2.0 * d);
+                let acc = (up[i] - 2.0 * mid[i] + down[i]) / (d * d);
+                assert!(
+                    acc >= -2.0 * lambda * rate - lambda * lambda * height - 1e-3,
+                    "sole point {i}: ḧ = {acc}, h = {height}, ḣ = {rate}"
+                );
+            }
+        }
+        assert!(
+            checked > 1000 && active > 500,
+            "{checked} checked, {active} active"
+        );
+    }
+}
+
+/// Rows with no common solution: classes are given up in the documented order and the answer
+/// stays finite.
+#[test]
+fn conflicting_limits_are_relaxed_in_order_never_nan() {
+    let mut config = ConstraintConfig::default();
+    let mut rng = Rng(3);
+    for model in models() {
+        let p = model.parameters();
+        let mut relaxed = 0;
+        for n in 0..2000 {
+            let q = rng.six(-0.5, 0.5);
+            let w = rng.six(-3.0, 3.0);
+            let case = Case::new(model, q, w);
+            let dw = rng.six(-50.0, 50.0);
+            // tiny torque limits and friction at times: no ω̇ can hold a 70 kg body with them
+            config.friction = if n % 2 == 0 { 0.6 } else { 0.01 };
+            let out = case.solve(model, &config, &dw);
+            assert!(out.dw.iter().all(|v| v.is_finite()), "{out:?}");
+            relaxed += (out.relaxed > 0) as usize;
+            if out.relaxed == 0 {
+                let zmp = case.terms.zmp.zmp_at(&out.dw).unwrap();
+                assert!(zmp >= p.footprint_min - 1e-9 && zmp <= p.footprint_max + 1e-9);
+            }
+        }
+        assert!(relaxed > 50, "only {relaxed} relaxed problems");
+    }
+}

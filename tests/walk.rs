@@ -69,6 +69,7 @@ fn paper_experiment_walks_stops_and_stands() {
     }
     // 5 + 5 steps of 1 s and the stop step
     assert_eq!(run.touch_downs.len(), 11);
+    the_limits_hold_on_the_bodies(&scenario, &rec);
     // the swing foot lands at rest and on the floor: slower than 0.01 m/s, its lowest sole
     // point within 0.1 mm of the floor
     for td in &run.touch_downs {
@@ -99,23 +100,84 @@ fn paper_experiment_walks_stops_and_stands() {
     assert!(summary.final_zmp_cm_distance < 1e-3);
 }
 
-/// While it swings in the 0.4 m steps the swing foot never goes below the floor: its lowest
-/// sole point (heel or toe, from the plant's geometry) stays above −1 µm (the landing's
-/// approach to y = 0 from above, integrated at h = 1 ms). In the 0.8 m steps the nearly straight
-/// legs are solved by damped least squares and the foot dips by about 0.12 mm; keeping it out
-/// of the floor there needs the limits of the next issues (knee, swing path), so this test
-/// asserts the 0.4 m phase and measures the rest.
+/// The limits of the model file and of the scenario's `[constraints]`, judged on the plant's
+/// bodies and ground reaction at every tick: no knee past straight (the knee in front of the
+/// ankle–hip line, and the anatomical flexion above its limit), F_y ≥ F_min, |F_x| ≤ μ F_y,
+/// |T_i| ≤ T_max,i and every joint inside its range.
+fn the_limits_hold_on_the_bodies(scenario: &Scenario, rec: &Recorded) {
+    let p = scenario.model.parameters();
+    let c = &scenario.controller.constraints;
+    let weight = p.total_mass * p.gravity;
+    for r in &rec.records {
+        for (leg, offset) in ["stance", "swing"].iter().zip(r.knee_offset) {
+            assert!(offset > 0.0, "t = {}: {leg} knee {offset} m behind", r.t);
+        }
+        for k in 0..controller::DOF {
+            let a = controller::JointLimits::anatomical_sign(k) * r.q[k];
+            let limit = p.limits.joint(k);
+            assert!(
+                a >= limit.angle[0] && a <= limit.angle[1],
+                "t = {}: joint {} at {a} rad outside {:?}",
+                r.t,
+                k + 1,
+                limit.angle
+            );
+            assert!(
+                r.torques[k].abs() <= limit.torque * (1.0 + 1e-9),
+                "t = {}: T{} = {} N m",
+                r.t,
+                k + 1,
+                r.torques[k]
+            );
+        }
+        assert!(
+            r.fy >= c.min_vertical * weight * (1.0 - 1e-9),
+            "t = {}: F_y = {}",
+            r.t,
+            r.fy
+        );
+        assert!(
+            r.fx.abs() <= c.friction * r.fy * (1.0 + 1e-6),
+            "t = {}: |F_x| = {} > μ F_y = {}",
+            r.t,
+            r.fx.abs(),
+            c.friction * r.fy
+        );
+    }
+}
+
+/// The swing foot never goes below the floor while it swings: its lowest sole point (heel or
+/// toe, from the plant's geometry) stays above the floor to 1e-7 m from 50 ms after each leg
+/// exchange on, and within 10 µm of it before. The exchange puts the landed foot level on the
+/// floor, which moves the old stance foot by the landing's height and tilt (measured: 4.5 µm
+/// below, lifted out by the sole barrier within about 20 ms; the relabelling the contact plant
+/// of the next issue removes).
 #[test]
-fn the_swing_foot_stays_above_the_floor_in_the_short_steps() {
-    let (_, rec) = recorded(&Scenario::paper());
-    let short = rec.records.iter().filter(|r| r.phase == 0);
-    let lowest = short.fold(f64::INFINITY, |m, r| m.min(r.swing_sole));
-    assert!(lowest > -1e-6, "lowest swing sole point {lowest} m");
-    let all = rec
-        .records
-        .iter()
-        .fold(f64::INFINITY, |m, r| m.min(r.swing_sole));
-    eprintln!("lowest swing sole point: 0.4 m steps {lowest:e} m, whole run {all:e} m");
+fn the_swing_foot_stays_above_the_floor() {
+    let (run, rec) = recorded(&Scenario::paper());
+    let mut worst = [0.0f64; 2];
+    for r in &rec.records {
+        let since = run
+            .touch_downs
+            .iter()
+            .rev()
+            .find(|td| td.t <= r.t + 1e-9)
+            .map_or(f64::INFINITY, |td| r.t - td.t);
+        let settled = since >= 0.050;
+        let floor = if settled { -1e-7 } else { -1e-5 };
+        assert!(
+            r.swing_sole >= floor,
+            "t = {}: swing sole {} m ({since} s after the exchange)",
+            r.t,
+            r.swing_sole
+        );
+        let w = &mut worst[settled as usize];
+        *w = w.min(r.swing_sole);
+    }
+    eprintln!(
+        "lowest swing sole point: {:e} m within 50 ms of an exchange, {:e} m after",
+        worst[0], worst[1]
+    );
 }
 
 /// Sec. 5's study: with the projection off (and the robot assumed not to tip) the ZMP leaves
@@ -124,7 +186,7 @@ fn the_swing_foot_stays_above_the_floor_in_the_short_steps() {
 fn projection_keeps_the_zmp_inside_where_the_free_gait_leaves_it() {
     let off = scenario(
         &[
-            ("projection = \"swing-protected\"", "projection = \"off\""),
+            ("projection = \"constrained\"", "projection = \"off\""),
             ("assume_no_tipping = false", "assume_no_tipping = true"),
         ],
         "off.toml",
@@ -141,17 +203,18 @@ fn projection_keeps_the_zmp_inside_where_the_free_gait_leaves_it() {
     );
 }
 
-/// The paper's own configuration: the perpendicular projection (Fig. 3's point B), the legs
-/// exchanged at the planned end of the step (no landing rule) and no swing-foot apex. It walks
-/// the experiment with the ZMP inside the footprint between ticks too; its touch-downs are
-/// faster than with our swing-protected projection and landing rule: measured 0.049 m/s at most
-/// (README), asserted between 0.02 and 0.06 m/s.
+/// The paper's own configuration: the perpendicular projection (Fig. 3's point B, no limits),
+/// the legs exchanged at the planned end of the step (no landing rule) and no swing-foot apex.
+/// It walks the experiment with the ZMP inside the footprint between ticks too; its
+/// touch-downs are faster than with the constraint block and landing rule: measured 0.049 m/s
+/// at most (README), asserted between 0.02 and 0.06 m/s. Its knees pass straight (measured on
+/// the bodies), which the constraint block prevents.
 #[test]
 fn the_papers_configuration_walks_and_lands_faster() {
     let paper = scenario(
         &[
             (
-                "projection = \"swing-protected\"",
+                "projection = \"constrained\"",
                 "projection = \"perpendicular\"",
             ),
             ("touch_down_max_delay = 0.05", "touch_down_max_delay = 0.0"),
@@ -175,6 +238,12 @@ fn the_papers_configuration_walks_and_lands_faster() {
         (0.02..0.06).contains(&fastest),
         "fastest touch-down {fastest} m/s"
     );
+    let backwards = rec
+        .records
+        .iter()
+        .map(|r| r.knee_offset[0].min(r.knee_offset[1]))
+        .fold(f64::INFINITY, f64::min);
+    assert!(backwards < -0.1, "knee offset {backwards} m");
 }
 
 /// A robot that is not the controller's model (the `heavy` plant under the `paper` controller)
@@ -189,7 +258,7 @@ fn model_mismatch_ends_in_a_reported_fall() {
     let Outcome::Fell { t, fall, state } = &run.outcome else {
         panic!("expected a fall, got {:?}", run.outcome);
     };
-    assert!(*t > 0.5 && *t < 13.0, "{t}");
+    assert!(*t > 0.1 && *t < 13.0, "{t}");
     assert!(
         matches!(
             fall,

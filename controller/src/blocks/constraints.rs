@@ -107,14 +107,15 @@ pub struct ConstraintConfig {
 }
 
 impl Default for ConstraintConfig {
-    /// F_y ≥ 0.1 m g, μ = 0.6, λ = 20 /s, 0.01 rad inside the ranges, torque and angle rows on;
+    /// F_y ≥ 0.1 m g, μ = 0.6, λ = 200 /s (0.2 per tick at 1 kHz: the barriers act within
+    /// about |ȧ|/λ of a limit), 0.01 rad inside the ranges, all rows on;
     /// W in task space with weights 1 (pelvis x, y), 1 (trunk), 10 (swing ankle x, y),
     /// 10 (swing foot): the balancing change taken from the pelvis and trunk first.
     fn default() -> Self {
         ConstraintConfig {
             min_vertical: 0.1,
             friction: 0.6,
-            barrier_rate: 20.0,
+            barrier_rate: 200.0,
             angle_margin: 0.01,
             torques: true,
             joint_angles: true,

@@ -173,7 +173,7 @@ impl Scenario {
         let model = check.model("model", &raw.model)?;
         let plant = check.model("plant", raw.plant.as_deref().unwrap_or(&raw.model))?;
         let (duration, rate, substeps) = check.integrator(raw)?;
-        let controller = check.controller(raw, model)?;
+        let controller = check.controller(raw, model, rate)?;
         let touch_down = check.touch_down(raw)?;
         if raw.phase.is_empty() {
             return Err(check.invalid(

@@ -118,6 +118,7 @@ impl Check<'_> {
         &self,
         raw: &ScenarioFile,
         model: &dyn BipedModel,
+        rate: f64,
     ) -> Result<ControllerConfig, ScenarioError> {
         let defaults = ControllerConfig::default();
         let config = ControllerConfig {
@@ -144,7 +145,7 @@ impl Check<'_> {
                 "must be a singular-value threshold in m between 1e-6 and 0.5",
             )?,
             trunk: self.trunk(raw.trunk.as_ref())?,
-            constraints: self.constraints(raw.constraints.as_ref())?,
+            constraints: self.constraints(raw.constraints.as_ref(), rate)?,
         };
         let mp = model.parameters();
         if (mp.footprint_max - mp.footprint_min) <= 2.0 * config.zmp_margin {
@@ -172,12 +173,18 @@ impl Check<'_> {
         }
     }
 
-    /// The `[constraints]` section; every field optional, defaults of [`ConstraintConfig`].
+    /// The `[constraints]` section; every field optional, defaults of [`ConstraintConfig`]
+    /// except the barrier rate: 0.2 per tick (200 /s at 1 kHz), at most 0.5 per tick (a barrier
+    /// stiffer than that overshoots between ticks).
     fn constraints(
         &self,
         raw: Option<&ConstraintsFile>,
+        rate: f64,
     ) -> Result<ConstraintConfig, ScenarioError> {
-        let d = ConstraintConfig::default();
+        let d = ConstraintConfig {
+            barrier_rate: 0.2 * rate,
+            ..ConstraintConfig::default()
+        };
         let Some(raw) = raw else { return Ok(d) };
         let friction = match raw.friction {
             None => d.friction,
@@ -200,8 +207,12 @@ impl Check<'_> {
             "constraints.barrier_rate",
             raw.barrier_rate.unwrap_or(d.barrier_rate),
             0.1,
-            200.0,
-            "must be a rate in 1/s between 0.1 and 200",
+            0.5 * rate,
+            &format!(
+                "must be a rate in 1/s between 0.1 and half the controller rate ({} /s at \
+                 {rate} Hz): a stiffer barrier overshoots between ticks",
+                0.5 * rate
+            ),
         )?;
         let angle_margin = self.number(
             "constraints.angle_margin",

@@ -8,26 +8,31 @@ use controller::{BipedModel, Controller, ControllerConfig, DOF, Projection, Task
 use criterion::{Criterion, criterion_group, criterion_main};
 use simulation::{JointState, Ldlt, Recorded, Scenario, forward_dynamics, rkn_step, simulate};
 
-/// States from the default walk: one where the ZMP check passes, one where it projects.
-fn states() -> (JointState, f64, JointState, f64) {
+/// The default walk's records in its 0.4 m phase (t in 2..3 s).
+fn walk_records() -> Vec<simulation::Record> {
     let mut run = Recorded::all();
     simulate(&Scenario::paper(), &mut run);
-    let pick = |active: bool| {
-        let r = run
-            .records
-            .iter()
-            .find(|r| r.t > 2.0 && r.t < 3.0 && (r.projection != 0) == active)
-            .expect("a tick of this kind");
-        (JointState { q: r.q, w: r.w }, r.t)
-    };
-    let (a, ta) = pick(false);
-    let (b, tb) = pick(true);
-    (a, ta, b, tb)
+    run.records
+        .into_iter()
+        .filter(|r| r.t > 2.0 && r.t < 3.0)
+        .collect()
+}
+
+/// The first record whose state makes `pick` true.
+fn state_where(
+    records: &[simulation::Record],
+    pick: impl Fn(&JointState, f64) -> bool,
+) -> (JointState, f64) {
+    records
+        .iter()
+        .map(|r| (JointState { q: r.q, w: r.w }, r.t))
+        .find(|(s, t)| pick(s, *t))
+        .expect("a tick of this kind")
 }
 
 fn bench(c: &mut Criterion) {
     let scenario = Scenario::paper();
-    let (free, t_free, projected, t_proj) = states();
+    let records = walk_records();
     let task = TaskParameters {
         step_size: 0.4,
         speed: 0.4,
@@ -58,20 +63,25 @@ fn bench(c: &mut Criterion) {
     let controller = planned(config.projection);
     // the default scenario's operator: perpendicular in the null space of the swing foot
     let protected = planned(Projection::SwingProtected);
+    let constrained = planned(Projection::Constrained);
     let active = |c: &Controller<'_, Paper>, s: &JointState, t: f64| {
         c.tick(t, &s.q, &s.w).zmp.active.is_some()
     };
-    assert!(
-        !active(&controller, &free, t_free),
-        "the 'inactive' state must pass the ZMP check"
-    );
-    for c in [&controller, &protected] {
-        assert!(
-            active(c, &projected, t_proj),
-            "the 'active' state must be projected"
-        );
-    }
-
+    let (free, t_free) = state_where(&records, |s, t| {
+        !active(&controller, s, t) && !active(&constrained, s, t)
+    });
+    let (projected, t_proj) = state_where(&records, |s, t| {
+        active(&controller, s, t) && active(&protected, s, t)
+    });
+    // several rows of the constraint block active at once
+    let (limited, t_limited) = state_where(&records, |s, t| {
+        constrained
+            .tick(t, &s.q, &s.w)
+            .constraints
+            .active
+            .count_ones()
+            >= 2
+    });
     let mut g = c.benchmark_group("control tick");
     for (name, ctl, state, t) in [
         ("tick, projection inactive", &controller, &free, t_free),
@@ -81,6 +91,18 @@ fn bench(c: &mut Criterion) {
             &protected,
             &projected,
             t_proj,
+        ),
+        (
+            "tick, constrained, no row violated",
+            &constrained,
+            &free,
+            t_free,
+        ),
+        (
+            "tick, constrained, several rows active",
+            &constrained,
+            &limited,
+            t_limited,
         ),
     ] {
         g.bench_function(name, |b| {

@@ -8,8 +8,9 @@ mod common;
 
 use common::{Rng, models};
 use controller::{
-    BipedModel, ConstraintConfig, ConstraintInputs, DOF, JointLimits, Projection, TickTerms, Trig,
-    Weighting, constrained_ctrl, forward_kinematics, inverse_dynamics, nonlinear_ctrl,
+    BipedModel, CONSTRAINT_ROWS, ConstraintConfig, ConstraintInputs, DOF, JointLimits, Projection,
+    TickTerms, Trig, Weighting, constrained_ctrl, constraint_rows, forward_kinematics,
+    inverse_dynamics, nonlinear_ctrl, slacks,
 };
 
 /// The state and terms one test case needs.
@@ -167,7 +168,7 @@ fn every_limit_holds_at_the_solution_measured_independently() {
                 assert!(acc <= -2.0 * lambda * rate + lambda * lambda * (hi - an) + 1e-7);
             }
             // the swing sole's heights
-            let d = 1e-4;
+            let d = 1e-5;
             let at = |s: f64| {
                 let qq: [f64; DOF] =
                     std::array::from_fn(|k| q[k] + s * w[k] + 0.5 * s * s * out.dw[k]);
@@ -178,8 +179,10 @@ fn every_limit_holds_at_the_solution_measured_independently() {
                 let height = mid[i];
                 let rate = (up[i] - down[i]) / (2.0 * d);
                 let acc = (up[i] - 2.0 * mid[i] + down[i]) / (d * d);
+                let bound = -2.0 * lambda * rate - lambda * lambda * height;
+                // central differences: O(d²) truncation, O(ε/d²) rounding
                 assert!(
-                    acc >= -2.0 * lambda * rate - lambda * lambda * height - 1e-3,
+                    acc >= bound - 1e-6 * (1.0 + bound.abs()) - 1e-3,
                     "sole point {i}: ḧ = {acc}, h = {height}, ḣ = {rate}"
                 );
             }
@@ -216,5 +219,45 @@ fn conflicting_limits_are_relaxed_in_order_never_nan() {
             }
         }
         assert!(relaxed > 50, "only {relaxed} relaxed problems");
+    }
+}
+
+/// The tick's quick check (`slacks`, from M_O, F_y, F_x, T and the barriers) and the QP's rows
+/// (`constraint_rows`) are two writings of the same 31 inequalities: equal slacks.
+#[test]
+fn the_quick_check_and_the_rows_agree() {
+    let config = ConstraintConfig::default();
+    let mut rng = Rng(11);
+    for model in models() {
+        for _ in 0..2000 {
+            let case = Case::new(model, rng.six(-0.5, 0.5), rng.six(-2.0, 2.0));
+            let dw = rng.six(-20.0, 20.0);
+            let task = forward_kinematics(&case.terms, &case.w);
+            let inputs = ConstraintInputs {
+                q: &case.q,
+                w: &case.w,
+                mass: &case.terms.mass,
+                forces: &case.terms.forces,
+                reaction: &case.terms.zmp,
+                jacobian: &case.terms.jacobian,
+                task: &task,
+                task_bias: &case.terms.task_bias,
+                model: model.parameters(),
+                footprint: case.footprint,
+            };
+            let quick = slacks(&inputs, &config, &dw);
+            let rows = constraint_rows(&inputs, &config);
+            for i in 0..CONSTRAINT_ROWS {
+                let c = &rows.normal[i];
+                let slack: f64 = (0..DOF).map(|k| c[k] * dw[k]).sum::<f64>() - rows.bound[i];
+                let scale =
+                    1.0 + rows.bound[i].abs() + c.iter().map(|v| v.abs()).sum::<f64>() * 20.0;
+                assert!(
+                    (quick[i] - slack).abs() < 1e-9 * scale,
+                    "row {i}: {} vs {slack}",
+                    quick[i]
+                );
+            }
+        }
     }
 }

@@ -82,6 +82,8 @@ pub struct Tick {
     pub task: TaskState,
     /// Task accelerations commanded by eq. (5), m/s² and rad/s².
     pub task_acceleration: [f64; DOF],
+    /// ω̇ requested by the acceleration inverse kinematics (before the ZMP block), rad/s².
+    pub requested: [f64; DOF],
     /// Result of the ZMP block (ω̇* in `zmp.dw`).
     pub zmp: ZmpControl,
     /// What the constraint block did ([`Projection::Constrained`]; all zero otherwise).
@@ -243,6 +245,7 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
             task,
             task_acceleration,
             horizontal: terms.zmp.horizontal_at(&zmp.dw),
+            requested: ik.dw,
             constraints,
             zmp,
             ik_damped: ik.damped,

@@ -48,8 +48,8 @@ mod qp;
 mod trig;
 
 pub use blocks::constraints::{
-    CONSTRAINT_ROWS, ConstrainedControl, ConstraintConfig, ConstraintInputs, RowClass, Weighting,
-    constrained_ctrl, constraint_rows,
+    CONSTRAINT_ROWS, ConstrainedControl, ConstraintConfig, ConstraintInputs, ConstraintRows,
+    RowClass, Weighting, constrained_ctrl, constraint_rows, slacks,
 };
 pub use blocks::ctrl::{DT_MIN, Horizon, time_law};
 pub use blocks::forward_kinematics::{TASK_COLUMNS, TaskState, forward_kinematics};

@@ -62,12 +62,14 @@ impl Inequalities {
     /// the row is not finite. A row with c = 0 is kept as it is: it holds when d ≤ 0 and makes
     /// the problem infeasible otherwise.
     pub fn push(&mut self, c: &[f64; DOF], d: f64) -> Option<usize> {
-        if self.len == MAX_ROWS || !d.is_finite() || !c.iter().all(|v| v.is_finite()) {
+        let norm = libm::sqrt(dot(c, c));
+        // a finite norm means finite entries (short of overflow, caught as infinite)
+        if self.len == MAX_ROWS || !d.is_finite() || !norm.is_finite() {
             return None;
         }
-        let norm = libm::sqrt(dot(c, c));
         let (c, d) = if norm > 0.0 {
-            (c.map(|v| v / norm), d / norm)
+            let inverse = 1.0 / norm;
+            (c.map(|v| v * inverse), d * inverse)
         } else {
             (*c, d)
         };
@@ -299,8 +301,19 @@ impl ActiveSet {
 /// c·x − d is of the order of ε (|d| + ‖x‖) for a unit normal c).
 #[inline]
 fn tolerance(rows: &Inequalities, i: usize, x: &[f64; DOF]) -> f64 {
-    let size = x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    tolerance_at(rows, i, size(x))
+}
+
+/// [`tolerance`] with max |x_k| given.
+#[inline]
+fn tolerance_at(rows: &Inequalities, i: usize, size: f64) -> f64 {
     1e-11 * (1.0 + rows.bound[i].abs() + size)
+}
+
+/// max |x_k|.
+#[inline]
+fn size(x: &[f64; DOF]) -> f64 {
+    x.iter().fold(0.0f64, |m, v| m.max(v.abs()))
 }
 
 /// The row to add next: the most violated row not in `skip`, the rows of `hint` first (the
@@ -314,12 +327,13 @@ fn most_violated(
     hint: u32,
 ) -> Option<(usize, f64)> {
     let mut best: Option<(usize, f64, bool)> = None;
+    let size = size(x);
     for i in 0..rows.len {
         if skip & (1 << i) != 0 {
             continue;
         }
         let s = rows.slack(i, x);
-        if !(s < -tolerance(rows, i, x)) {
+        if !(s < -tolerance_at(rows, i, size)) {
             continue;
         }
         let hinted = hint & (1 << i) != 0;

@@ -165,19 +165,143 @@ pub struct ConstraintInputs<'a> {
     pub footprint: [f64; 2],
 }
 
+/// The rows c·ω̇ ≥ d of the block in their physical units (not yet scaled to unit normals):
+/// checking them costs no division, and the QP's [`Inequalities`] are built only when one is
+/// violated.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ConstraintRows {
+    /// c_i, in the fixed order of the module docs.
+    pub normal: [[f64; DOF]; CONSTRAINT_ROWS],
+    /// d_i.
+    pub bound: [f64; CONSTRAINT_ROWS],
+}
+
+impl ConstraintRows {
+    /// Bit i set: row i is violated at `x` (beyond rounding, 1e-12 of |c·x| + |d|). A row with a
+    /// non-finite entry never counts as violated.
+    pub fn violated(&self, x: &[f64; DOF]) -> u32 {
+        let mut mask = 0;
+        for i in 0..CONSTRAINT_ROWS {
+            let cx = dot(&self.normal[i], x);
+            let d = self.bound[i];
+            if cx - d < -1e-12 * (cx.abs() + d.abs()) {
+                mask |= 1 << i;
+            }
+        }
+        mask
+    }
+
+    /// The rows as the QP's unit-normal [`Inequalities`], the rows of the classes in
+    /// `given_up` (bit = [`RowClass`] as u8) and any non-finite row replaced by rows that hold.
+    pub fn inequalities(&self, given_up: u8) -> Inequalities {
+        let mut out = Inequalities::new();
+        for i in 0..CONSTRAINT_ROWS {
+            let dropped = given_up & (1 << RowClass::of(i) as u8) != 0;
+            if dropped || out.push(&self.normal[i], self.bound[i]).is_none() {
+                out.push(&[0.0; DOF], -1.0);
+            }
+        }
+        out
+    }
+}
+
+/// The slacks c_i·ω̇ − d_i of the 31 rows at `dw`, computed from the physical quantities (M_O,
+/// F_y, F_x, T, the joint and sole barriers) without building the rows: the check of a tick
+/// whose request violates nothing. Equal to [`constraint_rows`]' slacks to rounding (tested);
+/// rows switched off have slack 1.
+pub fn slacks(
+    inputs: &ConstraintInputs,
+    config: &ConstraintConfig,
+    dw: &[f64; DOF],
+) -> [f64; CONSTRAINT_ROWS] {
+    let mut s = [1.0; CONSTRAINT_ROWS];
+    let z = inputs.reaction;
+    let (moment, vertical) = (z.moment_at(dw), z.vertical_at(dw));
+    s[0] = moment - inputs.footprint[0] * vertical;
+    s[1] = inputs.footprint[1] * vertical - moment;
+    s[2] = vertical - config.min_vertical * inputs.model.total_mass * inputs.model.gravity;
+    if config.friction.is_finite() {
+        let horizontal = z.horizontal_at(dw);
+        s[3] = config.friction * vertical - horizontal;
+        s[4] = config.friction * vertical + horizontal;
+    }
+    let limits = &inputs.model.limits;
+    if config.torques {
+        for k in 0..DOF {
+            let t = dot(&inputs.mass[k], dw) - inputs.forces[k];
+            let t_max = limits.joint(k).torque;
+            s[5 + 2 * k] = t + t_max;
+            s[6 + 2 * k] = t_max - t;
+        }
+    }
+    let lambda = config.barrier_rate;
+    if config.joint_angles {
+        for k in 0..DOF {
+            let sign = JointLimits::anatomical_sign(k);
+            let [lo, hi] = limits.joint(k).angle;
+            let (a, rate, acc) = (sign * inputs.q[k], sign * inputs.w[k], sign * dw[k]);
+            let spring = 2.0 * lambda * rate;
+            s[17 + 2 * k] = acc + spring + lambda * lambda * (a - (lo + config.angle_margin));
+            s[18 + 2 * k] = -acc - spring + lambda * lambda * ((hi - config.angle_margin) - a);
+        }
+    }
+    if config.floor_clearance {
+        let foot = SoleKinematics::new(inputs, dw);
+        s[29] = foot.slack(inputs.model.footprint_min, lambda);
+        s[30] = foot.slack(inputs.model.footprint_max, lambda);
+    }
+    s
+}
+
+/// The swing foot's height terms at one tick, for the slacks of the sole rows.
+struct SoleKinematics {
+    sin: f64,
+    cos: f64,
+    /// Ankle height, its rate and acceleration; foot angle rate and acceleration.
+    y: [f64; 3],
+    angle: [f64; 2],
+}
+
+impl SoleKinematics {
+    fn new(inputs: &ConstraintInputs, dw: &[f64; DOF]) -> SoleKinematics {
+        let (p, v) = (&inputs.task.position, &inputs.task.velocity);
+        let (sin, cos) = crate::trig::sin_cos(p[5]);
+        let j = inputs.jacobian;
+        SoleKinematics {
+            sin,
+            cos,
+            y: [p[4], v[4], dot(&j[4], dw) + inputs.task_bias[4]],
+            angle: [v[5], dot(&j[5], dw) + inputs.task_bias[5]],
+        }
+    }
+
+    /// ḧ + 2λ ḣ + λ² h of the sole point at `x` (foot frame, m).
+    fn slack(&self, x: f64, lambda: f64) -> f64 {
+        let h = self.y[0] + x * self.sin;
+        let rate = self.y[1] + x * self.cos * self.angle[0];
+        let acc =
+            self.y[2] + x * (self.cos * self.angle[1] - self.sin * self.angle[0] * self.angle[0]);
+        acc + 2.0 * lambda * rate + lambda * lambda * h
+    }
+}
+
 /// The 31 rows c·ω̇ ≥ d of the module docs; rows of classes switched off are zero rows that
 /// always hold (c = 0, d = −1), so the bit positions never move.
-pub fn constraint_rows(inputs: &ConstraintInputs, config: &ConstraintConfig) -> Inequalities {
-    let mut rows = Inequalities::new();
+pub fn constraint_rows(inputs: &ConstraintInputs, config: &ConstraintConfig) -> ConstraintRows {
+    let mut rows = ConstraintRows {
+        normal: [[0.0; DOF]; CONSTRAINT_ROWS],
+        bound: [0.0; CONSTRAINT_ROWS],
+    };
+    let mut len = 0;
     let z = inputs.reaction;
     let (x_min, x_max) = (inputs.footprint[0], inputs.footprint[1]);
     let combine = |a: f64, b: f64, u: &[f64; DOF], v: &[f64; DOF]| -> [f64; DOF] {
         core::array::from_fn(|k| a * u[k] + b * v[k])
     };
     let mut push = |c: [f64; DOF], d: f64| {
-        if rows.push(&c, d).is_none() {
-            rows.push(&[0.0; DOF], -1.0); // non-finite input: a row that holds
-        }
+        rows.normal[len] = c;
+        rows.bound[len] = d;
+        len += 1;
     };
     let never = ([0.0; DOF], -1.0);
     // 0, 1: x_min F_y ≤ M_O ≤ x_max F_y
@@ -301,10 +425,9 @@ pub fn constrained_ctrl(
     dw: &[f64; DOF],
     hint: u32,
 ) -> ConstrainedControl {
-    let mut rows = constraint_rows(inputs, config);
     let mut violated = 0u32;
-    for i in 0..rows.len() {
-        if rows.slack(i, dw) < -1e-12 * (1.0 + rows.row(i).1.abs()) {
+    for (i, slack) in slacks(inputs, config, dw).iter().enumerate() {
+        if *slack < 0.0 {
             violated |= 1 << i;
         }
     }
@@ -318,8 +441,11 @@ pub fn constrained_ctrl(
     if violated == 0 {
         return out;
     }
+    let raw = constraint_rows(inputs, config);
     let w = weight(&config.weighting, inputs.jacobian).unwrap_or(Weight::IDENTITY);
     let order = [RowClass::Kinematics, RowClass::Torques, RowClass::Friction];
+    let mut given_up = 0u8;
+    let mut rows = raw.inequalities(given_up);
     for relaxed in 0..=order.len() {
         match solve_qp(&w, dw, &rows, hint) {
             Ok(s) => {
@@ -330,7 +456,8 @@ pub fn constrained_ctrl(
             }
             Err(QpError::Infeasible { .. }) | Err(QpError::IterationLimit) => {
                 if let Some(class) = order.get(relaxed) {
-                    rows = give_up(&rows, *class);
+                    given_up |= 1 << *class as u8;
+                    rows = raw.inequalities(given_up);
                 }
             }
         }
@@ -348,20 +475,6 @@ pub fn constrained_ctrl(
     let s = dot(c, dw) - d;
     if s < 0.0 && dot(c, c) > 0.0 {
         out.dw = core::array::from_fn(|k| dw[k] - s * c[k] / dot(c, c));
-    }
-    out
-}
-
-/// `rows` with the rows of `class` replaced by rows that always hold.
-fn give_up(rows: &Inequalities, class: RowClass) -> Inequalities {
-    let mut out = Inequalities::new();
-    for i in 0..rows.len() {
-        let (c, d) = rows.row(i);
-        if RowClass::of(i) == class {
-            out.push(&[0.0; DOF], -1.0);
-        } else {
-            out.push(c, d);
-        }
     }
     out
 }

@@ -316,6 +316,7 @@ impl<'s> Simulation<'s> {
             swing_sole: swing_sole(p, plant.trig),
             fx: plant.terms.zmp.horizontal_at(&response.dw),
             active_rows: tick.constraints.active,
+            requested: tick.requested,
             relaxed: tick.constraints.relaxed,
             knee_offset: knee_offsets(p, plant.trig),
             projection: tick.zmp.active.map_or(0, controller::Projection::code),

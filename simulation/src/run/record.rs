@@ -59,6 +59,9 @@ pub struct Record {
     pub active_rows: u32,
     /// Row classes the constraint block gave up at this tick (0: none).
     pub relaxed: u8,
+    /// ω̇ the controller's inverse kinematics requested before its ZMP block, rad/s² (ω̇*, what
+    /// it commanded, is the plant's acceleration under the controller's model).
+    pub requested: [f64; DOF],
     /// Knee flexion measured on the bodies, stance and swing leg: the knee's distance in front
     /// of the ankle–hip line (m; negative: bent backwards, past straight).
     pub knee_offset: [f64; 2],

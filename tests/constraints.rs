@@ -245,7 +245,7 @@ fn the_quick_check_and_the_rows_agree() {
                 model: model.parameters(),
                 footprint: case.footprint,
             };
-            let quick = slacks(&inputs, &config, &dw);
+            let (quick, _) = slacks(&inputs, &config, &dw);
             let rows = constraint_rows(&inputs, &config);
             for i in 0..CONSTRAINT_ROWS {
                 let c = &rows.normal[i];
@@ -259,5 +259,74 @@ fn the_quick_check_and_the_rows_agree() {
                 );
             }
         }
+    }
+}
+
+/// The warm start (the previous tick's active set solved as equalities, kept when its
+/// multipliers are ≥ 0 and every row holds) gives the cold solve's answer; a wrong hint falls
+/// back to the full solve and gives it too.
+#[test]
+fn the_warm_start_gives_the_cold_answer() {
+    let config = ConstraintConfig::default();
+    let mut rng = Rng(13);
+    for model in models() {
+        let mut warm_hits = 0;
+        for _ in 0..3000 {
+            let mut q = rng.six(-0.3, 0.3);
+            q[1] = rng.uniform(0.2, 1.0);
+            q[4] = -rng.uniform(0.2, 1.0);
+            let case = Case::new(model, q, rng.six(-1.0, 1.0));
+            let dw = rng.six(-20.0, 20.0);
+            let task = forward_kinematics(&case.terms, &case.w);
+            let inputs = ConstraintInputs {
+                q: &case.q,
+                w: &case.w,
+                mass: &case.terms.mass,
+                forces: &case.terms.forces,
+                reaction: &case.terms.zmp,
+                jacobian: &case.terms.jacobian,
+                task: &task,
+                task_bias: &case.terms.task_bias,
+                model: model.parameters(),
+                footprint: case.footprint,
+            };
+            let cold = constrained_ctrl(&inputs, &config, &dw, 0);
+            if cold.relaxed != 0 || cold.active == 0 {
+                continue;
+            }
+            let scale = 1.0
+                + dw.iter()
+                    .chain(&cold.dw)
+                    .map(|v| v.abs())
+                    .fold(0.0, f64::max);
+            let wrong = (rng.uniform(0.0, 1.0) * (1u64 << 31) as f64) as u32;
+            // the inactive row nearest to binding: made an equality, it is feasible but pulls
+            // ω̇ with a negative multiplier (the warm start must see it is not optimal)
+            let rows = constraint_rows(&inputs, &config);
+            let nearest = (0..CONSTRAINT_ROWS)
+                .filter(|i| cold.active & (1 << i) == 0)
+                .min_by(|&a, &b| {
+                    let slack = |i: usize| {
+                        let c = &rows.normal[i];
+                        let n = c.iter().map(|v| v * v).sum::<f64>().sqrt().max(1e-300);
+                        ((0..DOF).map(|k| c[k] * cold.dw[k]).sum::<f64>() - rows.bound[i]) / n
+                    };
+                    slack(a).total_cmp(&slack(b))
+                })
+                .unwrap();
+            for hint in [cold.active, wrong, cold.active | 1 << nearest] {
+                let warm = constrained_ctrl(&inputs, &config, &dw, hint);
+                warm_hits += usize::from(hint == cold.active);
+                for k in 0..DOF {
+                    assert!(
+                        (warm.dw[k] - cold.dw[k]).abs() < 1e-9 * scale,
+                        "hint {hint:#b}: {:?} vs {:?}",
+                        warm.dw,
+                        cold.dw
+                    );
+                }
+            }
+        }
+        assert!(warm_hits > 300, "{warm_hits} warm starts");
     }
 }

@@ -239,12 +239,20 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
             );
             (zmp, ConstrainedControl::default())
         };
-        let torques = inverse_dynamics(&terms.mass, &terms.forces, &zmp.dw);
+        // the constraint block computed T = M ω̇* − f and F_x already
+        let (torques, horizontal) = if self.config.projection == Projection::Constrained {
+            (constraints.loads.torques, constraints.loads.horizontal)
+        } else {
+            (
+                inverse_dynamics(&terms.mass, &terms.forces, &zmp.dw),
+                terms.zmp.horizontal_at(&zmp.dw),
+            )
+        };
         Tick {
             torques,
             task,
             task_acceleration,
-            horizontal: terms.zmp.horizontal_at(&zmp.dw),
+            horizontal,
             requested: ik.dw,
             constraints,
             zmp,
@@ -282,14 +290,12 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
             self.last_active.get(),
         );
         self.last_active.set(c.active);
-        let requested = zmp(terms.zmp.moment_at(dw), terms.zmp.vertical_at(dw));
-        let vertical = terms.zmp.vertical_at(&c.dw);
-        let out = zmp(terms.zmp.moment_at(&c.dw), vertical);
+        let out = zmp(c.loads.moment, c.loads.vertical);
         let zmp = ZmpControl {
             dw: c.dw,
-            zmp_requested: requested.unwrap_or(f64::NAN),
+            zmp_requested: c.requested_zmp,
             zmp: out.unwrap_or(f64::NAN),
-            vertical,
+            vertical: c.loads.vertical,
             active: (c.violated != 0).then_some(Projection::Constrained),
             infeasible: c.infeasible
                 || !out.is_some_and(|x| x >= footprint[0] - 1e-9 && x <= footprint[1] + 1e-9),

@@ -48,7 +48,7 @@ mod qp;
 mod trig;
 
 pub use blocks::constraints::{
-    CONSTRAINT_ROWS, ConstrainedControl, ConstraintConfig, ConstraintInputs, ConstraintRows,
+    CONSTRAINT_ROWS, ConstrainedControl, ConstraintConfig, ConstraintInputs, ConstraintRows, Loads,
     RowClass, Weighting, constrained_ctrl, constraint_rows, slacks,
 };
 pub use blocks::ctrl::{DT_MIN, Horizon, time_law};
@@ -66,5 +66,5 @@ pub use model::{
     ModelParameters, SegmentParameters, TickTerms, Trig, VerticalReaction, ZmpCoefficients,
     absolute, dot, relative, zmp,
 };
-pub use qp::{Inequalities, MAX_ROWS, QpError, QpSolution, Weight, solve_qp};
+pub use qp::{Inequalities, MAX_ROWS, QpError, QpSolution, Weight, solve_on_active_set, solve_qp};
 pub use trig::{sin_cos, sin_cos_n};

@@ -443,3 +443,88 @@ pub fn solve_qp(
         steps,
     })
 }
+
+/// The minimiser of ½ (x − `target`)ᵀ W (x − `target`) subject to c_i·x = d_i for the rows in
+/// `active` (a bit set of indices into `normals` and `bounds`, at most six rows; the rows need
+/// not be unit length), and whether its multipliers are all ≥ 0.
+///
+/// With `active` the active set of the inequality problem, this is its solution: the warm start
+/// of a tick whose active set did not change. `None` when the rows are (nearly) dependent or
+/// more than six. The caller checks the other rows at x.
+pub fn solve_on_active_set(
+    weight: &Weight,
+    target: &[f64; DOF],
+    normals: &[[f64; DOF]],
+    bounds: &[f64],
+    active: u32,
+) -> Option<([f64; DOF], bool)> {
+    let mut rows = [0usize; DOF];
+    let mut q = 0;
+    for (i, _) in normals
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| active & (1 << i) != 0)
+    {
+        if q == DOF {
+            return None;
+        }
+        rows[q] = i;
+        q += 1;
+    }
+    let j = &weight.inverse_factor; // W⁻¹ = J Jᵀ
+    // g_a = Jᵀ c_a, so that C W⁻¹ Cᵀ = Gᵀ G
+    let mut g = [[0.0; DOF]; DOF];
+    for a in 0..q {
+        let c = &normals[rows[a]];
+        for k in 0..DOF {
+            g[a][k] = (0..DOF).fold(0.0, |s, i| s + j[i][k] * c[i]);
+        }
+    }
+    // (Gᵀ G) λ = d − C x_d by Cholesky
+    let mut m = [[0.0; DOF]; DOF];
+    let mut rhs = [0.0; DOF];
+    for a in 0..q {
+        for b in 0..=a {
+            m[a][b] = dot(&g[a], &g[b]);
+        }
+        rhs[a] = bounds[rows[a]] - dot(&normals[rows[a]], target);
+    }
+    let lambda = cholesky_solve(&mut m, &mut rhs, q)?;
+    // x = x_d + J (Gᵀ λ)
+    let v: [f64; DOF] = core::array::from_fn(|k| (0..q).fold(0.0, |s, a| s + g[a][k] * lambda[a]));
+    let x = core::array::from_fn(|i| target[i] + dot(&j[i], &v));
+    let scale = (0..q).fold(0.0f64, |s, a| s.max(lambda[a].abs()));
+    let dual_feasible = (0..q).all(|a| lambda[a] >= -1e-12 * (1.0 + scale));
+    Some((x, dual_feasible))
+}
+
+/// Solves the first `n` rows of the symmetric positive definite system `m` (lower triangle
+/// read) in place; `None` when a pivot is ≤ 1e-12 of the largest diagonal entry.
+fn cholesky_solve(m: &mut [[f64; DOF]; DOF], b: &mut [f64; DOF], n: usize) -> Option<[f64; DOF]> {
+    let scale = (0..n).fold(0.0f64, |s, i| s.max(m[i][i]));
+    for i in 0..n {
+        for k in 0..=i {
+            let mut s = m[i][k];
+            for p in 0..k {
+                s -= m[i][p] * m[k][p];
+            }
+            if i == k {
+                if !(s > 1e-12 * scale) {
+                    return None;
+                }
+                m[i][i] = libm::sqrt(s);
+            } else {
+                m[i][k] = s / m[k][k];
+            }
+        }
+    }
+    for i in 0..n {
+        let s = (0..i).fold(b[i], |s, p| s - m[i][p] * b[p]);
+        b[i] = s / m[i][i];
+    }
+    for i in (0..n).rev() {
+        let s = (i + 1..n).fold(b[i], |s, p| s - m[p][i] * b[p]);
+        b[i] = s / m[i][i];
+    }
+    Some(*b)
+}

@@ -33,4 +33,6 @@ pub use robot::plant::{
 pub use robot::touch_down::{TouchDown, touch_down};
 pub use run::{Edge, Fall, Observer, Outcome, Record, Recorded, Run, TouchDownEvent, simulate};
 pub use scenario::{MAX_INTEGRATOR_STEPS, Overrides, PAPER, Phase, Scenario, TouchDownRule};
-pub use summary::{FallSummary, Last, PhaseStatistics, PhaseSummary, Statistics, Summary};
+pub use summary::{
+    FallSummary, Last, LimitSummary, LimitTicks, PhaseStatistics, PhaseSummary, Statistics, Summary,
+};

@@ -31,7 +31,7 @@
 //! the paper's perpendicular projection would leave it and `infeasible` is set. Never NaN.
 
 use crate::model::{DOF, JointLimits, ModelParameters, ZmpCoefficients, dot};
-use crate::qp::{Inequalities, QpError, Weight, solve_qp};
+use crate::qp::{Inequalities, QpError, Weight, solve_on_active_set, solve_qp};
 
 /// Number of rows of the constraint block.
 pub const CONSTRAINT_ROWS: usize = 31;
@@ -138,6 +138,36 @@ pub struct ConstrainedControl {
     pub relaxed: u8,
     /// Whether even the contact rows could not hold (ω̇* is then the perpendicular projection's).
     pub infeasible: bool,
+    /// The ground reaction and torques of ω̇*.
+    pub loads: Loads,
+    /// x_zmp of the requested ω̇, m (NaN when its F_y ≤ 0).
+    pub requested_zmp: f64,
+}
+
+/// What an ω̇ demands of the floor and the actuators.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Loads {
+    /// Moment of the ground reaction about the stance ankle, M_O, N m.
+    pub moment: f64,
+    /// Vertical ground reaction F_y, N.
+    pub vertical: f64,
+    /// Horizontal ground reaction F_x, N.
+    pub horizontal: f64,
+    /// Joint torques T = M ω̇ − f (eq. 1), N m.
+    pub torques: [f64; DOF],
+}
+
+impl Loads {
+    /// The loads of `dw` (rad/s²).
+    pub fn new(inputs: &ConstraintInputs, dw: &[f64; DOF]) -> Loads {
+        let z = inputs.reaction;
+        Loads {
+            moment: z.moment_at(dw),
+            vertical: z.vertical_at(dw),
+            horizontal: z.horizontal_at(dw),
+            torques: core::array::from_fn(|k| dot(&inputs.mass[k], dw) - inputs.forces[k]),
+        }
+    }
 }
 
 /// The measured state and model terms the rows are built from.
@@ -207,28 +237,28 @@ impl ConstraintRows {
 
 /// The slacks c_i·ω̇ − d_i of the 31 rows at `dw`, computed from the physical quantities (M_O,
 /// F_y, F_x, T, the joint and sole barriers) without building the rows: the check of a tick
-/// whose request violates nothing. Equal to [`constraint_rows`]' slacks to rounding (tested);
-/// rows switched off have slack 1.
+/// whose request violates nothing, with the [`Loads`] it computed on the way. Equal to
+/// [`constraint_rows`]' slacks to rounding (tested); rows switched off have slack 1.
 pub fn slacks(
     inputs: &ConstraintInputs,
     config: &ConstraintConfig,
     dw: &[f64; DOF],
-) -> [f64; CONSTRAINT_ROWS] {
+) -> ([f64; CONSTRAINT_ROWS], Loads) {
     let mut s = [1.0; CONSTRAINT_ROWS];
-    let z = inputs.reaction;
-    let (moment, vertical) = (z.moment_at(dw), z.vertical_at(dw));
+    let loads = Loads::new(inputs, dw);
+    let (moment, vertical) = (loads.moment, loads.vertical);
     s[0] = moment - inputs.footprint[0] * vertical;
     s[1] = inputs.footprint[1] * vertical - moment;
     s[2] = vertical - config.min_vertical * inputs.model.total_mass * inputs.model.gravity;
     if config.friction.is_finite() {
-        let horizontal = z.horizontal_at(dw);
+        let horizontal = loads.horizontal;
         s[3] = config.friction * vertical - horizontal;
         s[4] = config.friction * vertical + horizontal;
     }
     let limits = &inputs.model.limits;
     if config.torques {
         for k in 0..DOF {
-            let t = dot(&inputs.mass[k], dw) - inputs.forces[k];
+            let t = loads.torques[k];
             let t_max = limits.joint(k).torque;
             s[5 + 2 * k] = t + t_max;
             s[6 + 2 * k] = t_max - t;
@@ -250,7 +280,7 @@ pub fn slacks(
         s[29] = foot.slack(inputs.model.footprint_min, lambda);
         s[30] = foot.slack(inputs.model.footprint_max, lambda);
     }
-    s
+    (s, loads)
 }
 
 /// The swing foot's height terms at one tick, for the slacks of the sole rows.
@@ -425,9 +455,10 @@ pub fn constrained_ctrl(
     dw: &[f64; DOF],
     hint: u32,
 ) -> ConstrainedControl {
+    let (slack, loads) = slacks(inputs, config, dw);
     let mut violated = 0u32;
-    for (i, slack) in slacks(inputs, config, dw).iter().enumerate() {
-        if *slack < 0.0 {
+    for (i, s) in slack.iter().enumerate() {
+        if *s < 0.0 {
             violated |= 1 << i;
         }
     }
@@ -437,44 +468,71 @@ pub fn constrained_ctrl(
         violated,
         relaxed: 0,
         infeasible: false,
+        loads,
+        requested_zmp: crate::model::zmp(loads.moment, loads.vertical).unwrap_or(f64::NAN),
     };
     if violated == 0 {
         return out;
     }
-    let raw = constraint_rows(inputs, config);
-    let w = weight(&config.weighting, inputs.jacobian).unwrap_or(Weight::IDENTITY);
-    let order = [RowClass::Kinematics, RowClass::Torques, RowClass::Friction];
-    let mut given_up = 0u8;
-    let mut rows = raw.inequalities(given_up);
-    for relaxed in 0..=order.len() {
-        match solve_qp(&w, dw, &rows, hint) {
-            Ok(s) => {
-                out.dw = s.x;
-                out.active = s.active;
-                out.relaxed = relaxed as u8;
-                return out;
-            }
-            Err(QpError::Infeasible { .. }) | Err(QpError::IterationLimit) => {
-                if let Some(class) = order.get(relaxed) {
-                    given_up |= 1 << *class as u8;
-                    rows = raw.inequalities(given_up);
+    out.solve(inputs, config, dw, hint);
+    out.loads = Loads::new(inputs, &out.dw);
+    out
+}
+
+impl ConstrainedControl {
+    /// The QP of the module docs for the request `dw`, relaxing classes in order.
+    fn solve(
+        &mut self,
+        inputs: &ConstraintInputs,
+        config: &ConstraintConfig,
+        dw: &[f64; DOF],
+        hint: u32,
+    ) {
+        let out = self;
+        let raw = constraint_rows(inputs, config);
+        let w = weight(&config.weighting, inputs.jacobian).unwrap_or(Weight::IDENTITY);
+        // warm start: the previous tick's active set, if it is still this tick's (KKT: its
+        // multipliers ≥ 0 and every row holds at its solution), is the answer without a QP
+        if hint != 0
+            && let Some((x, true)) = solve_on_active_set(&w, dw, &raw.normal, &raw.bound, hint)
+            && raw.violated(&x) == 0
+        {
+            out.dw = x;
+            out.active = hint;
+            return;
+        }
+        let order = [RowClass::Kinematics, RowClass::Torques, RowClass::Friction];
+        let mut given_up = 0u8;
+        let mut rows = raw.inequalities(given_up);
+        for relaxed in 0..=order.len() {
+            match solve_qp(&w, dw, &rows, hint) {
+                Ok(s) => {
+                    out.dw = s.x;
+                    out.active = s.active;
+                    out.relaxed = relaxed as u8;
+                    return;
+                }
+                Err(QpError::Infeasible { .. }) | Err(QpError::IterationLimit) => {
+                    if let Some(class) = order.get(relaxed) {
+                        given_up |= 1 << *class as u8;
+                        rows = raw.inequalities(given_up);
+                    }
                 }
             }
         }
+        // not even the contact rows hold: the paper's perpendicular projection onto the violated
+        // ZMP-plane (rows 0 or 1), or ω̇ unchanged
+        out.relaxed = order.len() as u8;
+        out.infeasible = true;
+        let plane = if rows.slack(0, dw) < rows.slack(1, dw) {
+            0
+        } else {
+            1
+        };
+        let (c, d) = rows.row(plane);
+        let s = dot(c, dw) - d;
+        if s < 0.0 && dot(c, c) > 0.0 {
+            out.dw = core::array::from_fn(|k| dw[k] - s * c[k] / dot(c, c));
+        }
     }
-    // not even the contact rows hold: the paper's perpendicular projection onto the violated
-    // ZMP-plane (rows 0 or 1), or ω̇ unchanged
-    out.relaxed = order.len() as u8;
-    out.infeasible = true;
-    let plane = if rows.slack(0, dw) < rows.slack(1, dw) {
-        0
-    } else {
-        1
-    };
-    let (c, d) = rows.row(plane);
-    let s = dot(c, dw) - d;
-    if s < 0.0 && dot(c, c) > 0.0 {
-        out.dw = core::array::from_fn(|k| dw[k] - s * c[k] / dot(c, c));
-    }
-    out
 }

@@ -4,8 +4,10 @@
 
 use serde::Serialize;
 
+mod limits;
 mod statistics;
 
+pub use limits::{LimitSummary, LimitTicks};
 pub use statistics::{Last, PhaseStatistics, Statistics};
 
 use controller::{DOF, equilibrium_trunk_angle};
@@ -145,6 +147,8 @@ pub struct Summary {
     /// Largest |ω̇_i| over the last 0.1 s of the scheduled run (by differences of ω), rad/s²
     /// (null when the run fell before).
     pub final_max_abs_dw: Option<f64>,
+    /// How close the run came to the robot's limits (knees, torques, floor, friction).
+    pub limits: LimitSummary,
 }
 
 impl Summary {
@@ -189,6 +193,7 @@ impl Summary {
                 x.w.iter().fold(0.0, |m: f64, v| m.max(v.abs()))
             }),
             final_max_abs_dw: stats.final_max_abs_dw(),
+            limits: *stats.limits(),
         }
     }
 
@@ -232,6 +237,27 @@ impl Summary {
             self.max_touch_down_speed,
             self.max_touch_down_height,
             self.impact_energy_loss
+        );
+        let l = &self.limits;
+        s += &format!(
+            "limits: knees at least {:.3} / {:.3} m in front of the ankle–hip line (flexion \
+             {:.3} / {:.3} rad, limit {:.3}); |T|/T_max ≤ {:.3}; F_y ≥ {:.0} N; |F_x|/F_y ≤ \
+             {:.3}; swing sole ≥ {:.2e} m; rows active in {} / {} / {} / {} ticks (contact / \
+             friction / torques / kinematics), given up in {}\n",
+            l.min_knee_offset[0],
+            l.min_knee_offset[1],
+            l.min_knee_flexion[0],
+            l.min_knee_flexion[1],
+            l.knee_limit,
+            l.max_torque_ratio,
+            l.min_vertical,
+            l.max_friction_ratio,
+            l.lowest_swing_sole,
+            l.ticks_at_limit.contact,
+            l.ticks_at_limit.friction,
+            l.ticks_at_limit.torques,
+            l.ticks_at_limit.kinematics,
+            l.relaxed_ticks
         );
         match &self.fell.reason {
             Some(r) => {

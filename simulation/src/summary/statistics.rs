@@ -3,6 +3,7 @@
 
 use controller::DOF;
 
+use super::limits::LimitSummary;
 use crate::run::{Observer, Record};
 use crate::scenario::Scenario;
 
@@ -92,6 +93,8 @@ pub struct Statistics {
     /// ω of the previous tick, rad/s.
     previous_w: Option<[f64; DOF]>,
     dt: f64,
+    limits: LimitSummary,
+    plant: &'static controller::ModelParameters,
 }
 
 impl Statistics {
@@ -107,12 +110,15 @@ impl Statistics {
             window_start: scenario.duration - 0.1 - 0.5 * dt,
             previous_w: None,
             dt,
+            limits: LimitSummary::new(scenario.plant.parameters()),
+            plant: scenario.plant.parameters(),
         }
     }
 
     /// Adds one record (what [`Observer::record`] does).
     pub fn observe(&mut self, r: &Record) {
         self.ik_damped += usize::from(r.ik_damped);
+        self.limits.observe(r, self.plant);
         self.track_step(r);
         let p = self.phase_mut(r.phase);
         p.records += 1;
@@ -191,6 +197,11 @@ impl Statistics {
     /// Ticks in which the acceleration solve was damped.
     pub fn ik_damped(&self) -> usize {
         self.ik_damped
+    }
+
+    /// The limit extremes.
+    pub fn limits(&self) -> &LimitSummary {
+        &self.limits
     }
 
     /// The last record's time, ZMP, CM and rates.

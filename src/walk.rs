@@ -26,7 +26,7 @@ pub struct WalkArgs {
     /// Output folder, created if missing.
     #[arg(long, default_value = "out")]
     out: PathBuf,
-    /// Override the scenario's projection operator: perpendicular, scale, single,
+    /// Override the scenario's projection operator: constrained, perpendicular, scale, single,
     /// swing-protected or off.
     #[arg(long)]
     projection: Option<String>,
@@ -107,7 +107,7 @@ pub fn run(args: &WalkArgs) -> Result<(), CliError> {
         let files = output::figures::write(&scenario, records, &args.out)?;
         let html = output::animation::write(&scenario, records, &args.out, 0.02)?;
         crate::say(&format!(
-            "wrote {} figure files (fig4..fig7, SVG and PNG) and {}\n",
+            "wrote {} figure files (fig4..fig8, SVG and PNG) and {}\n",
             files.len(),
             html.display()
         ));

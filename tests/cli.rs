@@ -137,6 +137,7 @@ fn walk_writes_trajectory_summary_figures_and_page() {
         "fig5_zmp_cm",
         "fig6_velocities",
         "fig7_torques",
+        "fig8_limits",
     ] {
         for ext in ["svg", "png"] {
             let p = dir.join(format!("{fig}.{ext}"));

@@ -1,6 +1,7 @@
 //! The four figures of the paper's sec. 6 from one run, as SVG and PNG: fig4_walk (stick
-//! diagram), fig5_zmp_cm, fig6_velocities, fig7_torques. Text is drawn with the bundled DejaVu
-//! Sans (assets/fonts), so PNGs render on a machine without system fonts.
+//! diagram), fig5_zmp_cm, fig6_velocities, fig7_torques; and fig8_limits, how much of each limit
+//! of the robot the run used. Text is drawn with the bundled DejaVu Sans (assets/fonts), so PNGs
+//! render on a machine without system fonts.
 
 use std::path::{Path, PathBuf};
 
@@ -302,10 +303,51 @@ pub fn write(scenario: &Scenario, run: &[Record], dir: &Path) -> Result<Vec<Path
             }),
         ],
         levels: vec![],
-        phase_changes: changes,
+        phase_changes: changes.clone(),
     };
     files.extend(both!(dir, "fig7_torques", (1400, 600), |root| draw_chart(
         &root, &fig7
     )));
+    let fig8 = limits_chart(scenario, run, changes);
+    files.extend(both!(dir, "fig8_limits", (1400, 600), |root| draw_chart(
+        &root, &fig8
+    )));
     Ok(files)
+}
+
+/// Each limit's use as a ratio, 1 at the limit: the largest |T_i| / T_max,i, |F_x| / (μ F_y),
+/// F_min / F_y and the knee's flexion limit over the smaller knee flexion (clipped to [−2, 2]:
+/// a knee straighter than its limit shows above 1, one bent backwards below 0).
+fn limits_chart(scenario: &Scenario, run: &[Record], changes: Vec<f64>) -> Chart {
+    let p = scenario.plant.parameters();
+    let c = &scenario.controller.constraints;
+    let f_min = c.min_vertical * p.total_mass * p.gravity;
+    let knee = p.limits.knee.angle[0];
+    let sign = controller::JointLimits::anatomical_sign;
+    Chart {
+        title: "Limits used (1: at the limit)".into(),
+        y_label: "fraction of the limit".into(),
+        series: vec![
+            series(run, "max |T_i| / T_max,i", RGBColor(200, 120, 20), |r| {
+                (0..controller::DOF)
+                    .map(|k| r.torques[k].abs() / p.limits.joint(k).torque)
+                    .fold(0.0, f64::max)
+            }),
+            series(run, "|F_x| / (μ F_y)", RGBColor(30, 90, 200), |r| {
+                r.fx.abs() / (c.friction * r.fy)
+            }),
+            series(run, "F_min / F_y", RGBColor(20, 150, 60), |r| f_min / r.fy),
+            series(
+                run,
+                "knee limit / knee flexion",
+                RGBColor(150, 40, 150),
+                |r| {
+                    let flexion = (sign(1) * r.q[1]).min(sign(4) * r.q[4]);
+                    (knee / flexion).clamp(-2.0, 2.0)
+                },
+            ),
+        ],
+        levels: vec![(1.0, "limit".into())],
+        phase_changes: changes,
+    }
 }

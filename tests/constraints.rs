@@ -9,7 +9,7 @@ mod common;
 use common::{Rng, models};
 use controller::{
     BipedModel, CONSTRAINT_ROWS, ConstraintConfig, ConstraintInputs, DOF, JointLimits, Projection,
-    TickTerms, Trig, Weighting, constrained_ctrl, constraint_rows, forward_kinematics,
+    TaskState, TickTerms, Trig, Weighting, constrained_ctrl, constraint_rows, forward_kinematics,
     inverse_dynamics, nonlinear_ctrl, slacks,
 };
 
@@ -18,17 +18,35 @@ struct Case {
     q: [f64; DOF],
     w: [f64; DOF],
     terms: TickTerms,
+    task: TaskState,
     footprint: [f64; 2],
 }
 
 impl Case {
     fn new(model: &dyn BipedModel, q: [f64; DOF], w: [f64; DOF]) -> Case {
         let p = model.parameters();
+        let terms = model.tick_terms(&Trig::new(&q), &w);
         Case {
-            terms: model.tick_terms(&Trig::new(&q), &w),
+            task: forward_kinematics(&terms, &w),
+            terms,
             q,
             w,
             footprint: [p.footprint_min, p.footprint_max],
+        }
+    }
+
+    fn inputs<'a>(&'a self, model: &'a dyn BipedModel) -> ConstraintInputs<'a> {
+        ConstraintInputs {
+            q: &self.q,
+            w: &self.w,
+            mass: &self.terms.mass,
+            forces: &self.terms.forces,
+            reaction: &self.terms.zmp,
+            jacobian: &self.terms.jacobian,
+            task: &self.task,
+            task_bias: &self.terms.task_bias,
+            model: model.parameters(),
+            footprint: self.footprint,
         }
     }
 
@@ -38,19 +56,7 @@ impl Case {
         config: &ConstraintConfig,
         dw: &[f64; DOF],
     ) -> controller::ConstrainedControl {
-        let task = forward_kinematics(&self.terms, &self.w);
-        let inputs = ConstraintInputs {
-            q: &self.q,
-            w: &self.w,
-            mass: &self.terms.mass,
-            forces: &self.terms.forces,
-            reaction: &self.terms.zmp,
-            jacobian: &self.terms.jacobian,
-            task: &task,
-            task_bias: &self.terms.task_bias,
-            model: model.parameters(),
-            footprint: self.footprint,
-        };
+        let inputs = self.inputs(model);
         constrained_ctrl(&inputs, config, dw, 0)
     }
 }
@@ -232,19 +238,7 @@ fn the_quick_check_and_the_rows_agree() {
         for _ in 0..2000 {
             let case = Case::new(model, rng.six(-0.5, 0.5), rng.six(-2.0, 2.0));
             let dw = rng.six(-20.0, 20.0);
-            let task = forward_kinematics(&case.terms, &case.w);
-            let inputs = ConstraintInputs {
-                q: &case.q,
-                w: &case.w,
-                mass: &case.terms.mass,
-                forces: &case.terms.forces,
-                reaction: &case.terms.zmp,
-                jacobian: &case.terms.jacobian,
-                task: &task,
-                task_bias: &case.terms.task_bias,
-                model: model.parameters(),
-                footprint: case.footprint,
-            };
+            let inputs = case.inputs(model);
             let (quick, _) = slacks(&inputs, &config, &dw);
             let rows = constraint_rows(&inputs, &config);
             for i in 0..CONSTRAINT_ROWS {
@@ -277,19 +271,7 @@ fn the_warm_start_gives_the_cold_answer() {
             q[4] = -rng.uniform(0.2, 1.0);
             let case = Case::new(model, q, rng.six(-1.0, 1.0));
             let dw = rng.six(-20.0, 20.0);
-            let task = forward_kinematics(&case.terms, &case.w);
-            let inputs = ConstraintInputs {
-                q: &case.q,
-                w: &case.w,
-                mass: &case.terms.mass,
-                forces: &case.terms.forces,
-                reaction: &case.terms.zmp,
-                jacobian: &case.terms.jacobian,
-                task: &task,
-                task_bias: &case.terms.task_bias,
-                model: model.parameters(),
-                footprint: case.footprint,
-            };
+            let inputs = case.inputs(model);
             let cold = constrained_ctrl(&inputs, &config, &dw, 0);
             if cold.relaxed != 0 || cold.active == 0 {
                 continue;

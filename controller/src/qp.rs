@@ -123,22 +123,9 @@ impl Weight {
             return None;
         }
         // Cholesky factor L (lower), then L⁻¹ by forward substitution
-        let mut l = [[0.0; DOF]; DOF];
-        for i in 0..DOF {
-            for k in 0..=i {
-                let mut s = w[i][k];
-                for p in 0..k {
-                    s -= l[i][p] * l[k][p];
-                }
-                if i == k {
-                    if !(s > 1e-14 * scale) {
-                        return None;
-                    }
-                    l[i][i] = libm::sqrt(s);
-                } else {
-                    l[i][k] = s / l[k][k];
-                }
-            }
+        let mut l = *w;
+        if !cholesky(&mut l, DOF, 1e-14 * scale) {
+            return None;
         }
         let mut inv = [[0.0; DOF]; DOF]; // L⁻¹, lower
         for c in 0..DOF {
@@ -502,21 +489,8 @@ pub fn solve_on_active_set(
 /// read) in place; `None` when a pivot is ≤ 1e-12 of the largest diagonal entry.
 fn cholesky_solve(m: &mut [[f64; DOF]; DOF], b: &mut [f64; DOF], n: usize) -> Option<[f64; DOF]> {
     let scale = (0..n).fold(0.0f64, |s, i| s.max(m[i][i]));
-    for i in 0..n {
-        for k in 0..=i {
-            let mut s = m[i][k];
-            for p in 0..k {
-                s -= m[i][p] * m[k][p];
-            }
-            if i == k {
-                if !(s > 1e-12 * scale) {
-                    return None;
-                }
-                m[i][i] = libm::sqrt(s);
-            } else {
-                m[i][k] = s / m[k][k];
-            }
-        }
+    if !cholesky(m, n, 1e-12 * scale) {
+        return None;
     }
     for i in 0..n {
         let s = (0..i).fold(b[i], |s, p| s - m[i][p] * b[p]);
@@ -527,4 +501,26 @@ fn cholesky_solve(m: &mut [[f64; DOF]; DOF], b: &mut [f64; DOF], n: usize) -> Op
         b[i] = s / m[i][i];
     }
     Some(*b)
+}
+
+/// The Cholesky factor L (lower, in place of the lower triangle of the leading n×n block of
+/// `m`); `false` when a pivot is not above `floor` (not positive definite to that precision).
+fn cholesky(m: &mut [[f64; DOF]; DOF], n: usize, floor: f64) -> bool {
+    for i in 0..n {
+        for k in 0..=i {
+            let mut s = m[i][k];
+            for p in 0..k {
+                s -= m[i][p] * m[k][p];
+            }
+            if i == k {
+                if !(s > floor) {
+                    return false;
+                }
+                m[i][i] = libm::sqrt(s);
+            } else {
+                m[i][k] = s / m[k][k];
+            }
+        }
+    }
+    true
 }

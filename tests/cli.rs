@@ -168,6 +168,9 @@ fn walk_writes_trajectory_summary_figures_and_page() {
         "trunk_angle",
         "foot_y",
         "projection",
+        "fx",
+        "active_rows",
+        "knee_swing",
     ] {
         assert!(header.split(',').any(|c| c == col), "column {col}");
     }

@@ -143,6 +143,12 @@ fn every_limit_holds_at_the_solution_measured_independently() {
             let tol = 1e-7;
             // torques
             let t = inverse_dynamics(&case.terms.mass, &case.terms.forces, &out.dw);
+            // the block's reported loads are those of ω̇* (the tick applies its torques)
+            for k in 0..DOF {
+                assert!((out.loads.torques[k] - t[k]).abs() <= 1e-9 * (1.0 + t[k].abs()));
+            }
+            let vertical = case.terms.zmp.vertical_at(&out.dw);
+            assert!((out.loads.vertical - vertical).abs() <= 1e-9 * (1.0 + vertical.abs()));
             for k in 0..DOF {
                 assert!(t[k].abs() <= p.limits.joint(k).torque * (1.0 + tol) + tol);
             }

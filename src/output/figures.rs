@@ -325,7 +325,7 @@ fn limits_chart(scenario: &Scenario, run: &[Record], changes: Vec<f64>) -> Chart
     let knee = p.limits.knee.angle[0];
     let sign = controller::JointLimits::anatomical_sign;
     Chart {
-        title: "Limits used (1: at the limit)".into(),
+        title: "Fig. 8 — limits used (1: at the limit)".into(),
         y_label: "fraction of the limit".into(),
         series: vec![
             series(run, "max |T_i| / T_max,i", RGBColor(200, 120, 20), |r| {

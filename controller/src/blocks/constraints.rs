@@ -322,90 +322,92 @@ pub fn constraint_rows(inputs: &ConstraintInputs, config: &ConstraintConfig) -> 
         normal: [[0.0; DOF]; CONSTRAINT_ROWS],
         bound: [0.0; CONSTRAINT_ROWS],
     };
-    let mut len = 0;
+    for i in 0..CONSTRAINT_ROWS {
+        (rows.normal[i], rows.bound[i]) = constraint_row(inputs, config, i);
+    }
+    rows
+}
+
+/// Row `i` (0..31) of [`constraint_rows`]: (c_i, d_i) with c_i·ω̇ ≥ d_i; a row of a class
+/// switched off is (0, −1), which always holds.
+pub fn constraint_row(
+    inputs: &ConstraintInputs,
+    config: &ConstraintConfig,
+    i: usize,
+) -> ([f64; DOF], f64) {
+    let never = ([0.0; DOF], -1.0);
     let z = inputs.reaction;
-    let (x_min, x_max) = (inputs.footprint[0], inputs.footprint[1]);
     let combine = |a: f64, b: f64, u: &[f64; DOF], v: &[f64; DOF]| -> [f64; DOF] {
         core::array::from_fn(|k| a * u[k] + b * v[k])
     };
-    let mut push = |c: [f64; DOF], d: f64| {
-        rows.normal[len] = c;
-        rows.bound[len] = d;
-        len += 1;
-    };
-    let never = ([0.0; DOF], -1.0);
-    // 0, 1: x_min F_y ≤ M_O ≤ x_max F_y
-    push(
-        combine(1.0, -x_min, &z.moment, &z.vertical),
-        x_min * z.vertical0 - z.moment0,
-    );
-    push(
-        combine(x_max, -1.0, &z.vertical, &z.moment),
-        z.moment0 - x_max * z.vertical0,
-    );
-    // 2: F_y ≥ F_min
-    let weight = inputs.model.total_mass * inputs.model.gravity;
-    push(z.vertical, config.min_vertical * weight - z.vertical0);
-    // 3, 4: −μ F_y ≤ F_x ≤ μ F_y
-    if config.friction.is_finite() {
-        let mu = config.friction;
-        push(
-            combine(mu, -1.0, &z.vertical, &z.horizontal),
-            z.horizontal0 - mu * z.vertical0,
-        );
-        push(
-            combine(mu, 1.0, &z.vertical, &z.horizontal),
-            -z.horizontal0 - mu * z.vertical0,
-        );
-    } else {
-        push(never.0, never.1);
-        push(never.0, never.1);
-    }
-    // 5 + 2k, 6 + 2k: −T_max ≤ M_k·ω̇ − f_k ≤ T_max
+    let (x_min, x_max) = (inputs.footprint[0], inputs.footprint[1]);
     let limits: &JointLimits = &inputs.model.limits;
-    for k in 0..DOF {
-        if config.torques {
-            let t_max = limits.joint(k).torque;
-            push(inputs.mass[k], inputs.forces[k] - t_max);
-            push(inputs.mass[k].map(|v| -v), -inputs.forces[k] - t_max);
-        } else {
-            push(never.0, never.1);
-            push(never.0, never.1);
-        }
-    }
-    // 17 + 2k, 18 + 2k: second-order barriers on a = s q_k
     let (lambda, margin) = (config.barrier_rate, config.angle_margin);
-    for k in 0..DOF {
-        if config.joint_angles {
+    match i {
+        // 0, 1: x_min F_y ≤ M_O ≤ x_max F_y
+        0 => (
+            combine(1.0, -x_min, &z.moment, &z.vertical),
+            x_min * z.vertical0 - z.moment0,
+        ),
+        1 => (
+            combine(x_max, -1.0, &z.vertical, &z.moment),
+            z.moment0 - x_max * z.vertical0,
+        ),
+        // 2: F_y ≥ F_min
+        2 => {
+            let weight = inputs.model.total_mass * inputs.model.gravity;
+            (z.vertical, config.min_vertical * weight - z.vertical0)
+        }
+        // 3, 4: −μ F_y ≤ F_x ≤ μ F_y
+        3 | 4 if config.friction.is_finite() => {
+            let (mu, side) = (config.friction, if i == 3 { -1.0 } else { 1.0 });
+            (
+                combine(mu, side, &z.vertical, &z.horizontal),
+                -side * z.horizontal0 - mu * z.vertical0,
+            )
+        }
+        // 5 + 2k, 6 + 2k: −T_max ≤ M_k·ω̇ − f_k ≤ T_max
+        5..17 if config.torques => {
+            let k = (i - 5) / 2;
+            let t_max = limits.joint(k).torque;
+            if (i - 5).is_multiple_of(2) {
+                (inputs.mass[k], inputs.forces[k] - t_max)
+            } else {
+                (inputs.mass[k].map(|v| -v), -inputs.forces[k] - t_max)
+            }
+        }
+        // 17 + 2k, 18 + 2k: second-order barriers on a = s q_k
+        17..29 if config.joint_angles => {
+            let k = (i - 17) / 2;
             let s = JointLimits::anatomical_sign(k);
             let [lo, hi] = limits.joint(k).angle;
             let (a, rate) = (s * inputs.q[k], s * inputs.w[k]);
             let mut e = [0.0; DOF];
-            e[k] = s; // ä = s ω̇_k
-            push(
-                e,
-                -2.0 * lambda * rate - lambda * lambda * (a - (lo + margin)),
-            );
-            e[k] = -s;
-            push(
-                e,
-                2.0 * lambda * rate - lambda * lambda * ((hi - margin) - a),
-            );
-        } else {
-            push(never.0, never.1);
-            push(never.0, never.1);
+            if (i - 17).is_multiple_of(2) {
+                e[k] = s; // ä = s ω̇_k
+                (
+                    e,
+                    -2.0 * lambda * rate - lambda * lambda * (a - (lo + margin)),
+                )
+            } else {
+                e[k] = -s;
+                (
+                    e,
+                    2.0 * lambda * rate - lambda * lambda * ((hi - margin) - a),
+                )
+            }
         }
-    }
-    // 29, 30: heel and toe heights h ≥ 0
-    for x in [inputs.model.footprint_min, inputs.model.footprint_max] {
-        if config.floor_clearance {
-            let (c, d) = sole_barrier(inputs, x, lambda);
-            push(c, d);
-        } else {
-            push(never.0, never.1);
+        // 29, 30: heel and toe heights h ≥ 0
+        29 | 30 if config.floor_clearance => {
+            let x = if i == 29 {
+                inputs.model.footprint_min
+            } else {
+                inputs.model.footprint_max
+            };
+            sole_barrier(inputs, x, lambda)
         }
+        _ => never,
     }
-    rows
 }
 
 /// The barrier row ḧ ≥ −2λ ḣ − λ² h of the swing-foot sole point at `x` (foot frame, m).
@@ -475,8 +477,39 @@ pub fn constrained_ctrl(
         return out;
     }
     out.solve(inputs, config, dw, hint);
-    out.loads = Loads::new(inputs, &out.dw);
     out
+}
+
+/// The solution on the active set `hint` and its loads, if it is this tick's solution: its
+/// multipliers ≥ 0 and every row holds (a row whose slack is negative is checked again against
+/// its own rounding, 1e-12 of |c·x| + |d|).
+fn warm_start(
+    inputs: &ConstraintInputs,
+    config: &ConstraintConfig,
+    w: &Weight,
+    dw: &[f64; DOF],
+    hint: u32,
+) -> Option<([f64; DOF], Loads)> {
+    if hint == 0 || hint.count_ones() as usize > DOF {
+        return None;
+    }
+    let (mut normals, mut bounds, mut n) = ([[0.0; DOF]; DOF], [0.0; DOF], 0);
+    for i in (0..CONSTRAINT_ROWS).filter(|i| hint & (1 << i) != 0) {
+        (normals[n], bounds[n]) = constraint_row(inputs, config, i);
+        n += 1;
+    }
+    let (x, true) = solve_on_active_set(w, dw, &normals[..n], &bounds[..n], (1 << n) - 1)? else {
+        return None;
+    };
+    let (slack, loads) = slacks(inputs, config, &x);
+    let holds = (0..CONSTRAINT_ROWS).all(|i| {
+        slack[i] >= 0.0 || {
+            let (c, d) = constraint_row(inputs, config, i);
+            let cx = dot(&c, &x);
+            cx - d >= -1e-12 * (cx.abs() + d.abs())
+        }
+    });
+    holds.then_some((x, loads))
 }
 
 impl ConstrainedControl {
@@ -489,18 +522,16 @@ impl ConstrainedControl {
         hint: u32,
     ) {
         let out = self;
-        let raw = constraint_rows(inputs, config);
         let w = weight(&config.weighting, inputs.jacobian).unwrap_or(Weight::IDENTITY);
         // warm start: the previous tick's active set, if it is still this tick's (KKT: its
         // multipliers ≥ 0 and every row holds at its solution), is the answer without a QP
-        if hint != 0
-            && let Some((x, true)) = solve_on_active_set(&w, dw, &raw.normal, &raw.bound, hint)
-            && raw.violated(&x) == 0
-        {
+        if let Some((x, loads)) = warm_start(inputs, config, &w, dw, hint) {
             out.dw = x;
             out.active = hint;
+            out.loads = loads;
             return;
         }
+        let raw = constraint_rows(inputs, config);
         let order = [RowClass::Kinematics, RowClass::Torques, RowClass::Friction];
         let mut given_up = 0u8;
         let mut rows = raw.inequalities(given_up);
@@ -510,6 +541,7 @@ impl ConstrainedControl {
                     out.dw = s.x;
                     out.active = s.active;
                     out.relaxed = relaxed as u8;
+                    out.loads = Loads::new(inputs, &out.dw);
                     return;
                 }
                 Err(QpError::Infeasible { .. }) | Err(QpError::IterationLimit) => {
@@ -534,5 +566,6 @@ impl ConstrainedControl {
         if s < 0.0 && dot(c, c) > 0.0 {
             out.dw = core::array::from_fn(|k| dw[k] - s * c[k] / dot(c, c));
         }
+        out.loads = Loads::new(inputs, &out.dw);
     }
 }

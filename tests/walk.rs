@@ -344,3 +344,18 @@ fn observing_does_not_change_the_run() {
         assert_eq!(bare.ticks, rec.records.len());
     }
 }
+
+/// The default experiment at half the controller rate (torques held 2 ms) still walks, stops
+/// and keeps every limit: the barrier rate (200 /s) and the ZMP margin (4 mm) are chosen so
+/// (with a 2 mm margin it tips over the toe between ticks at t = 6.03 s).
+#[test]
+fn the_default_experiment_walks_at_500_hz_too() {
+    let s = scenario(&[("rate = 1000.0", "rate = 500.0")], "500hz.toml");
+    assert_eq!(s.rate, 500.0);
+    let (run, rec) = recorded(&s);
+    assert_eq!(run.outcome, Outcome::Completed, "{:?}", run.outcome);
+    for r in &rec.records {
+        assert!(r.zmp_range[0] >= FOOTPRINT[0] && r.zmp_range[1] <= FOOTPRINT[1]);
+    }
+    the_limits_hold_on_the_bodies(&s, &rec);
+}

@@ -48,7 +48,7 @@ impl Default for ControllerConfig {
             projection: Projection::Perpendicular,
             dt_min: DT_MIN,
             ik_epsilon: EPSILON,
-            zmp_margin: 0.002,
+            zmp_margin: 0.004,
             trunk: TrunkRule::Equilibrium,
             constraints: ConstraintConfig::default(),
         }

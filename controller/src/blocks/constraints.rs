@@ -107,8 +107,8 @@ pub struct ConstraintConfig {
 }
 
 impl Default for ConstraintConfig {
-    /// F_y ≥ 0.1 m g, μ = 0.6, λ = 200 /s (0.2 per tick at 1 kHz: the barriers act within
-    /// about |ȧ|/λ of a limit), 0.01 rad inside the ranges, all rows on;
+    /// F_y ≥ 0.1 m g, μ = 0.6, λ = 200 /s (the barriers act within about |ȧ|/λ of a limit;
+    /// keep λ Δt ≤ 0.5 for a controller period Δt), 0.01 rad inside the ranges, all rows on;
     /// W in task space with weights 1 (pelvis x, y), 1 (trunk), 10 (swing ankle x, y),
     /// 10 (swing foot): the balancing change taken from the pelvis and trunk first.
     fn default() -> Self {

@@ -174,15 +174,15 @@ impl Check<'_> {
     }
 
     /// The `[constraints]` section; every field optional, defaults of [`ConstraintConfig`]
-    /// except the barrier rate: 0.2 per tick (200 /s at 1 kHz), at most 0.5 per tick (a barrier
-    /// stiffer than that overshoots between ticks).
+    /// (the barrier rate 200 /s, lowered to half the controller rate below 400 Hz: a barrier
+    /// stiffer than 0.5 per tick overshoots between ticks).
     fn constraints(
         &self,
         raw: Option<&ConstraintsFile>,
         rate: f64,
     ) -> Result<ConstraintConfig, ScenarioError> {
         let d = ConstraintConfig {
-            barrier_rate: 0.2 * rate,
+            barrier_rate: ConstraintConfig::default().barrier_rate.min(0.5 * rate),
             ..ConstraintConfig::default()
         };
         let Some(raw) = raw else { return Ok(d) };

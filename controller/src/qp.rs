@@ -297,6 +297,18 @@ fn tolerance_at(rows: &Inequalities, i: usize, size: f64) -> f64 {
     1e-11 * (1.0 + rows.bound[i].abs() + size)
 }
 
+/// Whether c·x ≥ d holds at `x` to the solver's rounding tolerance (the row scaled to a unit
+/// normal, as [`Inequalities`] stores it): a row that fails this is one the solver would add.
+pub(crate) fn holds_to_rounding(c: &[f64; DOF], d: f64, x: &[f64; DOF]) -> bool {
+    let norm = libm::sqrt(dot(c, c));
+    if !(norm > 0.0) {
+        return d <= 0.0 || !d.is_finite();
+    }
+    let inverse = 1.0 / norm;
+    let slack = (dot(c, x) - d) * inverse;
+    !(slack < -1e-11 * (1.0 + (d * inverse).abs() + size(x)))
+}
+
 /// max |x_k|.
 #[inline]
 fn size(x: &[f64; DOF]) -> f64 {

@@ -31,7 +31,7 @@
 //! the paper's perpendicular projection would leave it and `infeasible` is set. Never NaN.
 
 use crate::model::{DOF, JointLimits, ModelParameters, ZmpCoefficients, dot};
-use crate::qp::{Inequalities, QpError, Weight, solve_on_active_set, solve_qp};
+use crate::qp::{Inequalities, QpError, Weight, holds_to_rounding, solve_on_active_set, solve_qp};
 
 /// Number of rows of the constraint block.
 pub const CONSTRAINT_ROWS: usize = 31;
@@ -460,8 +460,13 @@ pub fn constrained_ctrl(
     let (slack, loads) = slacks(inputs, config, dw);
     let mut violated = 0u32;
     for (i, s) in slack.iter().enumerate() {
+        // a negative slack is confirmed on its row at the solver's tolerance: rows at their
+        // bound to rounding (a swing foot at rest on the floor) are no violation
         if *s < 0.0 {
-            violated |= 1 << i;
+            let (c, d) = constraint_row(inputs, config, i);
+            if !holds_to_rounding(&c, d, dw) {
+                violated |= 1 << i;
+            }
         }
     }
     let mut out = ConstrainedControl {

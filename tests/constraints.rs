@@ -318,3 +318,32 @@ fn the_warm_start_gives_the_cold_answer() {
         assert!(warm_hits > 300, "{warm_hits} warm starts");
     }
 }
+
+/// Regression: a swing foot at rest on the floor (sole height and rate 0, a requested sole
+/// acceleration of rounding size) is no violation — the quick check's negative slack is
+/// confirmed on its row at the solver's tolerance — so the block runs no QP. Before, 870 of
+/// the default walk's ticks ran one for nothing, most of them standing.
+#[test]
+fn a_swing_foot_at_rest_on_the_floor_is_no_violation() {
+    let config = ConstraintConfig::default();
+    let model: &dyn BipedModel = &controller::models::paper::Paper;
+    let mut rng = Rng(17);
+    let mut flagged = 0;
+    for _ in 0..200 {
+        let x = rng.uniform(-0.05, 0.05);
+        let Some(q) = controller::standing_pose(model, [x, 0.88], 0.05, 0.0) else {
+            continue;
+        };
+        let case = Case::new(model, q, [0.0; DOF]);
+        // the accelerations that hold the robot still, to rounding: a tiny random ω̇
+        let dw = rng.six(-1e-13, 1e-13);
+        let (quick, _) = slacks(&case.inputs(model), &config, &dw);
+        flagged += usize::from(quick[29] < 0.0 || quick[30] < 0.0);
+        let out = constrained_ctrl(&case.inputs(model), &config, &dw, 0);
+        assert_eq!(out.violated & (0b11 << 29), 0, "{:?}", &quick[29..]);
+    }
+    assert!(
+        flagged > 20,
+        "only {flagged} states with a negative sole slack"
+    );
+}

@@ -460,9 +460,11 @@ pub fn constrained_ctrl(
     let (slack, loads) = slacks(inputs, config, dw);
     let mut violated = 0u32;
     for (i, s) in slack.iter().enumerate() {
-        // a negative slack is confirmed on its row at the solver's tolerance: rows at their
-        // bound to rounding (a swing foot at rest on the floor) are no violation
-        if *s < 0.0 {
+        // a negative slack is a violation only beyond 1e-9 of the row's own unit (N, N m,
+        // m/s², rad/s²: physically nothing) and beyond the solver's tolerance on its row: rows
+        // at their bound to rounding (a swing foot at rest on the floor, its height's rounding
+        // amplified by λ²) are no violation
+        if *s < -1e-9 {
             let (c, d) = constraint_row(inputs, config, i);
             if !holds_to_rounding(&c, d, dw) {
                 violated |= 1 << i;

@@ -195,9 +195,9 @@ pub struct ConstraintInputs<'a> {
     pub footprint: [f64; 2],
 }
 
-/// The rows c·ω̇ ≥ d of the block in their physical units (not yet scaled to unit normals):
-/// checking them costs no division, and the QP's [`Inequalities`] are built only when one is
-/// violated.
+/// The rows c·ω̇ ≥ d of the block in their physical units (not yet scaled to unit normals),
+/// built only when the quick check ([`slacks`]) finds a violation and the warm start fails;
+/// [`ConstraintRows::inequalities`] scales them for the QP.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ConstraintRows {
     /// c_i, in the fixed order of the module docs.
@@ -207,20 +207,6 @@ pub struct ConstraintRows {
 }
 
 impl ConstraintRows {
-    /// Bit i set: row i is violated at `x` (beyond rounding, 1e-12 of |c·x| + |d|). A row with a
-    /// non-finite entry never counts as violated.
-    pub fn violated(&self, x: &[f64; DOF]) -> u32 {
-        let mut mask = 0;
-        for i in 0..CONSTRAINT_ROWS {
-            let cx = dot(&self.normal[i], x);
-            let d = self.bound[i];
-            if cx - d < -1e-12 * (cx.abs() + d.abs()) {
-                mask |= 1 << i;
-            }
-        }
-        mask
-    }
-
     /// The rows as the QP's unit-normal [`Inequalities`], the rows of the classes in
     /// `given_up` (bit = [`RowClass`] as u8) and any non-finite row replaced by rows that hold.
     pub fn inequalities(&self, given_up: u8) -> Inequalities {

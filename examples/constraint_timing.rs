@@ -22,7 +22,7 @@ fn main() {
     let p = model.parameters();
     let margin = scenario.controller.zmp_margin;
     let footprint = [p.footprint_min + margin, p.footprint_max - margin];
-    let config = scenario.controller.constraints;
+    let set = controller::ConstraintSet::new(&scenario.controller.constraints, p);
     let (mut free, mut active) = (Vec::new(), Vec::new());
     let mut hint = 0;
     let mut most_rows = 0;
@@ -38,7 +38,6 @@ fn main() {
             jacobian: &terms.jacobian,
             task: &task,
             task_bias: &terms.task_bias,
-            model: p,
             footprint,
         };
         let mut best = f64::INFINITY;
@@ -47,14 +46,14 @@ fn main() {
             for _ in 0..repeats {
                 black_box(constrained_ctrl(
                     black_box(&inputs),
-                    &config,
+                    &set,
                     black_box(&r.requested),
                     hint,
                 ));
             }
             best = best.min(t.elapsed().as_secs_f64() / repeats as f64);
         }
-        let c = constrained_ctrl(&inputs, &config, &r.requested, hint);
+        let c = constrained_ctrl(&inputs, &set, &r.requested, hint);
         hint = c.active;
         most_rows = most_rows.max(c.active.count_ones());
         if c.violated == 0 {

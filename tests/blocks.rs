@@ -5,9 +5,9 @@ mod common;
 
 use common::{Rng, models};
 use controller::inverse_dynamics;
-use controller::joint_accelerations;
 use controller::{DOF, Trig};
 use controller::{Projection, nonlinear_ctrl};
+use controller::{TaskJacobianInverse, joint_accelerations};
 use simulation::{JointState, forward_dynamics};
 
 /// Each projection operator lands exactly on the ZMP-plane of the violated margin.
@@ -160,6 +160,63 @@ fn acceleration_inverse_kinematics_solves_and_stays_bounded_at_singularity() {
             "{:?}",
             ik.dw
         );
+    }
+}
+
+/// J⁻¹ by the block structure (the constraint block's weight): J x = r and Jᵀ y = c with J
+/// the finite-difference Jacobian of this test's own body-by-body task coordinates, J⁻¹ J = I
+/// with the generated J; and no inverse at a straight knee.
+#[test]
+fn the_structured_jacobian_inverse_inverts_the_finite_difference_jacobian() {
+    let mut rng = Rng(37);
+    for model in models() {
+        let p = model.parameters();
+        for _ in 0..200 {
+            let mut q = rng.six(-0.8, 0.8);
+            q[1] = rng.uniform(0.2, 1.2);
+            q[4] = -rng.uniform(0.2, 1.2);
+            let h = 1e-6;
+            let mut fd = [[0.0; DOF]; DOF];
+            for c in 0..DOF {
+                let (mut a, mut b) = (q, q);
+                a[c] += h;
+                b[c] -= h;
+                let (ta, tb) = (common::task(p, &a), common::task(p, &b));
+                for r in 0..DOF {
+                    fd[r][c] = (ta[r] - tb[r]) / (2.0 * h);
+                }
+            }
+            let j = model.task_jacobian(&Trig::new(&q));
+            let inverse = TaskJacobianInverse::new(&j).expect("bent knees");
+            let (r, c) = (rng.six(-5.0, 5.0), rng.six(-5.0, 5.0));
+            let (x, y) = (inverse.solve(&r), inverse.solve_transposed(&c));
+            for i in 0..DOF {
+                let jx: f64 = (0..DOF).map(|k| fd[i][k] * x[k]).sum();
+                let jty: f64 = (0..DOF).map(|k| fd[k][i] * y[k]).sum();
+                let scale = 1.0 + x.iter().chain(&y).map(|v| v.abs()).fold(0.0, f64::max);
+                assert!(
+                    (jx - r[i]).abs() < 1e-7 * scale,
+                    "J x row {i}: {jx} vs {}",
+                    r[i]
+                );
+                assert!(
+                    (jty - c[i]).abs() < 1e-7 * scale,
+                    "Jᵀ y row {i}: {jty} vs {}",
+                    c[i]
+                );
+            }
+            let m = inverse.matrix();
+            for i in 0..DOF {
+                for k in 0..DOF {
+                    let v: f64 = (0..DOF).map(|l| m[i][l] * j[l][k]).sum();
+                    let want = if i == k { 1.0 } else { 0.0 };
+                    assert!((v - want).abs() < 1e-10, "(J⁻¹J)[{i}][{k}] = {v}");
+                }
+            }
+        }
+        let straight = [0.1, 0.0, -0.1, 0.2, 0.0, -0.2];
+        let j = model.task_jacobian(&Trig::new(&straight));
+        assert!(TaskJacobianInverse::new(&j).is_none());
     }
 }
 

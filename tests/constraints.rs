@@ -8,10 +8,15 @@ mod common;
 
 use common::{Rng, models};
 use controller::{
-    BipedModel, CONSTRAINT_ROWS, ConstraintConfig, ConstraintInputs, DOF, JointLimits, Projection,
-    TaskState, TickTerms, Trig, Weighting, constrained_ctrl, constraint_rows, forward_kinematics,
-    inverse_dynamics, nonlinear_ctrl, slacks,
+    BipedModel, CONSTRAINT_ROWS, ConstraintConfig, ConstraintInputs, ConstraintSet, DOF,
+    JointLimits, Projection, TaskState, TickTerms, Trig, Weighting, constrained_ctrl,
+    constraint_rows, forward_kinematics, inverse_dynamics, nonlinear_ctrl, slacks,
 };
+
+/// The prepared rows of `config` for `model`.
+fn rows_of(model: &dyn BipedModel, config: &ConstraintConfig) -> ConstraintSet {
+    ConstraintSet::new(config, model.parameters())
+}
 
 /// The state and terms one test case needs.
 struct Case {
@@ -35,7 +40,7 @@ impl Case {
         }
     }
 
-    fn inputs<'a>(&'a self, model: &'a dyn BipedModel) -> ConstraintInputs<'a> {
+    fn inputs<'a>(&'a self, _model: &'a dyn BipedModel) -> ConstraintInputs<'a> {
         ConstraintInputs {
             q: &self.q,
             w: &self.w,
@@ -45,7 +50,6 @@ impl Case {
             jacobian: &self.terms.jacobian,
             task: &self.task,
             task_bias: &self.terms.task_bias,
-            model: model.parameters(),
             footprint: self.footprint,
         }
     }
@@ -57,7 +61,7 @@ impl Case {
         dw: &[f64; DOF],
     ) -> controller::ConstrainedControl {
         let inputs = self.inputs(model);
-        constrained_ctrl(&inputs, config, dw, 0)
+        constrained_ctrl(&inputs, &rows_of(model, config), dw, 0)
     }
 }
 
@@ -107,6 +111,113 @@ fn with_only_the_zmp_rows_and_w_identity_the_solution_is_the_papers_point_b() {
         }
         assert!(compared > 300, "only {compared} active projections");
     }
+}
+
+/// The default weighting (task space, W = Jᵀ D J): the block's answer satisfies the optimality
+/// conditions of that W built here from the generated J, W (ω̇* − ω̇_des) = Σ λ_i c_i over the
+/// active rows with λ_i ≥ 0 and each active row at its bound — independent of the structured
+/// factor J⁻¹ D^(−1/2) the block solves with.
+#[test]
+fn the_task_weighting_answer_is_optimal_for_jt_d_j() {
+    let config = ConstraintConfig::default();
+    let Weighting::Task(d) = config.weighting else {
+        panic!("the default weighting is in task space");
+    };
+    let mut rng = Rng(43);
+    for model in models() {
+        let mut checked = 0;
+        for _ in 0..3000 {
+            let mut q = rng.six(-0.3, 0.3);
+            q[1] = rng.uniform(0.2, 1.0);
+            q[4] = -rng.uniform(0.2, 1.0);
+            let case = Case::new(model, q, rng.six(-1.0, 1.0));
+            let dw = rng.six(-20.0, 20.0);
+            let out = case.solve(model, &config, &dw);
+            if out.relaxed != 0 || out.active == 0 {
+                continue;
+            }
+            let j = &case.terms.jacobian;
+            let w: Vec<Vec<f64>> = (0..DOF)
+                .map(|i| {
+                    (0..DOF)
+                        .map(|k| (0..DOF).map(|r| j[r][i] * d[r] * j[r][k]).sum())
+                        .collect()
+                })
+                .collect();
+            let step: Vec<f64> = (0..DOF).map(|k| out.dw[k] - dw[k]).collect();
+            let g: Vec<f64> = (0..DOF)
+                .map(|i| (0..DOF).map(|k| w[i][k] * step[k]).sum())
+                .collect();
+            let rows = constraint_rows(&case.inputs(model), &rows_of(model, &config));
+            let active: Vec<usize> = (0..CONSTRAINT_ROWS)
+                .filter(|i| out.active & (1 << i) != 0)
+                .collect();
+            // least squares g = Cᵀ λ by the normal equations (C Cᵀ) λ = C g
+            let n = active.len();
+            let c = |a: usize| &rows.normal[active[a]];
+            let mut system: Vec<Vec<f64>> = (0..n)
+                .map(|a| {
+                    let mut r: Vec<f64> = (0..n)
+                        .map(|b| (0..DOF).map(|k| c(a)[k] * c(b)[k]).sum())
+                        .collect();
+                    r.push((0..DOF).map(|k| c(a)[k] * g[k]).sum());
+                    r
+                })
+                .collect();
+            let Some(lambda) = solve_linear(&mut system) else {
+                continue; // dependent active rows: multipliers not unique
+            };
+            let size = 1.0 + g.iter().map(|v| v.abs()).fold(0.0, f64::max);
+            for k in 0..DOF {
+                let ct: f64 = (0..n).map(|a| c(a)[k] * lambda[a]).sum();
+                assert!(
+                    (g[k] - ct).abs() < 1e-6 * size,
+                    "stationarity {k}: {} vs {ct}",
+                    g[k]
+                );
+            }
+            for a in 0..n {
+                let norm = c(a).iter().map(|v| v * v).sum::<f64>().sqrt();
+                assert!(
+                    lambda[a] * norm >= -1e-6 * size,
+                    "λ = {} on row {}",
+                    lambda[a],
+                    active[a]
+                );
+                let slack: f64 =
+                    (0..DOF).map(|k| c(a)[k] * out.dw[k]).sum::<f64>() - rows.bound[active[a]];
+                assert!(slack.abs() < 1e-8 * (norm * (1.0 + size) + rows.bound[active[a]].abs()));
+            }
+            checked += 1;
+        }
+        assert!(checked > 300, "only {checked} answers with active rows");
+    }
+}
+
+/// Gaussian elimination with partial pivoting on an augmented n × (n+1) system; `None` when
+/// (nearly) singular.
+fn solve_linear(k: &mut [Vec<f64>]) -> Option<Vec<f64>> {
+    let n = k.len();
+    let scale = k.iter().flatten().fold(0.0f64, |m, v| m.max(v.abs()));
+    for col in 0..n {
+        let p = (col..n).max_by(|&a, &b| k[a][col].abs().total_cmp(&k[b][col].abs()))?;
+        if k[p][col].abs() <= 1e-10 * scale {
+            return None;
+        }
+        k.swap(col, p);
+        for r in col + 1..n {
+            let f = k[r][col] / k[col][col];
+            for c in col..=n {
+                k[r][c] -= f * k[col][c];
+            }
+        }
+    }
+    let mut x = vec![0.0; n];
+    for r in (0..n).rev() {
+        let s: f64 = (r + 1..n).map(|c| k[r][c] * x[c]).sum();
+        x[r] = (k[r][n] - s) / k[r][r];
+    }
+    Some(x)
 }
 
 /// Heights of the swing heel and toe at joint angles `q`, from the generated body points.
@@ -245,8 +356,8 @@ fn the_quick_check_and_the_rows_agree() {
             let case = Case::new(model, rng.six(-0.5, 0.5), rng.six(-2.0, 2.0));
             let dw = rng.six(-20.0, 20.0);
             let inputs = case.inputs(model);
-            let (quick, _) = slacks(&inputs, &config, &dw);
-            let rows = constraint_rows(&inputs, &config);
+            let (quick, _) = slacks(&inputs, &rows_of(model, &config), &dw);
+            let rows = constraint_rows(&inputs, &rows_of(model, &config));
             for i in 0..CONSTRAINT_ROWS {
                 let c = &rows.normal[i];
                 let slack: f64 = (0..DOF).map(|k| c[k] * dw[k]).sum::<f64>() - rows.bound[i];
@@ -278,7 +389,7 @@ fn the_warm_start_gives_the_cold_answer() {
             let case = Case::new(model, q, rng.six(-1.0, 1.0));
             let dw = rng.six(-20.0, 20.0);
             let inputs = case.inputs(model);
-            let cold = constrained_ctrl(&inputs, &config, &dw, 0);
+            let cold = constrained_ctrl(&inputs, &rows_of(model, &config), &dw, 0);
             if cold.relaxed != 0 || cold.active == 0 {
                 continue;
             }
@@ -290,7 +401,7 @@ fn the_warm_start_gives_the_cold_answer() {
             let wrong = (rng.uniform(0.0, 1.0) * (1u64 << 31) as f64) as u32;
             // the inactive row nearest to binding: made an equality, it is feasible but pulls
             // ω̇ with a negative multiplier (the warm start must see it is not optimal)
-            let rows = constraint_rows(&inputs, &config);
+            let rows = constraint_rows(&inputs, &rows_of(model, &config));
             let nearest = (0..CONSTRAINT_ROWS)
                 .filter(|i| cold.active & (1 << i) == 0)
                 .min_by(|&a, &b| {
@@ -303,7 +414,7 @@ fn the_warm_start_gives_the_cold_answer() {
                 })
                 .unwrap();
             for hint in [cold.active, wrong, cold.active | 1 << nearest] {
-                let warm = constrained_ctrl(&inputs, &config, &dw, hint);
+                let warm = constrained_ctrl(&inputs, &rows_of(model, &config), &dw, hint);
                 warm_hits += usize::from(hint == cold.active);
                 for k in 0..DOF {
                     assert!(
@@ -337,9 +448,9 @@ fn a_swing_foot_at_rest_on_the_floor_is_no_violation() {
         let case = Case::new(model, q, [0.0; DOF]);
         // the accelerations that hold the robot still, to rounding: a tiny random ω̇
         let dw = rng.six(-1e-13, 1e-13);
-        let (quick, _) = slacks(&case.inputs(model), &config, &dw);
+        let (quick, _) = slacks(&case.inputs(model), &rows_of(model, &config), &dw);
         flagged += usize::from(quick[29] < 0.0 || quick[30] < 0.0);
-        let out = constrained_ctrl(&case.inputs(model), &config, &dw, 0);
+        let out = constrained_ctrl(&case.inputs(model), &rows_of(model, &config), &dw, 0);
         assert_eq!(out.violated & (0b11 << 29), 0, "{:?}", &quick[29..]);
     }
     assert!(

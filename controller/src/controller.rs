@@ -12,7 +12,7 @@
 //! next step.
 
 use crate::blocks::constraints::{
-    ConstrainedControl, ConstraintConfig, ConstraintInputs, constrained_ctrl,
+    ConstrainedControl, ConstraintConfig, ConstraintInputs, ConstraintSet, constrained_ctrl,
 };
 use crate::blocks::ctrl::{DT_MIN, Horizon};
 use crate::blocks::forward_kinematics::{TaskState, forward_kinematics};
@@ -104,6 +104,8 @@ pub struct Controller<'m, M: BipedModel + ?Sized> {
     config: ControllerConfig,
     plan: StepPlan,
     next_task: TaskParameters,
+    /// The constraint block's rows, prepared from the settings and the model's limits.
+    constraints: ConstraintSet,
     /// The constraint block's active rows at the last tick (its warm start).
     last_active: core::cell::Cell<u32>,
 }
@@ -123,6 +125,7 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
                 standing: false,
             },
             next_task: task,
+            constraints: ConstraintSet::new(&config.constraints, model.parameters()),
             last_active: core::cell::Cell::new(0),
         };
         c.plan_step(t, 0, false);
@@ -280,15 +283,9 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
             jacobian: &terms.jacobian,
             task,
             task_bias: &terms.task_bias,
-            model: self.model.parameters(),
             footprint,
         };
-        let c = constrained_ctrl(
-            &inputs,
-            &self.config.constraints,
-            dw,
-            self.last_active.get(),
-        );
+        let c = constrained_ctrl(&inputs, &self.constraints, dw, self.last_active.get());
         self.last_active.set(c.active);
         let out = zmp(c.loads.moment, c.loads.vertical);
         let zmp = ZmpControl {

@@ -48,8 +48,8 @@ mod qp;
 mod trig;
 
 pub use blocks::constraints::{
-    CONSTRAINT_ROWS, ConstrainedControl, ConstraintConfig, ConstraintInputs, ConstraintRows, Loads,
-    RowClass, Weighting, constrained_ctrl, constraint_rows, slacks,
+    CONSTRAINT_ROWS, ConstrainedControl, ConstraintConfig, ConstraintInputs, ConstraintRows,
+    ConstraintSet, Loads, RowClass, Weighting, constrained_ctrl, constraint_rows, slacks,
 };
 pub use blocks::ctrl::{DT_MIN, Horizon, time_law};
 pub use blocks::forward_kinematics::{TASK_COLUMNS, TaskState, forward_kinematics};
@@ -58,7 +58,9 @@ pub use blocks::geometric_parameters::{
     leg_angles, standing_pose,
 };
 pub use blocks::inverse_dynamics::inverse_dynamics;
-pub use blocks::inverse_kinematics::{EPSILON, JointAccelerations, joint_accelerations, sigma_min};
+pub use blocks::inverse_kinematics::{
+    EPSILON, JointAccelerations, TaskJacobianInverse, joint_accelerations, sigma_min,
+};
 pub use blocks::nonlinear_ctrl::{Projection, ZmpControl, nonlinear_ctrl};
 pub use controller::{Controller, ControllerConfig, StepPlan, Tick};
 pub use model::{
@@ -66,5 +68,8 @@ pub use model::{
     ModelParameters, SegmentParameters, TickTerms, Trig, VerticalReaction, ZmpCoefficients,
     absolute, dot, relative, zmp,
 };
-pub use qp::{Inequalities, MAX_ROWS, QpError, QpSolution, Weight, solve_on_active_set, solve_qp};
+pub use qp::{
+    Inequalities, InverseFactor, MAX_ROWS, QpError, QpSolution, Weight, solve_on_active_set,
+    solve_qp,
+};
 pub use trig::{sin_cos, sin_cos_n};

@@ -114,6 +114,16 @@ impl Weight {
         ],
     };
 
+    /// The weight W with W⁻¹ = M Mᵀ for an invertible `m`, or `None` when `m` is not finite.
+    /// The solver starts from any such factor (Goldfarb–Idnani need J₀ J₀ᵀ = W⁻¹; L⁻ᵀ is one):
+    /// for W = Jᵀ D J it is J⁻¹ D^(−1/2), with no factorisation. `m` must be invertible (W
+    /// positive definite); the caller knows.
+    pub fn from_inverse_factor(m: [[f64; DOF]; DOF]) -> Option<Weight> {
+        // v · 0 is 0 for finite v and NaN for ±∞ and NaN: one sum tests all 36 entries
+        let zero = m.iter().flatten().fold(0.0, |s, v| s + v * 0.0);
+        (zero == 0.0).then_some(Weight { inverse_factor: m })
+    }
+
     /// The weight of a symmetric matrix `w` (only its lower triangle is read), or `None` when
     /// it is not positive definite to working precision (a pivot ≤ 1e-14 of the largest
     /// diagonal entry) or not finite.
@@ -143,6 +153,29 @@ impl Weight {
             .iter()
             .all(|r: &[f64; DOF]| r.iter().all(|v| v.is_finite()))
             .then_some(Weight { inverse_factor })
+    }
+}
+
+/// A factor J₀ of the inverse weight, W⁻¹ = J₀ J₀ᵀ, applied to vectors without forming it
+/// (for W = Jᵀ D J, J₀ = J⁻¹ D^(−1/2) by J's structure). [`solve_on_active_set`] needs only these
+/// two products.
+pub trait InverseFactor {
+    /// J₀ v.
+    fn apply(&self, v: &[f64; DOF]) -> [f64; DOF];
+    /// J₀ᵀ c.
+    fn apply_transposed(&self, c: &[f64; DOF]) -> [f64; DOF];
+}
+
+impl InverseFactor for Weight {
+    #[inline]
+    fn apply(&self, v: &[f64; DOF]) -> [f64; DOF] {
+        core::array::from_fn(|i| dot(&self.inverse_factor[i], v))
+    }
+
+    #[inline]
+    fn apply_transposed(&self, c: &[f64; DOF]) -> [f64; DOF] {
+        let j = &self.inverse_factor;
+        core::array::from_fn(|k| (0..DOF).fold(0.0, |s, i| s + j[i][k] * c[i]))
     }
 }
 
@@ -304,9 +337,8 @@ pub(crate) fn holds_to_rounding(c: &[f64; DOF], d: f64, x: &[f64; DOF]) -> bool 
     if !(norm > 0.0) {
         return d <= 0.0 || !d.is_finite();
     }
-    let inverse = 1.0 / norm;
-    let slack = (dot(c, x) - d) * inverse;
-    !(slack < -1e-11 * (1.0 + (d * inverse).abs() + size(x)))
+    // the unit-normal test slack/‖c‖ < −1e-11 (1 + |d|/‖c‖ + max|x|), multiplied by ‖c‖
+    !(dot(c, x) - d < -1e-11 * (norm + d.abs() + norm * size(x)))
 }
 
 /// max |x_k|.
@@ -443,74 +475,74 @@ pub fn solve_qp(
     })
 }
 
-/// The minimiser of ½ (x − `target`)ᵀ W (x − `target`) subject to c_i·x = d_i for the rows in
-/// `active` (a bit set of indices into `normals` and `bounds`, at most six rows; the rows need
-/// not be unit length), and whether its multipliers are all ≥ 0.
+/// The minimiser of ½ (x − `target`)ᵀ W (x − `target`) subject to c_i·x = d_i for every row
+/// given (`normals` and `bounds`, at most six rows, not necessarily unit length), and whether
+/// its multipliers are all ≥ 0. W is given by a factor of its inverse (`factor`: a [`Weight`],
+/// or any [`InverseFactor`]).
 ///
-/// With `active` the active set of the inequality problem, this is its solution: the warm start
-/// of a tick whose active set did not change. `None` when the rows are (nearly) dependent or
-/// more than six. The caller checks the other rows at x.
-pub fn solve_on_active_set(
-    weight: &Weight,
+/// With the rows of the inequality problem's active set, this is its solution: the warm start
+/// of a tick whose active set did not change. `None` when the rows are (nearly) dependent,
+/// more than six, or `bounds` is shorter than `normals`. The caller checks the other rows at x.
+pub fn solve_on_active_set<F: InverseFactor + ?Sized>(
+    factor: &F,
     target: &[f64; DOF],
     normals: &[[f64; DOF]],
     bounds: &[f64],
-    active: u32,
 ) -> Option<([f64; DOF], bool)> {
-    let mut rows = [0usize; DOF];
-    let mut q = 0;
-    for (i, _) in normals
-        .iter()
-        .enumerate()
-        .filter(|(i, _)| active & (1 << i) != 0)
-    {
-        if q == DOF {
-            return None;
-        }
-        rows[q] = i;
-        q += 1;
+    let q = normals.len();
+    if q > DOF || bounds.len() < q {
+        return None;
     }
-    let j = &weight.inverse_factor; // W⁻¹ = J Jᵀ
-    // g_a = Jᵀ c_a, so that C W⁻¹ Cᵀ = Gᵀ G
+    // g_a = J₀ᵀ c_a, so that C W⁻¹ Cᵀ = G Gᵀ; (G Gᵀ) λ = d − C x_d by Cholesky
     let mut g = [[0.0; DOF]; DOF];
-    for a in 0..q {
-        let c = &normals[rows[a]];
-        for k in 0..DOF {
-            g[a][k] = (0..DOF).fold(0.0, |s, i| s + j[i][k] * c[i]);
-        }
-    }
-    // (Gᵀ G) λ = d − C x_d by Cholesky
     let mut m = [[0.0; DOF]; DOF];
     let mut rhs = [0.0; DOF];
-    for a in 0..q {
+    for (a, c) in normals.iter().enumerate() {
+        g[a] = factor.apply_transposed(c);
         for b in 0..=a {
             m[a][b] = dot(&g[a], &g[b]);
         }
-        rhs[a] = bounds[rows[a]] - dot(&normals[rows[a]], target);
+        rhs[a] = bounds[a] - dot(c, target);
     }
     let lambda = cholesky_solve(&mut m, &mut rhs, q)?;
-    // x = x_d + J (Gᵀ λ)
-    let v: [f64; DOF] = core::array::from_fn(|k| (0..q).fold(0.0, |s, a| s + g[a][k] * lambda[a]));
-    let x = core::array::from_fn(|i| target[i] + dot(&j[i], &v));
-    let scale = (0..q).fold(0.0f64, |s, a| s.max(lambda[a].abs()));
-    let dual_feasible = (0..q).all(|a| lambda[a] >= -1e-12 * (1.0 + scale));
+    // x = x_d + J₀ (Gᵀ λ)
+    let mut v = [0.0; DOF];
+    for a in 0..q {
+        for k in 0..DOF {
+            v[k] += g[a][k] * lambda[a];
+        }
+    }
+    let step = factor.apply(&v);
+    let x = core::array::from_fn(|i| target[i] + step[i]);
+    let scale = lambda[..q].iter().fold(0.0f64, |s, l| s.max(l.abs()));
+    let dual_feasible = lambda[..q].iter().all(|l| *l >= -1e-12 * (1.0 + scale));
     Some((x, dual_feasible))
 }
 
 /// Solves the first `n` rows of the symmetric positive definite system `m` (lower triangle
-/// read) in place; `None` when a pivot is ≤ 1e-12 of the largest diagonal entry.
+/// read, overwritten by its Cholesky factor); `None` when a pivot is ≤ 1e-12 of the largest
+/// diagonal entry. One reciprocal per pivot; the substitutions multiply.
 fn cholesky_solve(m: &mut [[f64; DOF]; DOF], b: &mut [f64; DOF], n: usize) -> Option<[f64; DOF]> {
-    let scale = (0..n).fold(0.0f64, |s, i| s.max(m[i][i]));
-    if !cholesky(m, n, 1e-12 * scale) {
-        return None;
+    let floor = 1e-12 * (0..n).fold(0.0f64, |s, i| s.max(m[i][i]));
+    let mut inverse = [0.0; DOF];
+    for i in 0..n {
+        for k in 0..i {
+            let s = (0..k).fold(m[i][k], |s, p| s - m[i][p] * m[k][p]);
+            m[i][k] = s * inverse[k];
+        }
+        let s = (0..i).fold(m[i][i], |s, p| s - m[i][p] * m[i][p]);
+        if !(s > floor) {
+            return None;
+        }
+        inverse[i] = 1.0 / libm::sqrt(s);
     }
     for i in 0..n {
         let s = (0..i).fold(b[i], |s, p| s - m[i][p] * b[p]);
-        b[i] = s / m[i][i];
+        b[i] = s * inverse[i];
     }
     for i in (0..n).rev() {
         let s = (i + 1..n).fold(b[i], |s, p| s - m[p][i] * b[p]);
-        b[i] = s / m[i][i];
+        b[i] = s * inverse[i];
     }
     Some(*b)
 }

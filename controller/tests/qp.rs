@@ -9,7 +9,9 @@ use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
     DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus,
 };
-use controller::{DOF, Inequalities, MAX_ROWS, QpError, QpSolution, Weight, solve_qp};
+use controller::{
+    DOF, Inequalities, MAX_ROWS, QpError, QpSolution, Weight, solve_on_active_set, solve_qp,
+};
 
 /// splitmix64: a seeded, dependency-free generator for the random problems.
 struct Rng(u64);
@@ -275,6 +277,114 @@ fn the_previous_active_set_as_hint_changes_the_path_not_the_answer() {
         let misled = problem.solve(noise).unwrap();
         assert!(max_difference(&cold.x, &misled.x) < 1e-9 * (1.0 + norm(&cold.x)));
     }
+}
+
+/// The warm start's equality solve: on the solver's active set it gives the solver's answer
+/// with multipliers ≥ 0; on that set plus a row inactive at the optimum it is never accepted
+/// (a multiplier < 0, or a row violated at its point) — the acceptance rule of the warm start.
+#[test]
+fn the_equality_solve_on_the_active_set_is_the_answer_and_only_there() {
+    let mut rng = Rng(11);
+    let (mut on_set, mut refused) = (0, 0);
+    for _ in 0..3_000 {
+        let problem = Problem::random(&mut rng);
+        let weight = Weight::new(&problem.w).unwrap();
+        let cold = problem.solve(0).unwrap();
+        let active: Vec<usize> = cold.rows[..cold.active_len]
+            .iter()
+            .map(|&r| r as usize)
+            .collect();
+        let pick = |rows: &[usize]| -> (Vec<[f64; DOF]>, Vec<f64>) {
+            rows.iter().map(|&r| problem.rows[r]).unzip()
+        };
+        let (normals, bounds) = pick(&active);
+        let (x, dual) = solve_on_active_set(&weight, &problem.target, &normals, &bounds).unwrap();
+        assert!(dual, "multipliers < 0 on the optimal active set");
+        assert!(max_difference(&x, &cold.x) < 1e-9 * (1.0 + norm(&cold.x)));
+        on_set += 1;
+        let Some(extra) = (0..problem.rows.len()).find(|&r| {
+            let (c, d) = problem.rows[r];
+            dot(&c, &cold.x) - d > 1e-6 * norm(&c) * (1.0 + norm(&cold.x))
+        }) else {
+            continue;
+        };
+        if active.len() == DOF {
+            continue;
+        }
+        let mut more = active.clone();
+        more.push(extra);
+        let (normals, bounds) = pick(&more);
+        if let Some((x, dual)) = solve_on_active_set(&weight, &problem.target, &normals, &bounds) {
+            let holds = problem
+                .rows
+                .iter()
+                .all(|(c, d)| dot(c, &x) - d >= -1e-9 * norm(c) * (1.0 + norm(&x)));
+            assert!(!(dual && holds), "a non-optimal active set accepted");
+        }
+        refused += 1;
+    }
+    assert!(
+        on_set > 2_000 && refused > 1_000,
+        "{on_set} on the set, {refused} refused"
+    );
+}
+
+/// A weight given by a factor M of its inverse (W = (M Mᵀ)⁻¹, the constraint block's
+/// J⁻¹ D^(−1/2)) gives the answer of the same W given densely.
+#[test]
+fn a_weight_from_a_factor_of_its_inverse_is_the_same_weight() {
+    let mut rng = Rng(19);
+    for _ in 0..2_000 {
+        let problem = Problem::random(&mut rng);
+        let m: [[f64; DOF]; DOF] = core::array::from_fn(|i| {
+            let mut row = rng.vector(1.0);
+            row[i] += 3.0; // diagonally dominant: invertible
+            row
+        });
+        // W = (M Mᵀ)⁻¹ by Gauss–Jordan on M Mᵀ
+        let mmt: [[f64; DOF]; DOF] =
+            core::array::from_fn(|i| core::array::from_fn(|k| dot(&m[i], &m[k])));
+        let mut w = [[0.0; DOF]; DOF];
+        for c in 0..DOF {
+            let mut system: Vec<Vec<f64>> = (0..DOF)
+                .map(|i| {
+                    let mut r = mmt[i].to_vec();
+                    r.push(if i == c { 1.0 } else { 0.0 });
+                    r
+                })
+                .collect();
+            system.truncate(DOF);
+            let x = gauss(system).unwrap();
+            for i in 0..DOF {
+                w[i][c] = x[i];
+            }
+        }
+        let sym: [[f64; DOF]; DOF] =
+            core::array::from_fn(|i| core::array::from_fn(|k| 0.5 * (w[i][k] + w[k][i])));
+        let dense = solve_qp(
+            &Weight::new(&sym).unwrap(),
+            &problem.target,
+            &problem.inequalities(),
+            0,
+        )
+        .unwrap();
+        let factored = solve_qp(
+            &Weight::from_inverse_factor(m).unwrap(),
+            &problem.target,
+            &problem.inequalities(),
+            0,
+        )
+        .unwrap();
+        assert!(
+            max_difference(&dense.x, &factored.x) < 1e-8 * (1.0 + norm(&dense.x)),
+            "{:?} vs {:?}",
+            dense.x,
+            factored.x
+        );
+    }
+    let mut bad = [[0.0; DOF]; DOF];
+    bad[2][3] = f64::NAN;
+    assert_eq!(Weight::from_inverse_factor(bad), None);
 }
 
 /// A QP with no violated row returns its target untouched, with no active row.

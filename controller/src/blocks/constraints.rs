@@ -30,8 +30,12 @@
 //! actuator saturates whatever is asked. If even the contact rows cannot hold, ω̇ is left as
 //! the paper's perpendicular projection would leave it and `infeasible` is set. Never NaN.
 
+use crate::blocks::inverse_kinematics::TaskJacobianInverse;
 use crate::model::{DOF, JointLimits, ModelParameters, ZmpCoefficients, dot};
-use crate::qp::{Inequalities, QpError, Weight, holds_to_rounding, solve_on_active_set, solve_qp};
+use crate::qp::{
+    Inequalities, InverseFactor, QpError, Weight, holds_to_rounding, solve_on_active_set, solve_qp,
+};
+use crate::trig::{SMALL_ANGLE, sin_cos, sin_cos_small_n};
 
 /// Number of rows of the constraint block.
 pub const CONSTRAINT_ROWS: usize = 31;
@@ -77,10 +81,11 @@ impl RowClass {
 pub enum Weighting {
     /// W = I (the paper's perpendicular projection, Fig. 3).
     Joint,
-    /// W = Jᵀ D J + 10⁻⁶ tr(JᵀDJ)/6 · I: the change measured in the task accelerations (pelvis
-    /// x, y, trunk, swing ankle x, y, swing foot; D = diag of these weights): what is given up
-    /// first is the task coordinate of the smallest weight. Large swing-foot weights are the
-    /// swing-protected projection as a weighting.
+    /// W = Jᵀ D J: the change measured in the task accelerations (pelvis x, y, trunk, swing
+    /// ankle x, y, swing foot; D = diag of these weights, each > 0): what is given up first is
+    /// the task coordinate of the smallest weight. Large swing-foot weights are the
+    /// swing-protected projection as a weighting. Where J is singular to working precision (a
+    /// leg block's condition number above about 10⁸) the tick uses W = I.
     Task([f64; DOF]),
 }
 
@@ -170,7 +175,7 @@ impl Loads {
     }
 }
 
-/// The measured state and model terms the rows are built from.
+/// The measured state and model terms the rows are built from (one tick's).
 #[derive(Debug, Clone, Copy)]
 pub struct ConstraintInputs<'a> {
     /// Joint angles q, rad.
@@ -189,10 +194,52 @@ pub struct ConstraintInputs<'a> {
     pub task: &'a crate::blocks::forward_kinematics::TaskState,
     /// J̇ω, m/s², rad/s².
     pub task_bias: &'a [f64; DOF],
-    /// The model's parameters (footprint is given separately; limits and mass from here).
-    pub model: &'a ModelParameters,
     /// The footprint [x_min, x_max] the ZMP must stay in, m.
     pub footprint: [f64; 2],
+}
+
+/// The constant part of the rows, prepared once from a [`ConstraintConfig`] and the model's
+/// parameters (limits, mass, footprint): what a tick does not recompute.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ConstraintSet {
+    config: ConstraintConfig,
+    /// F_min = min_vertical · m g, N.
+    min_force: f64,
+    /// T_max of joints q1..q6, N m.
+    torque: [f64; DOF],
+    /// Anatomical ranges with the margin taken off, [a_min, a_max] per joint, rad.
+    range: [[f64; 2]; DOF],
+    /// The swing sole's heel and toe in the foot frame, m.
+    sole: [f64; 2],
+    /// D^(−1/2) of [`Weighting::Task`] (`None`: W = I).
+    task_scale: Option<[f64; DOF]>,
+}
+
+impl ConstraintSet {
+    /// The rows of `config` for the model of `model`.
+    pub fn new(config: &ConstraintConfig, model: &ModelParameters) -> ConstraintSet {
+        let limits = &model.limits;
+        ConstraintSet {
+            config: *config,
+            min_force: config.min_vertical * model.total_mass * model.gravity,
+            torque: core::array::from_fn(|k| limits.joint(k).torque),
+            range: core::array::from_fn(|k| {
+                let [lo, hi] = limits.joint(k).angle;
+                [lo + config.angle_margin, hi - config.angle_margin]
+            }),
+            sole: [model.footprint_min, model.footprint_max],
+            task_scale: match config.weighting {
+                Weighting::Joint => None,
+                // NaN or ∞ unless the weight is > 0: the tick then uses W = I
+                Weighting::Task(d) => Some(d.map(|v| 1.0 / libm::sqrt(v))),
+            },
+        }
+    }
+
+    /// The settings it was prepared from.
+    pub fn config(&self) -> &ConstraintConfig {
+        &self.config
+    }
 }
 
 /// The rows c·ω̇ ≥ d of the block in their physical units (not yet scaled to unit normals),
@@ -222,51 +269,211 @@ impl ConstraintRows {
 }
 
 /// The slacks c_i·ω̇ − d_i of the 31 rows at `dw`, computed from the physical quantities (M_O,
-/// F_y, F_x, T, the joint and sole barriers) without building the rows: the check of a tick
-/// whose request violates nothing, with the [`Loads`] it computed on the way. Equal to
-/// [`constraint_rows`]' slacks to rounding (tested); rows switched off have slack 1.
+/// F_y, F_x, T, the joint and sole barriers) without building the rows, with the [`Loads`]
+/// computed on the way. Equal to [`constraint_rows`]' slacks to rounding (tested); rows
+/// switched off have slack 1.
 pub fn slacks(
     inputs: &ConstraintInputs,
-    config: &ConstraintConfig,
+    set: &ConstraintSet,
     dw: &[f64; DOF],
 ) -> ([f64; CONSTRAINT_ROWS], Loads) {
-    let mut s = [1.0; CONSTRAINT_ROWS];
     let loads = Loads::new(inputs, dw);
-    let (moment, vertical) = (loads.moment, loads.vertical);
-    s[0] = moment - inputs.footprint[0] * vertical;
-    s[1] = inputs.footprint[1] * vertical - moment;
-    s[2] = vertical - config.min_vertical * inputs.model.total_mass * inputs.model.gravity;
-    if config.friction.is_finite() {
-        let horizontal = loads.horizontal;
-        s[3] = config.friction * vertical - horizontal;
-        s[4] = config.friction * vertical + horizontal;
-    }
-    let limits = &inputs.model.limits;
-    if config.torques {
-        for k in 0..DOF {
-            let t = loads.torques[k];
-            let t_max = limits.joint(k).torque;
-            s[5 + 2 * k] = t + t_max;
-            s[6 + 2 * k] = t_max - t;
-        }
-    }
-    let lambda = config.barrier_rate;
-    if config.joint_angles {
-        for k in 0..DOF {
-            let sign = JointLimits::anatomical_sign(k);
-            let [lo, hi] = limits.joint(k).angle;
-            let (a, rate, acc) = (sign * inputs.q[k], sign * inputs.w[k], sign * dw[k]);
-            let spring = 2.0 * lambda * rate;
-            s[17 + 2 * k] = acc + spring + lambda * lambda * (a - (lo + config.angle_margin));
-            s[18 + 2 * k] = -acc - spring + lambda * lambda * ((hi - config.angle_margin) - a);
-        }
-    }
-    if config.floor_clearance {
-        let foot = SoleKinematics::new(inputs, dw);
-        s[29] = foot.slack(inputs.model.footprint_min, lambda);
-        s[30] = foot.slack(inputs.model.footprint_max, lambda);
-    }
+    let mut s = [1.0; CONSTRAINT_ROWS];
+    TickRows::new(inputs, set).each_slack(dw, &loads, |i, v| s[i] = v);
     (s, loads)
+}
+
+/// The 31 rows c·ω̇ ≥ d of the module docs; rows of classes switched off are zero rows that
+/// always hold (c = 0, d = −1), so the bit positions never move.
+pub fn constraint_rows(inputs: &ConstraintInputs, set: &ConstraintSet) -> ConstraintRows {
+    let rows = TickRows::new(inputs, set);
+    let mut out = ConstraintRows {
+        normal: [[0.0; DOF]; CONSTRAINT_ROWS],
+        bound: [0.0; CONSTRAINT_ROWS],
+    };
+    for i in 0..CONSTRAINT_ROWS {
+        (out.normal[i], out.bound[i]) = rows.row(i);
+    }
+    out
+}
+
+/// A slack above −1e-9 of its row's own unit (N, N m, m/s², rad/s²: physically nothing) is
+/// no violation.
+const UNIT: f64 = -1e-9;
+
+/// One tick's rows: the inputs, the prepared constants and the swing foot angle's sine and
+/// cosine, computed once for every evaluation of the sole rows.
+#[derive(Clone, Copy)]
+struct TickRows<'i, 'a> {
+    inputs: &'i ConstraintInputs<'a>,
+    set: &'i ConstraintSet,
+    /// (sin θ6, cos θ6) of the swing foot's angle θ6.
+    foot: (f64, f64),
+}
+
+impl<'i, 'a> TickRows<'i, 'a> {
+    #[inline(always)]
+    fn new(inputs: &'i ConstraintInputs<'a>, set: &'i ConstraintSet) -> Self {
+        let angle = inputs.task.position[5];
+        let foot = if !set.config.floor_clearance {
+            (0.0, 1.0)
+        } else if angle.abs() <= SMALL_ANGLE {
+            // a foot near level: the short polynomials, no range reduction
+            let (s, c) = sin_cos_small_n(&[angle]);
+            (s[0], c[0])
+        } else {
+            sin_cos(angle)
+        };
+        TickRows { inputs, set, foot }
+    }
+
+    /// The smallest slack (+∞ with every class off), by four independent minima: the quick
+    /// check of a request that violates nothing, without storing the slacks (a NaN slack may
+    /// be passed over: finite input has finite slacks).
+    #[inline(always)]
+    fn lowest(&self, dw: &[f64; DOF], loads: &Loads) -> f64 {
+        let mut m = [f64::INFINITY; 4];
+        self.each_slack(dw, loads, |i, v| {
+            let k = i % 4;
+            m[k] = if v < m[k] { v } else { m[k] };
+        });
+        let (a, b) = (m[0].min(m[1]), m[2].min(m[3]));
+        a.min(b)
+    }
+
+    /// Bit i set: row i's slack at `dw` (loads `loads`) is not ≥ `bound` (below it, or NaN).
+    #[inline(always)]
+    fn below(&self, dw: &[f64; DOF], loads: &Loads, bound: f64) -> u32 {
+        let mut bits = 0u32;
+        self.each_slack(dw, loads, |i, v| {
+            if !(v >= bound) {
+                bits |= 1 << i;
+            }
+        });
+        bits
+    }
+
+    /// Calls `f(i, slack_i)` for every row i of a class switched on, in order, at `dw` (whose
+    /// loads are `loads`).
+    #[inline(always)]
+    fn each_slack(&self, dw: &[f64; DOF], loads: &Loads, mut f: impl FnMut(usize, f64)) {
+        let (inputs, set) = (self.inputs, self.set);
+        let config = &set.config;
+        let (moment, vertical) = (loads.moment, loads.vertical);
+        f(0, moment - inputs.footprint[0] * vertical);
+        f(1, inputs.footprint[1] * vertical - moment);
+        f(2, vertical - set.min_force);
+        if config.friction.is_finite() {
+            let horizontal = loads.horizontal;
+            f(3, config.friction * vertical - horizontal);
+            f(4, config.friction * vertical + horizontal);
+        }
+        if config.torques {
+            for k in 0..DOF {
+                let t = loads.torques[k];
+                f(5 + 2 * k, t + set.torque[k]);
+                f(6 + 2 * k, set.torque[k] - t);
+            }
+        }
+        let lambda = config.barrier_rate;
+        if config.joint_angles {
+            let lambda2 = lambda * lambda;
+            for k in 0..DOF {
+                // ä + 2λ ȧ = s (ω̇ + 2λ ω), a = s q
+                let sign = JointLimits::anatomical_sign(k);
+                let (a, push) = (
+                    sign * inputs.q[k],
+                    sign * (dw[k] + 2.0 * lambda * inputs.w[k]),
+                );
+                let [lo, hi] = set.range[k];
+                f(17 + 2 * k, push + lambda2 * (a - lo));
+                f(18 + 2 * k, lambda2 * (hi - a) - push);
+            }
+        }
+        if config.floor_clearance {
+            let foot = SoleKinematics::new(inputs, self.foot, dw);
+            f(29, foot.slack(set.sole[0], lambda));
+            f(30, foot.slack(set.sole[1], lambda));
+        }
+    }
+
+    /// Row `i` (0..31): (c_i, d_i) with c_i·ω̇ ≥ d_i; a row of a class switched off (or `i` ≥
+    /// 31) is (0, −1), which always holds.
+    fn row(&self, i: usize) -> ([f64; DOF], f64) {
+        let (inputs, set) = (self.inputs, self.set);
+        let config = &set.config;
+        let never = ([0.0; DOF], -1.0);
+        let z = inputs.reaction;
+        let combine = |a: f64, b: f64, u: &[f64; DOF], v: &[f64; DOF]| -> [f64; DOF] {
+            core::array::from_fn(|k| a * u[k] + b * v[k])
+        };
+        let (x_min, x_max) = (inputs.footprint[0], inputs.footprint[1]);
+        let lambda = config.barrier_rate;
+        match i {
+            // 0, 1: x_min F_y ≤ M_O ≤ x_max F_y
+            0 => (
+                combine(1.0, -x_min, &z.moment, &z.vertical),
+                x_min * z.vertical0 - z.moment0,
+            ),
+            1 => (
+                combine(x_max, -1.0, &z.vertical, &z.moment),
+                z.moment0 - x_max * z.vertical0,
+            ),
+            // 2: F_y ≥ F_min
+            2 => (z.vertical, set.min_force - z.vertical0),
+            // 3, 4: −μ F_y ≤ F_x ≤ μ F_y
+            3 | 4 if config.friction.is_finite() => {
+                let (mu, side) = (config.friction, if i == 3 { -1.0 } else { 1.0 });
+                (
+                    combine(mu, side, &z.vertical, &z.horizontal),
+                    -side * z.horizontal0 - mu * z.vertical0,
+                )
+            }
+            // 5 + 2k, 6 + 2k: −T_max ≤ M_k·ω̇ − f_k ≤ T_max
+            5..17 if config.torques => {
+                let k = (i - 5) / 2;
+                let t_max = set.torque[k];
+                if (i - 5).is_multiple_of(2) {
+                    (inputs.mass[k], inputs.forces[k] - t_max)
+                } else {
+                    (inputs.mass[k].map(|v| -v), -inputs.forces[k] - t_max)
+                }
+            }
+            // 17 + 2k, 18 + 2k: second-order barriers on a = s q_k
+            17..29 if config.joint_angles => {
+                let k = (i - 17) / 2;
+                let s = JointLimits::anatomical_sign(k);
+                let [lo, hi] = set.range[k];
+                let (a, rate) = (s * inputs.q[k], s * inputs.w[k]);
+                let mut e = [0.0; DOF];
+                if (i - 17).is_multiple_of(2) {
+                    e[k] = s; // ä = s ω̇_k
+                    (e, -2.0 * lambda * rate - lambda * lambda * (a - lo))
+                } else {
+                    e[k] = -s;
+                    (e, 2.0 * lambda * rate - lambda * lambda * (hi - a))
+                }
+            }
+            // 29, 30: heel and toe heights h ≥ 0
+            29 | 30 if config.floor_clearance => self.sole_row(set.sole[i - 29]),
+            _ => never,
+        }
+    }
+
+    /// The barrier row ḧ ≥ −2λ ḣ − λ² h of the swing-foot sole point at `x` (foot frame, m).
+    fn sole_row(&self, x: f64) -> ([f64; DOF], f64) {
+        let inputs = self.inputs;
+        let lambda = self.set.config.barrier_rate;
+        let (p, v) = (&inputs.task.position, &inputs.task.velocity);
+        let (s, c) = self.foot;
+        let h = p[4] + x * s;
+        let h_rate = v[4] + x * c * v[5];
+        let j = inputs.jacobian;
+        // ḧ = (J_4 + x cos θ6 J_5)·ω̇ + bias_4 + x cos θ6 bias_5 − x sin θ6 θ̇6²
+        let row = core::array::from_fn(|k| j[4][k] + x * c * j[5][k]);
+        let offset = inputs.task_bias[4] + x * c * inputs.task_bias[5] - x * s * v[5] * v[5];
+        (row, -2.0 * lambda * h_rate - lambda * lambda * h - offset)
+    }
 }
 
 /// The swing foot's height terms at one tick, for the slacks of the sole rows.
@@ -279,9 +486,9 @@ struct SoleKinematics {
 }
 
 impl SoleKinematics {
-    fn new(inputs: &ConstraintInputs, dw: &[f64; DOF]) -> SoleKinematics {
+    #[inline(always)]
+    fn new(inputs: &ConstraintInputs, (sin, cos): (f64, f64), dw: &[f64; DOF]) -> SoleKinematics {
         let (p, v) = (&inputs.task.position, &inputs.task.velocity);
-        let (sin, cos) = crate::trig::sin_cos(p[5]);
         let j = inputs.jacobian;
         SoleKinematics {
             sin,
@@ -292,6 +499,7 @@ impl SoleKinematics {
     }
 
     /// ḧ + 2λ ḣ + λ² h of the sole point at `x` (foot frame, m).
+    #[inline(always)]
     fn slack(&self, x: f64, lambda: f64) -> f64 {
         let h = self.y[0] + x * self.sin;
         let rate = self.y[1] + x * self.cos * self.angle[0];
@@ -301,136 +509,59 @@ impl SoleKinematics {
     }
 }
 
-/// The 31 rows c·ω̇ ≥ d of the module docs; rows of classes switched off are zero rows that
-/// always hold (c = 0, d = −1), so the bit positions never move.
-pub fn constraint_rows(inputs: &ConstraintInputs, config: &ConstraintConfig) -> ConstraintRows {
-    let mut rows = ConstraintRows {
-        normal: [[0.0; DOF]; CONSTRAINT_ROWS],
-        bound: [0.0; CONSTRAINT_ROWS],
-    };
-    for i in 0..CONSTRAINT_ROWS {
-        (rows.normal[i], rows.bound[i]) = constraint_row(inputs, config, i);
-    }
-    rows
+/// The weight W of [`Weighting`] at one tick, as the factor J₀ = J⁻¹ D^(−1/2) of W⁻¹ =
+/// (Jᵀ D J)⁻¹ applied by J's block structure ([`Weighting::Task`]), or W = I ([`Weighting::Joint`],
+/// and where J is singular to working precision or a weight is not positive).
+#[derive(Debug, Clone, Copy)]
+enum Metric<'a> {
+    Identity,
+    Task(TaskJacobianInverse<'a>, [f64; DOF]),
 }
 
-/// Row `i` (0..31) of [`constraint_rows`]: (c_i, d_i) with c_i·ω̇ ≥ d_i; a row of a class
-/// switched off is (0, −1), which always holds.
-pub fn constraint_row(
-    inputs: &ConstraintInputs,
-    config: &ConstraintConfig,
-    i: usize,
-) -> ([f64; DOF], f64) {
-    let never = ([0.0; DOF], -1.0);
-    let z = inputs.reaction;
-    let combine = |a: f64, b: f64, u: &[f64; DOF], v: &[f64; DOF]| -> [f64; DOF] {
-        core::array::from_fn(|k| a * u[k] + b * v[k])
-    };
-    let (x_min, x_max) = (inputs.footprint[0], inputs.footprint[1]);
-    let limits: &JointLimits = &inputs.model.limits;
-    let (lambda, margin) = (config.barrier_rate, config.angle_margin);
-    match i {
-        // 0, 1: x_min F_y ≤ M_O ≤ x_max F_y
-        0 => (
-            combine(1.0, -x_min, &z.moment, &z.vertical),
-            x_min * z.vertical0 - z.moment0,
-        ),
-        1 => (
-            combine(x_max, -1.0, &z.vertical, &z.moment),
-            z.moment0 - x_max * z.vertical0,
-        ),
-        // 2: F_y ≥ F_min
-        2 => {
-            let weight = inputs.model.total_mass * inputs.model.gravity;
-            (z.vertical, config.min_vertical * weight - z.vertical0)
+impl<'a> Metric<'a> {
+    fn new(set: &ConstraintSet, jacobian: &'a [[f64; DOF]; DOF]) -> Metric<'a> {
+        match (set.task_scale, TaskJacobianInverse::new(jacobian)) {
+            (Some(scale), Some(inverse)) if scale.iter().all(|v| v.is_finite()) => {
+                Metric::Task(inverse, scale)
+            }
+            _ => Metric::Identity,
         }
-        // 3, 4: −μ F_y ≤ F_x ≤ μ F_y
-        3 | 4 if config.friction.is_finite() => {
-            let (mu, side) = (config.friction, if i == 3 { -1.0 } else { 1.0 });
-            (
-                combine(mu, side, &z.vertical, &z.horizontal),
-                -side * z.horizontal0 - mu * z.vertical0,
-            )
-        }
-        // 5 + 2k, 6 + 2k: −T_max ≤ M_k·ω̇ − f_k ≤ T_max
-        5..17 if config.torques => {
-            let k = (i - 5) / 2;
-            let t_max = limits.joint(k).torque;
-            if (i - 5).is_multiple_of(2) {
-                (inputs.mass[k], inputs.forces[k] - t_max)
-            } else {
-                (inputs.mass[k].map(|v| -v), -inputs.forces[k] - t_max)
+    }
+
+    /// The dense factor for the full solve; W = I if it is not finite.
+    fn weight(&self) -> Weight {
+        match self {
+            Metric::Identity => Weight::IDENTITY,
+            Metric::Task(inverse, scale) => {
+                let m = inverse.matrix();
+                Weight::from_inverse_factor(core::array::from_fn(|i| {
+                    core::array::from_fn(|r| m[i][r] * scale[r])
+                }))
+                .unwrap_or(Weight::IDENTITY)
             }
         }
-        // 17 + 2k, 18 + 2k: second-order barriers on a = s q_k
-        17..29 if config.joint_angles => {
-            let k = (i - 17) / 2;
-            let s = JointLimits::anatomical_sign(k);
-            let [lo, hi] = limits.joint(k).angle;
-            let (a, rate) = (s * inputs.q[k], s * inputs.w[k]);
-            let mut e = [0.0; DOF];
-            if (i - 17).is_multiple_of(2) {
-                e[k] = s; // ä = s ω̇_k
-                (
-                    e,
-                    -2.0 * lambda * rate - lambda * lambda * (a - (lo + margin)),
-                )
-            } else {
-                e[k] = -s;
-                (
-                    e,
-                    2.0 * lambda * rate - lambda * lambda * ((hi - margin) - a),
-                )
-            }
-        }
-        // 29, 30: heel and toe heights h ≥ 0
-        29 | 30 if config.floor_clearance => {
-            let x = if i == 29 {
-                inputs.model.footprint_min
-            } else {
-                inputs.model.footprint_max
-            };
-            sole_barrier(inputs, x, lambda)
-        }
-        _ => never,
     }
 }
 
-/// The barrier row ḧ ≥ −2λ ḣ − λ² h of the swing-foot sole point at `x` (foot frame, m).
-fn sole_barrier(inputs: &ConstraintInputs, x: f64, lambda: f64) -> ([f64; DOF], f64) {
-    let (p, v) = (&inputs.task.position, &inputs.task.velocity);
-    let (s, c) = crate::trig::sin_cos(p[5]);
-    let h = p[4] + x * s;
-    let h_rate = v[4] + x * c * v[5];
-    let j = inputs.jacobian;
-    // ḧ = (J_4 + x cos θ6 J_5)·ω̇ + bias_4 + x cos θ6 bias_5 − x sin θ6 θ̇6²
-    let row = core::array::from_fn(|k| j[4][k] + x * c * j[5][k]);
-    let offset = inputs.task_bias[4] + x * c * inputs.task_bias[5] - x * s * v[5] * v[5];
-    (row, -2.0 * lambda * h_rate - lambda * lambda * h - offset)
-}
+impl InverseFactor for Metric<'_> {
+    #[inline]
+    fn apply(&self, v: &[f64; DOF]) -> [f64; DOF] {
+        match self {
+            Metric::Identity => *v,
+            Metric::Task(inverse, scale) => {
+                inverse.solve(&core::array::from_fn(|r| scale[r] * v[r]))
+            }
+        }
+    }
 
-/// The weight of [`Weighting`] at this tick; `None` when J is too close to singular for
-/// JᵀDJ (then the caller uses W = I).
-fn weight(weighting: &Weighting, jacobian: &[[f64; DOF]; DOF]) -> Option<Weight> {
-    match weighting {
-        Weighting::Joint => Some(Weight::IDENTITY),
-        Weighting::Task(d) => {
-            let mut w = [[0.0; DOF]; DOF];
-            for i in 0..DOF {
-                for k in 0..=i {
-                    let mut s = 0.0;
-                    for r in 0..DOF {
-                        s += jacobian[r][i] * d[r] * jacobian[r][k];
-                    }
-                    w[i][k] = s;
-                    w[k][i] = s;
-                }
+    #[inline]
+    fn apply_transposed(&self, c: &[f64; DOF]) -> [f64; DOF] {
+        match self {
+            Metric::Identity => *c,
+            Metric::Task(inverse, scale) => {
+                let y = inverse.solve_transposed(c);
+                core::array::from_fn(|r| scale[r] * y[r])
             }
-            let trace = (0..DOF).map(|i| w[i][i]).sum::<f64>();
-            for i in 0..DOF {
-                w[i][i] += 1e-6 * trace / DOF as f64;
-            }
-            Weight::new(&w)
         }
     }
 }
@@ -439,92 +570,144 @@ fn weight(weighting: &Weighting, jacobian: &[[f64; DOF]; DOF]) -> Option<Weight>
 /// tick's [`ConstrainedControl::active`] (warm start). Allocation-free; at most four solves.
 pub fn constrained_ctrl(
     inputs: &ConstraintInputs,
-    config: &ConstraintConfig,
+    set: &ConstraintSet,
     dw: &[f64; DOF],
     hint: u32,
 ) -> ConstrainedControl {
-    let (slack, loads) = slacks(inputs, config, dw);
-    let mut violated = 0u32;
-    for (i, s) in slack.iter().enumerate() {
-        // a negative slack is a violation only beyond 1e-9 of the row's own unit (N, N m,
-        // m/s², rad/s²: physically nothing) and beyond the solver's tolerance on its row: rows
-        // at their bound to rounding (a swing foot at rest on the floor, its height's rounding
-        // amplified by λ²) are no violation
-        if *s < -1e-9 {
-            let (c, d) = constraint_row(inputs, config, i);
-            if !holds_to_rounding(&c, d, dw) {
-                violated |= 1 << i;
-            }
-        }
-    }
+    let loads = Loads::new(inputs, dw);
     let mut out = ConstrainedControl {
         dw: *dw,
         active: 0,
-        violated,
+        violated: 0,
         relaxed: 0,
         infeasible: false,
         loads,
         requested_zmp: crate::model::zmp(loads.moment, loads.vertical).unwrap_or(f64::NAN),
     };
-    if violated == 0 {
+    // a negative slack is a violation only beyond 1e-9 of the row's own unit (UNIT) and beyond
+    // the solver's tolerance on its row: rows at their bound to rounding (a swing foot at rest
+    // on the floor, its height's rounding amplified by λ²) are no violation
+    let rows = TickRows::new(inputs, set);
+    if rows.lowest(dw, &loads) >= UNIT {
         return out;
     }
-    out.solve(inputs, config, dw, hint);
+    let negative = rows.below(dw, &loads, UNIT);
+    // the rows of the warm start's active set, built once: a violated row is most often one
+    // of them (the request pushes against the limit it pushed against a tick ago)
+    let hinted = HintRows::new(&rows, hint);
+    let mut bits = negative;
+    while bits != 0 {
+        let i = bits.trailing_zeros() as usize;
+        bits &= bits - 1;
+        let (c, d) = hinted.row(i).unwrap_or_else(|| rows.row(i));
+        if !holds_to_rounding(&c, d, dw) {
+            out.violated |= 1 << i;
+        }
+    }
+    if out.violated != 0 {
+        out.solve(&rows, &hinted, dw);
+    }
     out
 }
 
-/// The solution on the active set `hint` and its loads, if it is this tick's solution: its
-/// multipliers ≥ 0 and every row holds (a row whose slack is negative is checked again against
-/// its own rounding, 1e-12 of |c·x| + |d|).
-fn warm_start(
-    inputs: &ConstraintInputs,
-    config: &ConstraintConfig,
-    w: &Weight,
-    dw: &[f64; DOF],
+/// The rows of a warm start's active set (at most six; none when the hint has more).
+struct HintRows {
     hint: u32,
+    normals: [[f64; DOF]; DOF],
+    bounds: [f64; DOF],
+    len: usize,
+}
+
+impl HintRows {
+    fn new(rows: &TickRows, hint: u32) -> HintRows {
+        let mut out = HintRows {
+            hint: 0,
+            normals: [[0.0; DOF]; DOF],
+            bounds: [0.0; DOF],
+            len: 0,
+        };
+        if hint.count_ones() as usize > DOF {
+            return out;
+        }
+        out.hint = hint;
+        let mut bits = hint;
+        while bits != 0 {
+            let i = bits.trailing_zeros() as usize;
+            bits &= bits - 1;
+            (out.normals[out.len], out.bounds[out.len]) = rows.row(i);
+            out.len += 1;
+        }
+        out
+    }
+
+    /// Row `i`, if it is one of the hint's.
+    fn row(&self, i: usize) -> Option<([f64; DOF], f64)> {
+        if self.hint & (1 << i) == 0 {
+            return None;
+        }
+        let k = (self.hint & ((1 << i) - 1)).count_ones() as usize;
+        Some((self.normals[k], self.bounds[k]))
+    }
+}
+
+/// The solution on the active set `hint` and its loads, if it is this tick's solution: its
+/// multipliers ≥ 0 and every row holds (a row whose slack is below −1e-9 is checked again
+/// against its own rounding, 1e-12 of |c·x| + |d|).
+fn warm_start(
+    rows: &TickRows,
+    metric: &Metric,
+    dw: &[f64; DOF],
+    hinted: &HintRows,
 ) -> Option<([f64; DOF], Loads)> {
-    if hint == 0 || hint.count_ones() as usize > DOF {
+    if hinted.hint == 0 {
         return None;
     }
-    let (mut normals, mut bounds, mut n) = ([[0.0; DOF]; DOF], [0.0; DOF], 0);
-    for i in (0..CONSTRAINT_ROWS).filter(|i| hint & (1 << i) != 0) {
-        (normals[n], bounds[n]) = constraint_row(inputs, config, i);
-        n += 1;
-    }
-    let (x, true) = solve_on_active_set(w, dw, &normals[..n], &bounds[..n], (1 << n) - 1)? else {
+    let n = hinted.len;
+    let (x, true) = solve_on_active_set(metric, dw, &hinted.normals[..n], &hinted.bounds[..n])?
+    else {
         return None;
     };
-    let (slack, loads) = slacks(inputs, config, &x);
-    let holds = (0..CONSTRAINT_ROWS).all(|i| {
-        slack[i] >= 0.0 || {
-            let (c, d) = constraint_row(inputs, config, i);
+    // as in the quick check, a slack above −1e-9 of the row's unit holds (the active rows are
+    // at their bounds to rounding); one below is checked against its own rounding
+    let loads = Loads::new(rows.inputs, &x);
+    if rows.lowest(&x, &loads) < UNIT {
+        let mut negative = rows.below(&x, &loads, UNIT);
+        while negative != 0 {
+            let i = negative.trailing_zeros() as usize;
+            negative &= negative - 1;
+            let (c, d) = rows.row(i);
             let cx = dot(&c, &x);
-            cx - d >= -1e-12 * (cx.abs() + d.abs())
+            if !(cx - d >= -1e-12 * (cx.abs() + d.abs())) {
+                return None;
+            }
         }
-    });
-    holds.then_some((x, loads))
+    }
+    Some((x, loads))
 }
 
 impl ConstrainedControl {
     /// The QP of the module docs for the request `dw`, relaxing classes in order.
-    fn solve(
-        &mut self,
-        inputs: &ConstraintInputs,
-        config: &ConstraintConfig,
-        dw: &[f64; DOF],
-        hint: u32,
-    ) {
+    fn solve(&mut self, tick: &TickRows, hinted: &HintRows, dw: &[f64; DOF]) {
+        let hint = hinted.hint;
         let out = self;
-        let w = weight(&config.weighting, inputs.jacobian).unwrap_or(Weight::IDENTITY);
+        let inputs = tick.inputs;
+        let metric = Metric::new(tick.set, inputs.jacobian);
         // warm start: the previous tick's active set, if it is still this tick's (KKT: its
         // multipliers ≥ 0 and every row holds at its solution), is the answer without a QP
-        if let Some((x, loads)) = warm_start(inputs, config, &w, dw, hint) {
+        if let Some((x, loads)) = warm_start(tick, &metric, dw, hinted) {
             out.dw = x;
             out.active = hint;
             out.loads = loads;
             return;
         }
-        let raw = constraint_rows(inputs, config);
+        let w = metric.weight();
+        let mut raw = ConstraintRows {
+            normal: [[0.0; DOF]; CONSTRAINT_ROWS],
+            bound: [0.0; CONSTRAINT_ROWS],
+        };
+        for i in 0..CONSTRAINT_ROWS {
+            (raw.normal[i], raw.bound[i]) = tick.row(i);
+        }
         let order = [RowClass::Kinematics, RowClass::Torques, RowClass::Friction];
         let mut given_up = 0u8;
         let mut rows = raw.inequalities(given_up);

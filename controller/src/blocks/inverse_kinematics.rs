@@ -116,3 +116,95 @@ fn solve2(a: [[f64; 2]; 2], b: [f64; 2], epsilon: f64) -> ([f64; 2], (f64, f64),
         )
     }
 }
+
+/// J⁻¹ by the block structure above, applied without forming it: two 2×2 inverses and two
+/// reciprocals, then substitutions (about 30 flops per solve, no damping). Rows of J: task
+/// coordinates (pelvis x, y, trunk, swing ankle x, y, swing foot); columns: joints q1..q6.
+#[derive(Debug, Clone, Copy)]
+pub struct TaskJacobianInverse<'a> {
+    j: &'a [[f64; DOF]; DOF],
+    stance: [[f64; 2]; 2],
+    swing: [[f64; 2]; 2],
+    inv22: f64,
+    inv55: f64,
+}
+
+impl<'a> TaskJacobianInverse<'a> {
+    /// The inverse of `j`, or `None` when a leg block is singular to working precision
+    /// (|det| ≤ 10⁻⁸ of its squared Frobenius norm: a condition number above about 10⁸) or
+    /// j22, j55 vanish.
+    pub fn new(j: &'a [[f64; DOF]; DOF]) -> Option<Self> {
+        let stance = inverse2([[j[0][0], j[0][1]], [j[1][0], j[1][1]]])?;
+        let swing = inverse2([[j[3][3], j[3][4]], [j[4][3], j[4][4]]])?;
+        if !(j[2][2].abs() > 1e-12 && j[5][5].abs() > 1e-12) {
+            return None;
+        }
+        Some(TaskJacobianInverse {
+            j,
+            stance,
+            swing,
+            inv22: 1.0 / j[2][2],
+            inv55: 1.0 / j[5][5],
+        })
+    }
+
+    /// x = J⁻¹ r (r in task units, x in rad/s² for task accelerations).
+    #[inline]
+    pub fn solve(&self, r: &[f64; DOF]) -> [f64; DOF] {
+        let (j, a, b) = (self.j, &self.stance, &self.swing);
+        let x0 = a[0][0] * r[0] + a[0][1] * r[1];
+        let x1 = a[1][0] * r[0] + a[1][1] * r[1];
+        let x2 = (r[2] - j[2][0] * x0 - j[2][1] * x1) * self.inv22;
+        let r3 = r[3] - (j[3][0] * x0 + j[3][1] * x1 + j[3][2] * x2);
+        let r4 = r[4] - (j[4][0] * x0 + j[4][1] * x1 + j[4][2] * x2);
+        let x3 = b[0][0] * r3 + b[0][1] * r4;
+        let x4 = b[1][0] * r3 + b[1][1] * r4;
+        let partial = j[5][0] * x0 + j[5][1] * x1 + j[5][2] * x2 + j[5][3] * x3 + j[5][4] * x4;
+        [x0, x1, x2, x3, x4, (r[5] - partial) * self.inv55]
+    }
+
+    /// y = J⁻ᵀ c: the solution of Jᵀ y = c (back substitution, the swing foot first).
+    #[inline]
+    pub fn solve_transposed(&self, c: &[f64; DOF]) -> [f64; DOF] {
+        let (j, a, b) = (self.j, &self.stance, &self.swing);
+        let y5 = c[5] * self.inv55;
+        let r3 = c[3] - j[5][3] * y5;
+        let r4 = c[4] - j[5][4] * y5;
+        // the swing block transposed: (Bᵀ)⁻¹ = (B⁻¹)ᵀ
+        let y3 = b[0][0] * r3 + b[1][0] * r4;
+        let y4 = b[0][1] * r3 + b[1][1] * r4;
+        let y2 = (c[2] - j[3][2] * y3 - j[4][2] * y4 - j[5][2] * y5) * self.inv22;
+        let r0 = c[0] - (j[2][0] * y2 + j[3][0] * y3 + j[4][0] * y4 + j[5][0] * y5);
+        let r1 = c[1] - (j[2][1] * y2 + j[3][1] * y3 + j[4][1] * y4 + j[5][1] * y5);
+        let y0 = a[0][0] * r0 + a[1][0] * r1;
+        let y1 = a[0][1] * r0 + a[1][1] * r1;
+        [y0, y1, y2, y3, y4, y5]
+    }
+
+    /// J⁻¹ as a matrix (row i: joint q_{i+1}).
+    pub fn matrix(&self) -> [[f64; DOF]; DOF] {
+        let mut out = [[0.0; DOF]; DOF];
+        for c in 0..DOF {
+            let x = self.solve(&core::array::from_fn(|i| if i == c { 1.0 } else { 0.0 }));
+            for i in 0..DOF {
+                out[i][c] = x[i];
+            }
+        }
+        out
+    }
+}
+
+/// The inverse of a 2×2 matrix, `None` when |det| ≤ 10⁻⁸ ‖A‖²_F (or not finite).
+#[inline]
+fn inverse2(a: [[f64; 2]; 2]) -> Option<[[f64; 2]; 2]> {
+    let det = a[0][0] * a[1][1] - a[0][1] * a[1][0];
+    let frob = a[0][0] * a[0][0] + a[0][1] * a[0][1] + a[1][0] * a[1][0] + a[1][1] * a[1][1];
+    if !(det.abs() > 1e-8 * frob) {
+        return None;
+    }
+    let inv = 1.0 / det;
+    Some([
+        [a[1][1] * inv, -a[0][1] * inv],
+        [-a[1][0] * inv, a[0][0] * inv],
+    ])
+}

@@ -37,6 +37,55 @@ fn eval_prints_the_model_terms_of_both_models() {
     }
 }
 
+/// `--base floating`: the free biped's 9×9 M and f (checked against the body-by-body
+/// kinematics in tests/floating.rs); here the command's contract: shapes, symmetry, the
+/// translation block m_total · I, Q = M u̇ − f, and a wrong count named.
+#[test]
+fn eval_prints_the_floating_base_equations() {
+    let (ok, out, err) = biped(&[
+        "eval",
+        "--model",
+        "paper",
+        "--base",
+        "floating",
+        "--q",
+        "0.3,-0.1,0.05,0.1,0.3,-0.2,0.4,-0.5,0.1",
+        "--w",
+        "0.5,-0.2,0.1,0.2,0,0,0,0,0",
+        "--dw",
+        "1,0,0,0,0,0,0,0,0",
+    ]);
+    assert!(ok, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let m: Vec<Vec<f64>> = serde_json::from_value(v["mass_matrix"].clone()).unwrap();
+    let f: Vec<f64> = serde_json::from_value(v["forces"].clone()).unwrap();
+    let q: Vec<f64> = serde_json::from_value(v["generalized_forces"].clone()).unwrap();
+    assert_eq!((m.len(), f.len(), q.len()), (9, 9, 9));
+    let total = controller::models::paper::PARAMETERS.total_mass;
+    assert!((m[0][0] - total).abs() < 1e-12 && (m[1][1] - total).abs() < 1e-12);
+    assert_eq!(m[0][1], 0.0);
+    for i in 0..9 {
+        assert_eq!(m[i].len(), 9);
+        assert!((q[i] - (m[i][0] - f[i])).abs() < 1e-9, "Q_{i}");
+        assert!((0..9).all(|k| m[i][k] == m[k][i]), "row {i} not symmetric");
+    }
+    let (ok, _, err) = biped(&[
+        "eval",
+        "--model",
+        "paper",
+        "--base",
+        "floating",
+        "--q",
+        "0,0,0,0,0,0",
+        "--w",
+        "0,0,0,0,0,0",
+    ]);
+    assert!(
+        !ok && err.contains("--q") && err.contains("needs 9 values"),
+        "{err}"
+    );
+}
+
 #[test]
 fn the_default_scenario_printed_is_a_valid_scenario() {
     let (ok, out, _) = biped(&["scenario", "--print-default"]);

@@ -64,7 +64,7 @@ pub use blocks::inverse_kinematics::{
 pub use blocks::nonlinear_ctrl::{Projection, ZmpControl, nonlinear_ctrl};
 pub use controller::{Controller, ControllerConfig, StepPlan, Tick};
 pub use model::{
-    BipedModel, CentreOfMass, DOF, Energy, FootParameters, JointLimit, JointLimits,
+    BipedModel, CentreOfMass, DOF, Energy, FLOATING_DOF, FootParameters, JointLimit, JointLimits,
     ModelParameters, SegmentParameters, TickTerms, Trig, VerticalReaction, ZmpCoefficients,
     absolute, dot, relative, zmp,
 };

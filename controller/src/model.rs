@@ -14,6 +14,14 @@
 /// Number of joints (generalized coordinates).
 pub const DOF: usize = 6;
 
+/// Number of coordinates of the floating-base biped: x_O, y_O (the stance ankle's position in
+/// the floor frame, m), θ0 (the stance foot's absolute angle, rad; 0 = level), θ1..θ6 (the other
+/// bodies' absolute angles, as in [`Trig`]). Generalized speeds: their rates. A joint torque
+/// T_k (q_k = θ_k − θ_(k−1)) is the generalized force +T_k at θ_k and −T_k at θ_(k−1); a force F
+/// at a point p is (∂p/∂(x_O, y_O, θ0..θ6))ᵀ F. With x_O, y_O, θ0 held, rows and columns 4..9 are
+/// the fixed-stance [`BipedModel::absolute_mass_matrix`] and [`BipedModel::absolute_forces`].
+pub const FLOATING_DOF: usize = DOF + 3;
+
 /// Sines, cosines and values of the six absolute body angles θ_k = q_1 + … + q_k, rad.
 ///
 /// Computed once per control tick ([`Trig::new`], six [`crate::sin_cos`] calls) and
@@ -358,6 +366,21 @@ pub trait BipedModel: Sync {
     /// Everything of one control tick (task coordinates, J, J̇ω, M, f, ZMP plane), with
     /// subexpressions shared.
     fn tick_terms(&self, trig: &Trig, w: &[f64; DOF]) -> TickTerms;
+    /// M(θ) of the floating-base biped, kg, kg m, kg m², in the coordinates of
+    /// [`FLOATING_DOF`]: `trig` of θ1..θ6, `foot` = (sin θ0, cos θ0) of the stance foot.
+    fn floating_mass_matrix(
+        &self,
+        trig: &Trig,
+        foot: &[f64; 2],
+    ) -> [[f64; FLOATING_DOF]; FLOATING_DOF];
+    /// f(θ, u) of the floating-base biped, N and N m, for the absolute rates `rates` =
+    /// θ̇0..θ̇6 (rad/s): M u̇ = f + Q (see [`FLOATING_DOF`] for Q of torques and forces).
+    fn floating_forces(
+        &self,
+        trig: &Trig,
+        foot: &[f64; 2],
+        rates: &[f64; 7],
+    ) -> [f64; FLOATING_DOF];
 }
 
 impl core::fmt::Debug for dyn BipedModel {

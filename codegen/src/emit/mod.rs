@@ -11,15 +11,19 @@ use quote::{format_ident, quote};
 
 use crate::error::CodegenError;
 use crate::ir::symbols::DOF;
-use crate::ir::{FunctionIr, Layout};
+use crate::ir::{FunctionIr, Inputs, Layout};
 use crate::optimize::{Op, OpCount, Operand, Program};
 
 pub mod runtime;
 
 pub use runtime::{camel, index_source, model_items};
 
-/// Name of parameter `i` of [`crate::ir::symbols::Symbols::parameters`].
+/// Name of parameter `i` of [`crate::ir::symbols::Symbols::parameters`]: s1..s6, c1..c6,
+/// a1..a6, r1..r6, then s0, c0, r0 of the stance foot.
 fn param_name(i: usize) -> Ident {
+    if i >= 4 * DOF {
+        return format_ident!("{}0", ["s", "c", "r"][(i - 4 * DOF).min(2)]);
+    }
     let (kind, k) = (i / DOF, i % DOF + 1);
     let prefix = ["s", "c", "a", "r"][kind];
     format_ident!("{}{}", prefix, k)
@@ -196,18 +200,39 @@ pub fn function(
             }
         }
     }
-    // Absolute rates: r_k = ω_1 + … + ω_k, as prefix sums up to the highest one read.
-    let highest_rate = (0..DOF).rev().find(|&k| program.reads_param(3 * DOF + k));
-    if let Some(top) = highest_rate {
-        for k in 0..=top {
-            let n = param_name(3 * DOF + k);
-            if k == 0 {
-                prelude.push(quote!(let #n = w[0];));
-            } else {
-                let prev = param_name(3 * DOF + k - 1);
-                let k = Literal::usize_unsuffixed(k);
-                prelude.push(quote!(let #n = #prev + w[#k];));
-                ops.adds += 1;
+    match f.inputs {
+        Inputs::Joint => {
+            // Absolute rates: r_k = ω_1 + … + ω_k, as prefix sums up to the highest one read.
+            let highest_rate = (0..DOF).rev().find(|&k| program.reads_param(3 * DOF + k));
+            if let Some(top) = highest_rate {
+                for k in 0..=top {
+                    let n = param_name(3 * DOF + k);
+                    if k == 0 {
+                        prelude.push(quote!(let #n = w[0];));
+                    } else {
+                        let prev = param_name(3 * DOF + k - 1);
+                        let k = Literal::usize_unsuffixed(k);
+                        prelude.push(quote!(let #n = #prev + w[#k];));
+                        ops.adds += 1;
+                    }
+                }
+            }
+        }
+        Inputs::Floating => {
+            // the stance foot's sin θ0, cos θ0 and the absolute rates θ̇0..θ̇6 as given
+            for (i, value) in [(4 * DOF, quote!(foot[0])), (4 * DOF + 1, quote!(foot[1]))] {
+                if program.reads_param(i) {
+                    let n = param_name(i);
+                    prelude.push(quote!(let #n = #value;));
+                }
+            }
+            for k in 0..=DOF {
+                let i = if k == 0 { 4 * DOF + 2 } else { 3 * DOF + k - 1 };
+                if program.reads_param(i) {
+                    let n = param_name(i);
+                    let k = Literal::usize_unsuffixed(k);
+                    prelude.push(quote!(let #n = rates[#k];));
+                }
             }
         }
     }
@@ -220,21 +245,38 @@ pub fn function(
     let value = layout_value(&f.layout);
     let ret = layout_type(&f.layout);
     let doc = format!(" {}", f.doc);
-    let inputs_doc = if f.uses_rates {
-        " Inputs: `trig`, the sines, cosines and values of the absolute angles θ_k = q_1 + … + q_k \
-         (k = 1..6, see `Trig`); `w`, the joint rates ω_1..ω_6 in rad/s."
-    } else {
-        " Input: `trig`, the sines, cosines and values of the absolute angles θ_k = q_1 + … + q_k \
-         (k = 1..6, see `Trig`)."
+    let inputs_doc = match (f.inputs, f.uses_rates) {
+        (Inputs::Joint, true) => {
+            " Inputs: `trig`, the sines, cosines and values of the absolute angles θ_k = q_1 + … + \
+             q_k (k = 1..6, see `Trig`); `w`, the joint rates ω_1..ω_6 in rad/s."
+        }
+        (Inputs::Joint, false) => {
+            " Input: `trig`, the sines, cosines and values of the absolute angles θ_k = q_1 + … + \
+             q_k (k = 1..6, see `Trig`)."
+        }
+        (Inputs::Floating, true) => {
+            " Inputs: `trig`, the sines and cosines of the absolute angles θ1..θ6 (see `Trig`); \
+             `foot`, sin θ0 and cos θ0 of the stance foot; `rates`, the absolute rates \
+             θ̇0..θ̇6 in rad/s (the translation rates do not enter)."
+        }
+        (Inputs::Floating, false) => {
+            " Inputs: `trig`, the sines and cosines of the absolute angles θ1..θ6 (see `Trig`); \
+             `foot`, sin θ0 and cos θ0 of the stance foot."
+        }
     };
     let counts = format!(
         " Generated: {} additions, {} multiplications, {} divisions, no trigonometric calls.",
         ops.adds, ops.muls, ops.divs
     );
-    let signature = if f.uses_rates {
-        quote!(pub fn #name(trig: &#trig_type, w: &[f64; 6]) -> #ret)
-    } else {
-        quote!(pub fn #name(trig: &#trig_type) -> #ret)
+    let signature = match (f.inputs, f.uses_rates) {
+        (Inputs::Joint, true) => quote!(pub fn #name(trig: &#trig_type, w: &[f64; 6]) -> #ret),
+        (Inputs::Joint, false) => quote!(pub fn #name(trig: &#trig_type) -> #ret),
+        (Inputs::Floating, true) => quote!(
+            pub fn #name(trig: &#trig_type, foot: &[f64; 2], rates: &[f64; 7]) -> #ret
+        ),
+        (Inputs::Floating, false) => {
+            quote!(pub fn #name(trig: &#trig_type, foot: &[f64; 2]) -> #ret)
+        }
     };
     let tokens = quote! {
         #[doc = #doc]

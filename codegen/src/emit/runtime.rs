@@ -13,7 +13,7 @@ use proc_macro2::TokenStream;
 use quote::{format_ident, quote};
 
 use super::literal;
-use crate::ir::{Field, FunctionIr, Layout, Quantity, Record};
+use crate::ir::{Field, FunctionIr, Inputs, Layout, Quantity, Record};
 use crate::model::Model;
 
 /// The runtime module holding the types below, as a path from the generated code.
@@ -54,6 +54,8 @@ pub fn function_name(q: Quantity) -> &'static str {
         Quantity::Energy => "energy",
         Quantity::BodyPoints => "body_points",
         Quantity::TickTerms => "tick_terms",
+        Quantity::FloatingMassMatrix => "floating_mass_matrix",
+        Quantity::FloatingForces => "floating_forces",
     }
 }
 
@@ -205,10 +207,19 @@ pub fn model_items(model: &Model, functions: &[&FunctionIr]) -> TokenStream {
     let methods = functions.iter().map(|func| {
         let n = format_ident!("{}", function_name(func.name));
         let ret = super::layout_type(&func.layout);
-        if func.uses_rates {
-            quote!(fn #n(&self, trig: &#trig, w: &[f64; 6]) -> #ret { #n(trig, w) })
-        } else {
-            quote!(fn #n(&self, trig: &#trig) -> #ret { #n(trig) })
+        match (func.inputs, func.uses_rates) {
+            (Inputs::Joint, true) => {
+                quote!(fn #n(&self, trig: &#trig, w: &[f64; 6]) -> #ret { #n(trig, w) })
+            }
+            (Inputs::Joint, false) => quote!(fn #n(&self, trig: &#trig) -> #ret { #n(trig) }),
+            (Inputs::Floating, true) => quote!(
+                fn #n(&self, trig: &#trig, foot: &[f64; 2], rates: &[f64; 7]) -> #ret {
+                    #n(trig, foot, rates)
+                }
+            ),
+            (Inputs::Floating, false) => {
+                quote!(fn #n(&self, trig: &#trig, foot: &[f64; 2]) -> #ret { #n(trig, foot) })
+            }
         }
     });
     let type_doc = format!(

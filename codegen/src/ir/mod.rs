@@ -7,6 +7,7 @@
 
 pub mod chain;
 pub mod dynamics;
+pub mod floating;
 pub mod kinematics;
 pub mod symbols;
 pub mod zmp;
@@ -47,6 +48,20 @@ pub enum Quantity {
     BodyPoints,
     /// Everything of one control tick, with shared subexpressions.
     TickTerms,
+    /// M(θ) of the floating-base biped.
+    FloatingMassMatrix,
+    /// f(θ, u) of the floating-base biped.
+    FloatingForces,
+}
+
+/// What a generated function takes as input.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Inputs {
+    /// The trigonometry of the absolute angles θ1..θ6 (and the joint rates ω, if it uses rates).
+    Joint,
+    /// The same trigonometry, sin θ0 and cos θ0 of the stance foot (and the absolute rates
+    /// θ̇0..θ̇6, if it uses rates): the floating-base functions.
+    Floating,
 }
 
 /// A group of named outputs returned together (the emitter maps it to a runtime struct).
@@ -118,8 +133,10 @@ pub struct FunctionIr {
     pub name: Quantity,
     /// Documentation: what it computes, frame, units, order of outputs.
     pub doc: String,
-    /// Whether the function takes the joint rates ω (besides the trigonometry of q).
+    /// Whether the function takes rates (besides the trigonometry of the angles).
     pub uses_rates: bool,
+    /// Which inputs it takes.
+    pub inputs: Inputs,
     /// The output expressions, indexed by [`Layout::Value`].
     pub outputs: Vec<Atom>,
     /// The layout of the return value.
@@ -184,8 +201,23 @@ impl Outputs {
             name,
             doc,
             uses_rates,
+            inputs: Inputs::Joint,
             outputs: self.exprs,
             layout,
+        }
+    }
+
+    /// Finishes a floating-base function ([`Inputs::Floating`]).
+    pub fn finish_floating(
+        self,
+        name: Quantity,
+        doc: String,
+        uses_rates: bool,
+        layout: Layout,
+    ) -> FunctionIr {
+        FunctionIr {
+            inputs: Inputs::Floating,
+            ..self.finish(name, doc, uses_rates, layout)
         }
     }
 }
@@ -238,6 +270,7 @@ pub fn derive(model: &Model) -> Derivation {
     let dynamics = dynamics::KaneEquations::new(model, &chain, &motions);
     let zmp = zmp::GroundReaction::new(model, &chain, &motions);
     let absolute = dynamics.absolute();
+    let floating = floating::FloatingEquations::new(model, &chain, &sym);
 
     let functions = vec![
         kin.coordinates_fn(),
@@ -253,6 +286,8 @@ pub fn derive(model: &Model) -> Derivation {
         zmp::energy_fn(model, &chain, &motions),
         kinematics::body_points_fn(&chain),
         tick_terms_fn(&kin, &dynamics, &zmp),
+        floating.mass_matrix_fn(),
+        floating.forces_fn(),
     ];
     Derivation { functions }
 }

@@ -29,6 +29,8 @@ pub struct Symbols {
     pub a: [Symbol; DOF],
     /// θ̇_k.
     pub r: [Symbol; DOF],
+    /// sin θ0, cos θ0 and θ̇0 of the stance foot (floating base).
+    pub foot: [Symbol; 3],
 }
 
 impl Symbols {
@@ -42,19 +44,44 @@ impl Symbols {
             c: make("c"),
             a: make("a"),
             r: make("r"),
+            foot: [
+                symbol!("biped_s0"),
+                symbol!("biped_c0"),
+                symbol!("biped_r0"),
+            ],
         }
     }
 
     /// The evaluator's parameter list, in the order the emitter binds them:
-    /// s1..s6, c1..c6, a1..a6, r1..r6.
+    /// s1..s6, c1..c6, a1..a6, r1..r6, then s0, c0, r0.
     pub fn parameters(&self) -> Vec<Atom> {
         self.s
             .iter()
             .chain(&self.c)
             .chain(&self.a)
             .chain(&self.r)
+            .chain(&self.foot)
             .map(|&x| Atom::var(x))
             .collect()
+    }
+
+    /// sin θ0, cos θ0 of the stance foot.
+    pub fn foot_sin_cos(&self) -> (Atom, Atom) {
+        (Atom::var(self.foot[0]), Atom::var(self.foot[1]))
+    }
+
+    /// ∂e/∂θ0 (the stance foot's angle), by the chain rule on s0 and c0.
+    pub fn d_foot_angle(&self, e: &Atom) -> Atom {
+        let (s0, c0) = self.foot_sin_cos();
+        let ds = e.derivative(self.foot[0]);
+        let dc = e.derivative(self.foot[1]);
+        (&ds * &c0 - &dc * &s0).expand()
+    }
+
+    /// de/dt with θ̇0 = r0 and θ̇_k = r_k: Σ_k ∂e/∂θ_k · θ̇_k over the seven body angles.
+    pub fn d_time_floating(&self, e: &Atom) -> Atom {
+        let r0 = Atom::var(self.foot[2]);
+        (self.d_time(e) + self.d_foot_angle(e) * r0).expand()
     }
 
     /// sin θ_k as an expression (k is 0-based).

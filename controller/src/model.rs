@@ -381,6 +381,10 @@ pub trait BipedModel: Sync {
         foot: &[f64; 2],
         rates: &[f64; 7],
     ) -> [f64; FLOATING_DOF];
+    /// The heel and toe of the stance and the swing foot (in this order) relative to the stance
+    /// ankle O, m, each coordinate with its derivatives in θ0..θ6:
+    /// `[point][axis] = [p, ∂p/∂θ0, …, ∂p/∂θ6]` (m, m/rad).
+    fn floating_contact_points(&self, trig: &Trig, foot: &[f64; 2]) -> [[[f64; 8]; 2]; 4];
 }
 
 impl core::fmt::Debug for dyn BipedModel {

@@ -25,6 +25,8 @@ mod scenario;
 mod summary;
 
 pub use error::ScenarioError;
+pub use robot::contact::ContactModel;
+pub use robot::floating::{CONTACT_POINTS, Contact, FloatingPlant, FloatingState};
 pub use robot::ldlt::Ldlt;
 pub use robot::plant::{
     JointState, StanceReaction, forward_dynamics, forward_dynamics_at, rkn_step, rkn_step_from,

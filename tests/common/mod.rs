@@ -2,7 +2,7 @@
 //! (no generated code): used as an oracle by the tests.
 #![allow(dead_code)]
 
-use controller::{BipedModel, DOF, ModelParameters};
+use controller::{BipedModel, DOF, FLOATING_DOF, ModelParameters};
 
 /// Unit vector of a segment at absolute angle `a`: from its lower to its upper joint at a = 0.
 fn e(a: f64) -> [f64; 2] {
@@ -94,6 +94,44 @@ pub fn kinetic(p: &ModelParameters, q: &[f64; DOF], w: &[f64; DOF]) -> f64 {
 /// Potential energy Σ m g y, body by body.
 pub fn potential(p: &ModelParameters, q: &[f64; DOF]) -> f64 {
     bodies(p, q).iter().map(|b| b.0 * p.gravity * b.2[1]).sum()
+}
+
+/// The floating coordinates (x_O, y_O, θ0, θ1..θ6) → per body (mass, inertia, centre of mass
+/// in the floor frame, absolute angle), from the fixed-stance reference geometry shifted by O
+/// and with the stance foot turned by θ0.
+pub fn floating_bodies(
+    p: &ModelParameters,
+    x: &[f64; FLOATING_DOF],
+) -> Vec<(f64, f64, [f64; 2], f64)> {
+    let theta: [f64; DOF] = core::array::from_fn(|k| x[3 + k]);
+    let mut out: Vec<_> = bodies(p, &controller::relative(&theta))
+        .into_iter()
+        .map(|(m, i, c, a)| (m, i, [x[0] + c[0], x[1] + c[1]], a.unwrap_or(x[2])))
+        .collect();
+    let (s0, c0) = x[2].sin_cos();
+    let (fx, fy) = (p.foot.com_x, p.foot.com_y);
+    out[0].2 = [x[0] + c0 * fx - s0 * fy, x[1] + s0 * fx + c0 * fy];
+    out
+}
+
+/// Per body: velocity of the centre of mass and angular rate, by central differences along u.
+pub fn velocities(
+    p: &ModelParameters,
+    x: &[f64; FLOATING_DOF],
+    u: &[f64; FLOATING_DOF],
+) -> Vec<([f64; 2], f64)> {
+    let h = 1e-6;
+    let a = floating_bodies(p, &core::array::from_fn(|i| x[i] + h * u[i]));
+    let b = floating_bodies(p, &core::array::from_fn(|i| x[i] - h * u[i]));
+    a.iter()
+        .zip(&b)
+        .map(|(a, b)| {
+            (
+                [(a.2[0] - b.2[0]) / (2.0 * h), (a.2[1] - b.2[1]) / (2.0 * h)],
+                (a.3 - b.3) / (2.0 * h),
+            )
+        })
+        .collect()
 }
 
 /// A deterministic pseudo-random generator (xorshift), for reproducible random states.

@@ -56,6 +56,7 @@ pub fn function_name(q: Quantity) -> &'static str {
         Quantity::TickTerms => "tick_terms",
         Quantity::FloatingMassMatrix => "floating_mass_matrix",
         Quantity::FloatingForces => "floating_forces",
+        Quantity::FloatingContactPoints => "floating_contact_points",
     }
 }
 

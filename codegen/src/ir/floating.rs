@@ -123,6 +123,51 @@ impl FloatingEquations {
     }
 }
 
+/// `floating_contact_points(trig, foot) -> [[[f64; 8]; 2]; 4]`: the heel and toe of both feet
+/// relative to O with their derivatives in θ0..θ6.
+pub fn contact_points_fn(model: &Model, chain: &Chain, sym: &Symbols) -> FunctionIr {
+    let (s0, c0) = sym.foot_sin_cos();
+    let stance = |x: f64| -> Vec2 {
+        let x = number(x);
+        [(&c0 * &x).expand(), (&s0 * &x).expand()]
+    };
+    let points = [
+        stance(model.footprint_min),
+        stance(model.footprint_max),
+        chain.swing_heel.clone(),
+        chain.swing_toe.clone(),
+    ];
+    let mut out = Outputs::default();
+    let layout = super::Layout::Array(
+        points
+            .iter()
+            .map(|p| {
+                super::Layout::Array(
+                    p.iter()
+                        .map(|axis| {
+                            let mut values = vec![axis.clone(), sym.d_foot_angle(axis)];
+                            values.extend((0..DOF).map(|k| sym.d_angle(axis, k)));
+                            out.array(values)
+                        })
+                        .collect(),
+                )
+            })
+            .collect(),
+    );
+    out.finish_floating(
+        Quantity::FloatingContactPoints,
+        "The contact points of the floating-base biped: stance heel, stance toe, swing heel, \
+         swing toe (the footprint's ends at the sole), each as [x, y] relative to the stance \
+         ankle O (m), each coordinate followed by its derivatives in θ0..θ6 (m/rad): \
+         `[point][axis] = [p, ∂p/∂θ0, …, ∂p/∂θ6]`. In the floor frame a point is O + p; its \
+         velocity (ẋ_O, ẏ_O) + Σ_k ∂p/∂θ_k θ̇_k, and a force F there is the generalized force \
+         (F_x, F_y, Σ_axis F_axis ∂p_axis/∂θ0, …)."
+            .into(),
+        false,
+        layout,
+    )
+}
+
 /// The coordinate order of the floating-base functions, for their documentation.
 const ORDER: &str = "in the order x_O, y_O (the stance ankle's position in the floor frame, m), \
 θ0 (the stance foot's absolute angle, rad), θ1..θ6 (the absolute angles of the stance shank, \

@@ -52,6 +52,8 @@ pub enum Quantity {
     FloatingMassMatrix,
     /// f(θ, u) of the floating-base biped.
     FloatingForces,
+    /// The feet's heel and toe points of the floating-base biped and their derivatives.
+    FloatingContactPoints,
 }
 
 /// What a generated function takes as input.
@@ -288,6 +290,7 @@ pub fn derive(model: &Model) -> Derivation {
         tick_terms_fn(&kin, &dynamics, &zmp),
         floating.mass_matrix_fn(),
         floating.forces_fn(),
+        floating::contact_points_fn(model, &chain, &sym),
     ];
     Derivation { functions }
 }

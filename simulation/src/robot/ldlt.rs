@@ -1,4 +1,5 @@
-//! LDLᵀ factorisation of the 6×6 mass matrix M(q), for the forward dynamics M ω̇ = f + T.
+//! LDLᵀ factorisation of a mass matrix (6×6 of the fixed-stance biped, 9×9 of the floating
+//! base), for the forward dynamics M ω̇ = f + T.
 //!
 //! M = L D Lᵀ with L unit lower-triangular and D diagonal: the square-root-free form of
 //! Cholesky, as stable for a symmetric positive definite matrix, with one division per column
@@ -8,31 +9,32 @@
 
 use controller::DOF;
 
-/// The factors of M = L D Lᵀ of a symmetric positive definite 6×6 matrix.
+/// The factors of M = L D Lᵀ of a symmetric positive definite N×N matrix (N = 6 unless
+/// given).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Ldlt {
+pub struct Ldlt<const N: usize = DOF> {
     /// L below the diagonal (row, column); the unit diagonal and the upper part are not used.
-    l: [[f64; DOF]; DOF],
+    l: [[f64; N]; N],
     /// 1 / D_jj.
-    inv_d: [f64; DOF],
+    inv_d: [f64; N],
 }
 
-impl Ldlt {
+impl<const N: usize> Ldlt<N> {
     /// Factorises the symmetric `m` (only its lower triangle is read); `None` unless every
     /// pivot D_jj is positive, i.e. unless `m` is positive definite (NaN entries give `None`).
     #[inline]
-    pub fn new(m: &[[f64; DOF]; DOF]) -> Option<Ldlt> {
+    pub fn new(m: &[[f64; N]; N]) -> Option<Ldlt<N>> {
         // right-looking: a[i][k] holds the Schur complement of the columns done so far
         let mut a = *m;
-        let mut inv_d = [0.0; DOF];
-        for j in 0..DOF {
+        let mut inv_d = [0.0; N];
+        for j in 0..N {
             let d = a[j][j];
             if !(d > 0.0) {
                 return None;
             }
             let inv = 1.0 / d;
             inv_d[j] = inv;
-            for i in j + 1..DOF {
+            for i in j + 1..N {
                 let s = a[i][j]; // = L_ij D_jj
                 for k in j + 1..i {
                     a[i][k] -= s * a[k][j]; // a[k][j] is L_kj already (k < i)
@@ -47,7 +49,7 @@ impl Ldlt {
 
     /// Solves M x = b; `None` if x is not finite (M nearly singular in floating point).
     #[inline]
-    pub fn solve(&self, b: &[f64; DOF]) -> Option<[f64; DOF]> {
+    pub fn solve(&self, b: &[f64; N]) -> Option<[f64; N]> {
         let x = self.solve_unchecked(b);
         x.iter().all(|v| v.is_finite()).then_some(x)
     }
@@ -56,23 +58,23 @@ impl Ldlt {
     /// gives NaN or ∞ entries, for a caller that checks the end of a longer computation (the
     /// integrator checks the state it returns).
     #[inline]
-    pub fn solve_unchecked(&self, b: &[f64; DOF]) -> [f64; DOF] {
+    pub fn solve_unchecked(&self, b: &[f64; N]) -> [f64; N] {
         let l = &self.l;
         // L z = b, then y = D⁻¹ z, then Lᵀ x = y
         let mut x = *b;
-        for i in 1..DOF {
+        for i in 1..N {
             let mut s = x[i];
             for k in 0..i {
                 s -= l[i][k] * x[k];
             }
             x[i] = s;
         }
-        for i in 0..DOF {
+        for i in 0..N {
             x[i] *= self.inv_d[i];
         }
-        for i in (0..DOF - 1).rev() {
+        for i in (0..N.saturating_sub(1)).rev() {
             let mut s = x[i];
-            for k in i + 1..DOF {
+            for k in i + 1..N {
                 s -= l[k][i] * x[k];
             }
             x[i] = s;

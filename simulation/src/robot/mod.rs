@@ -1,6 +1,8 @@
 //! Block *robot*: the simulated biped — forward dynamics of eq. (1), a fixed-step integrator,
 //! and the exchange of the legs at touch-down.
 
+pub(crate) mod contact;
+pub(crate) mod floating;
 pub(crate) mod ldlt;
 pub(crate) mod plant;
 pub(crate) mod touch_down;

@@ -1,0 +1,99 @@
+#![allow(clippy::needless_range_loop)]
+//! The floating-base plant with foot–floor contact (`simulation::FloatingPlant`): its contact
+//! forces enter the dynamics as Jᵀ F (the energy of an elastic floor is conserved) and
+//! re-rooting moves no body — each measured against this test's own geometry or a
+//! conservation law.
+
+mod common;
+
+use common::{Rng, floating_bodies, models, velocities};
+use controller::{DOF, FLOATING_DOF, standing_pose};
+use simulation::{ContactModel, FloatingPlant, FloatingState};
+
+const N: usize = FLOATING_DOF;
+
+/// Re-rooting at the other foot is a change of coordinates: every body keeps its position,
+/// angle and velocity in the floor frame (bodies are listed in the reverse order).
+#[test]
+fn rerooting_moves_no_body() {
+    let mut rng = Rng(3);
+    for model in models() {
+        let p = model.parameters();
+        for _ in 0..200 {
+            let x: [f64; N] = core::array::from_fn(|_| rng.uniform(-0.8, 0.8));
+            let u: [f64; N] = core::array::from_fn(|_| rng.uniform(-2.0, 2.0));
+            let s = FloatingState { x, u };
+            let r = s.rerooted(model);
+            let (a, b) = (floating_bodies(p, &s.x), floating_bodies(p, &r.x));
+            let (va, vb) = (velocities(p, &s.x, &s.u), velocities(p, &r.x, &r.u));
+            for k in 0..7 {
+                let (ba, bb) = (&a[k], &b[6 - k]);
+                for i in 0..2 {
+                    assert!((ba.2[i] - bb.2[i]).abs() < 1e-12, "body {k} position");
+                    assert!(
+                        (va[k].0[i] - vb[6 - k].0[i]).abs() < 1e-7,
+                        "body {k} velocity"
+                    );
+                }
+                assert!((ba.3 - bb.3).abs() < 1e-15 && (va[k].1 - vb[6 - k].1).abs() < 1e-7);
+            }
+            // and back
+            let back = r.rerooted(model);
+            for i in 0..N {
+                assert!((back.x[i] - s.x[i]).abs() < 1e-12 && (back.u[i] - s.u[i]).abs() < 1e-12);
+            }
+        }
+    }
+}
+
+/// Total energy of the free biped on an elastic, frictionless floor: kinetic + gravity
+/// (body by body, this test's geometry) + the contact points' elastic energy k δⁿ⁺¹/(n+1).
+fn energy(plant: &FloatingPlant, s: &FloatingState) -> f64 {
+    let p = plant.model().parameters();
+    let law = plant.contact_model();
+    let b = floating_bodies(p, &s.x);
+    let v = velocities(p, &s.x, &s.u);
+    let mut e = 0.0;
+    for (b, (vb, r)) in b.iter().zip(&v) {
+        e += 0.5 * b.0 * (vb[0] * vb[0] + vb[1] * vb[1]) + 0.5 * b.1 * r * r;
+        e += b.0 * p.gravity * b.2[1];
+    }
+    for pos in plant.contact(s).position {
+        let depth = (-pos[1]).max(0.0);
+        e += law.stiffness * depth.powf(law.exponent + 1.0) / (law.exponent + 1.0);
+    }
+    e
+}
+
+/// Dropped 1 cm with no torques onto an elastic floor (no dissipation, no friction), the biped
+/// bounces and tumbles but keeps its total energy: the contact forces do work only through
+/// the points' motion, so a wrong Jᵀ F mapping, a force at the wrong point or a wrong sign
+/// shows as energy made or lost.
+#[test]
+fn on_an_elastic_frictionless_floor_the_energy_is_conserved() {
+    let law = ContactModel {
+        dissipation: 0.0,
+        friction: 0.0,
+        ..ContactModel::default()
+    };
+    for model in models() {
+        let plant = FloatingPlant::new(model, law);
+        let q = standing_pose(model, [0.02, 0.86], 0.0, 0.0).expect("standing");
+        let mut s = FloatingState::from_joints(&q, &[0.0; DOF], [0.0, 0.01]);
+        let e0 = energy(&plant, &s);
+        let mut touched = false;
+        let mut worst = 0.0f64;
+        for _ in 0..3000 {
+            let (next, contact) = plant.step(&s, &[0.0; DOF], 1e-4).expect("finite");
+            touched |= contact.force.iter().any(|f| f[1] > 0.0);
+            s = next;
+            worst = worst.max((energy(&plant, &s) - e0).abs());
+        }
+        assert!(touched, "the feet never reached the floor");
+        assert!(
+            worst < 1e-5 * e0.abs(),
+            "{}: energy drift {worst} of {e0}",
+            model.parameters().name
+        );
+    }
+}

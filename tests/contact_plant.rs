@@ -1,7 +1,7 @@
 #![allow(clippy::needless_range_loop)]
 //! The floating-base plant with foot–floor contact (`simulation::FloatingPlant`): its contact
-//! forces enter the dynamics as Jᵀ F (the energy of an elastic floor is conserved) and
-//! re-rooting moves no body — each measured against this test's own geometry or a
+//! forces enter the dynamics as Jᵀ F (the energy of an elastic floor is conserved),
+//! re-rooting moves no body, and the semi-implicit step converges — each measured against this test's own geometry or a
 //! conservation law.
 
 mod common;
@@ -96,4 +96,61 @@ fn on_an_elastic_frictionless_floor_the_energy_is_conserved() {
             model.parameters().name
         );
     }
+}
+
+/// The length of a leg (shank and thigh), m.
+fn leg(model: &dyn controller::BipedModel) -> f64 {
+    let p = model.parameters();
+    p.shank.length + p.thigh.length
+}
+
+/// The torques that hold pose `q` at rest with the stance foot welded: T = −f(q, 0) (eq. 1),
+/// and joint springs around it.
+fn holding(
+    model: &dyn controller::BipedModel,
+    q0: &[f64; DOF],
+    q: &[f64; DOF],
+    w: &[f64; DOF],
+) -> [f64; DOF] {
+    let hold = model.forces(&controller::Trig::new(q0), &[0.0; DOF]);
+    core::array::from_fn(|k| -hold[k] + 1000.0 * (q0[k] - q[k]) - 5.0 * w[k])
+}
+
+/// A standing pose of `model` (both feet level on the floor, 0.1 m apart).
+fn standing(model: &dyn controller::BipedModel) -> [f64; DOF] {
+    standing_pose(model, [0.05, 0.95 * leg(model)], 0.0, 0.1).expect("standing")
+}
+
+/// The semi-implicit step converges as it shrinks: 0.3 s of a landing — a standing pose let
+/// down 2 mm onto the floor, held by the holding torques and joint springs — with the torques
+/// of a 1 kHz controller held over its period and the plant taking 2, 4 or 8 steps in it; the
+/// final states' differences shrink with the step and stay below 1e-3 (m, rad). Measured:
+/// 1.8e-4 and 1.3e-4 — slower than first order through the impact of the landing.
+#[test]
+fn halving_the_semi_implicit_step_converges() {
+    let model = models()[0];
+    let plant = FloatingPlant::new(model, ContactModel::default());
+    let q0 = standing(model);
+    let run = |substeps: usize| {
+        let mut s = FloatingState::from_joints(&q0, &[0.0; DOF], [0.0, 0.002]);
+        let h = 1e-3 / substeps as f64;
+        for _ in 0..300 {
+            let (q, w) = s.joints();
+            let torques = holding(model, &q0, &q, &w);
+            for _ in 0..substeps {
+                s = plant.step_semi_implicit(&s, &torques, h).expect("finite").0;
+            }
+        }
+        s
+    };
+    let (a, b, c) = (run(2), run(4), run(8));
+    let diff = |x: &FloatingState, y: &FloatingState| {
+        x.x.iter()
+            .zip(&y.x)
+            .map(|(p, q)| (p - q).abs())
+            .fold(0.0, f64::max)
+    };
+    let (d1, d2) = (diff(&a, &b), diff(&b, &c));
+    eprintln!("0.5 vs 0.25 ms: {d1:e}, 0.25 vs 0.125 ms: {d2:e}");
+    assert!(d2 < d1 && d1 < 1e-3, "{d1} → {d2}");
 }

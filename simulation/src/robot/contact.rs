@@ -60,6 +60,28 @@ impl ContactModel {
         [tangential, normal]
     }
 
+    /// ∂F_x/∂v_x and ∂F_y/∂v_y at the same point (N s/m, both ≤ 0): the damping the
+    /// semi-implicit step treats implicitly (the friction's viscous slope μ F_n v_s²/(v² +
+    /// v_s²)^(3/2) and the normal force's k δⁿ c). Zero above the floor.
+    #[inline]
+    pub fn damping(&self, height: f64, velocity: [f64; 2]) -> [f64; 2] {
+        if !(height < 0.0) {
+            return [0.0, 0.0];
+        }
+        let depth = -height;
+        let elastic = self.stiffness * depth.powf(self.exponent);
+        let normal = elastic * (1.0 - self.dissipation * velocity[1]);
+        if !(normal > 0.0) {
+            return [0.0, 0.0];
+        }
+        let (v, vs) = (velocity[0], self.slip_velocity);
+        let r = v * v + vs * vs;
+        [
+            -self.friction * normal * vs * vs / (r * r.sqrt()),
+            -elastic * self.dissipation,
+        ]
+    }
+
     /// The depth at which the normal force of a point at rest carries `load` N, m.
     pub fn static_depth(&self, load: f64) -> f64 {
         (load.max(0.0) / self.stiffness).powf(1.0 / self.exponent)

@@ -220,6 +220,68 @@ impl<'m> FloatingPlant<'m> {
     }
 }
 
+impl FloatingPlant<'_> {
+    /// One semi-implicit step of `h` seconds with the torques held: the velocities by
+    /// (M − h Σ_p J_pᵀ D_p J_p) (u⁺ − u) = h (f + Q_T + Q_c) — the contact forces' damping
+    /// D_p = diag(∂F_x/∂v_x, ∂F_y/∂v_y) ≤ 0 (the regularised friction's steep viscous slope
+    /// and the Hunt–Crossley dissipation) taken implicitly, as MuJoCo treats its soft contacts —
+    /// then the positions by x⁺ = x + h u⁺ (symplectic Euler). First order, but stable where
+    /// the explicit step is not: the friction's slope μ F_n / v_s on a foot of 0.2 kg. The
+    /// contact at the step's start.
+    pub fn step_semi_implicit(
+        &self,
+        s: &FloatingState,
+        torques: &[f64; DOF],
+        h: f64,
+    ) -> Option<(FloatingState, Contact)> {
+        let (trig, foot) = trig_of(&s.x);
+        let rates: [f64; 7] = core::array::from_fn(|k| s.u[2 + k]);
+        let mut m = self.model.floating_mass_matrix(&trig, &foot);
+        let mut q = self.model.floating_forces(&trig, &foot, &rates);
+        for k in 0..DOF {
+            q[3 + k] += torques[k];
+            q[2 + k] -= torques[k];
+        }
+        let points = self.model.floating_contact_points(&trig, &foot);
+        let contact = contact_at(&self.contact, s, &points);
+        for p in 0..CONTACT_POINTS {
+            let f = contact.force[p];
+            // the point's Jacobian row of each axis over u: (1, 0 | ∂p/∂θ) and (0, 1 | ∂p/∂θ)
+            let row = |axis: usize| -> [f64; N] {
+                core::array::from_fn(|i| match i {
+                    0 | 1 => f64::from(u8::from(i == axis)),
+                    _ => points[p][axis][i - 1],
+                })
+            };
+            let damping = self
+                .contact
+                .damping(contact.position[p][1], contact.velocity[p]);
+            for axis in 0..2 {
+                let j = row(axis);
+                for i in 0..N {
+                    q[i] += f[axis] * j[i];
+                }
+                let d = damping[axis];
+                if d != 0.0 {
+                    for i in 0..N {
+                        for k in 0..=i {
+                            m[i][k] -= h * d * j[i] * j[k];
+                        }
+                    }
+                }
+            }
+        }
+        let du = Ldlt::new(&m)?.solve(&q.map(|v| h * v))?;
+        let u: [f64; N] = core::array::from_fn(|i| s.u[i] + du[i]);
+        let next = FloatingState {
+            x: core::array::from_fn(|i| s.x[i] + h * u[i]),
+            u,
+        };
+        let finite = next.x.iter().chain(&next.u).all(|v| v.is_finite());
+        finite.then_some((next, contact))
+    }
+}
+
 /// The contact of state `s` from the generated points (relative to O, with derivatives).
 fn contact_at(law: &ContactModel, s: &FloatingState, points: &[[[f64; 8]; 2]; 4]) -> Contact {
     let mut c = Contact::default();

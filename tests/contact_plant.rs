@@ -154,3 +154,73 @@ fn halving_the_semi_implicit_step_converges() {
     eprintln!("0.5 vs 0.25 ms: {d1:e}, 0.25 vs 0.125 ms: {d2:e}");
     assert!(d2 < d1 && d1 < 1e-3, "{d1} → {d2}");
 }
+
+/// The torques that hold pose `q` with the stance foot welded, T = −f(q, 0) (eq. 1: the
+/// fixed-stance model's gravity torques at the measured pose), and soft joint springs towards
+/// `q0` (slow enough for a 1 kHz sampled loop on the 0.2 kg foot).
+fn balancing(
+    model: &dyn controller::BipedModel,
+    q0: &[f64; DOF],
+    q: &[f64; DOF],
+    w: &[f64; DOF],
+) -> [f64; DOF] {
+    let gravity = model.forces(&controller::Trig::new(q), &[0.0; DOF]);
+    core::array::from_fn(|k| -gravity[k] + 200.0 * (q0[k] - q[k]) - 1.0 * w[k])
+}
+
+/// Standing on one foot, the other lifted, held by the fixed-stance model's gravity torques:
+/// the free biped on the contact floor stays on its foot (it turns by < 1 mrad), the floor
+/// carries its weight, and the centre of pressure of the contact forces is the fixed-stance
+/// model's ZMP of the pose, M_O / F_y at rest, to 1 mm — the two models' ground reactions
+/// meet. Semi-implicit step, h = 0.5 ms (two per 1 ms control period; at 1 ms the CoP is
+/// 4 cm off and F_y 33 % over the weight).
+#[test]
+fn on_one_foot_the_centre_of_pressure_is_the_fixed_stance_zmp() {
+    let law = ContactModel::default();
+    for model in models() {
+        let p = model.parameters();
+        let leg = p.shank.length + p.thigh.length;
+        let mut q0 = standing_pose(model, [0.06, 0.95 * leg], 0.0, 0.0).expect("standing");
+        (q0[3], q0[4], q0[5]) = (q0[3] + 0.3, q0[4] - 0.6, q0[5] + 0.3); // lift the other foot
+        let plant = FloatingPlant::new(model, law);
+        let weight = p.total_mass * p.gravity;
+        let start = law.static_depth(weight / 2.0);
+        let mut s = FloatingState::from_joints(&q0, &[0.0; DOF], [0.0, -start]);
+        let mut contact = plant.contact(&s);
+        for _ in 0..1000 {
+            let (q, w) = s.joints();
+            let torques = balancing(model, &q0, &q, &w);
+            for _ in 0..2 {
+                let (next, c) = plant
+                    .step_semi_implicit(&s, &torques, 5e-4)
+                    .expect("finite");
+                for (f, pos) in c.force.iter().zip(&c.position) {
+                    assert!(f[1] >= 0.0 && pos[1] > -2.0 * law.static_depth(weight));
+                }
+                (s, contact) = (next, c);
+            }
+        }
+        let (q, _) = s.joints();
+        let z = model.zmp_coefficients(&controller::Trig::new(&q), &[0.0; DOF]);
+        let zmp = s.x[0] + z.moment0 / z.vertical0;
+        let cop = contact.centre_of_pressure().expect("loaded");
+        let fy: f64 = contact.force.iter().map(|f| f[1]).sum();
+        assert!(
+            s.x[2].abs() < 1e-3,
+            "{}: the foot turned {} rad",
+            p.name,
+            s.x[2]
+        );
+        assert!(
+            (fy - weight).abs() < 1e-3 * weight,
+            "{}: F_y {fy} vs m g {weight}",
+            p.name
+        );
+        assert!(
+            (cop - zmp).abs() < 1e-3,
+            "{}: CoP {cop} vs ZMP {zmp}",
+            p.name
+        );
+        assert!(contact.force[2][1] == 0.0 && contact.force[3][1] == 0.0);
+    }
+}

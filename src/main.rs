@@ -15,6 +15,7 @@ use clap::{Parser, Subcommand};
 mod error;
 mod eval;
 mod output;
+mod sweep;
 mod walk;
 
 use error::CliError;
@@ -37,6 +38,10 @@ enum Command {
     /// Evaluate a generated model at a state and print M, f, J, J̇ω, ZMP coefficients, centre
     /// of mass (and with --dw the ZMP and the inverse-dynamics torques) as JSON.
     Eval(eval::EvalArgs),
+    /// Simulate a grid of step size × speed (one walking phase from the base scenario's
+    /// standing start, then a stop) on all cores; write sweep.csv and the stability map
+    /// (stability_map.svg, .png).
+    Sweep(sweep::SweepArgs),
     /// Scenario files.
     Scenario {
         /// Print the annotated default scenario (a starting point for new ones).
@@ -50,6 +55,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Walk(args) => walk::run(&args),
         Command::Eval(args) => eval::run(&args),
+        Command::Sweep(args) => sweep::run(&args),
         Command::Scenario { print_default } => {
             if print_default {
                 say(simulation::PAPER);

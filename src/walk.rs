@@ -134,9 +134,14 @@ fn check_output_size(scenario: &Scenario, every: u64) -> Result<(), CliError> {
 
 /// A progress bar when a person watches (stdout is a terminal).
 fn progress_bar() -> Option<indicatif::ProgressBar> {
+    progress_bar_of(1000)
+}
+
+/// A progress bar of `total` units when stdout is a terminal.
+pub(crate) fn progress_bar_of(total: u64) -> Option<indicatif::ProgressBar> {
     use std::io::IsTerminal;
     std::io::stdout().is_terminal().then(|| {
-        let bar = indicatif::ProgressBar::new(1000);
+        let bar = indicatif::ProgressBar::new(total);
         if let Ok(style) =
             indicatif::ProgressStyle::with_template("simulating {bar:40} {percent:>3}% ({elapsed})")
         {

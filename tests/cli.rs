@@ -86,6 +86,57 @@ fn eval_prints_the_floating_base_equations() {
     );
 }
 
+/// `biped sweep` on a small grid: one row per combination, a combination the scenario check
+/// refuses named with its reason, the paper's first operating point walking (as `walk` judges
+/// it), the stability map written as SVG and PNG; bad ranges refused naming the flag.
+#[test]
+fn sweep_writes_a_row_per_run_and_the_stability_map() {
+    let dir = std::env::temp_dir().join(format!("biped-sweep-{}", std::process::id()));
+    let (ok, out, err) = biped(&[
+        "sweep",
+        "--step",
+        "0.4:2.0:1.6",
+        "--speed",
+        "0.2:0.4:0.2",
+        "--walk",
+        "3",
+        "--stop",
+        "2",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(ok, "{err}");
+    assert!(out.contains("4 runs"), "{out}");
+    let csv = std::fs::read_to_string(dir.join("sweep.csv")).unwrap();
+    let rows: Vec<&str> = csv.lines().collect();
+    assert_eq!(rows.len(), 5, "{csv}");
+    assert!(rows[0].starts_with("step_m,speed_mps,outcome,fall,fall_t_s"));
+    let row = |step: &str, speed: &str| {
+        rows.iter()
+            .find(|r| r.starts_with(&format!("{step},{speed},")))
+            .unwrap_or_else(|| panic!("no row {step}, {speed}: {csv}"))
+            .to_string()
+    };
+    assert!(row("0.4", "0.4").contains(",walks,"), "{csv}");
+    let far = row("2", "0.4");
+    assert!(
+        far.contains(",refused,") && far.contains("cannot reach"),
+        "{far}"
+    );
+    let svg = std::fs::read_to_string(dir.join("stability_map.svg")).unwrap();
+    assert!(svg.contains("<svg") && svg.contains("Stability map"));
+    let png = std::fs::read(dir.join("stability_map.png")).unwrap();
+    assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
+    for (flag, value) in [
+        ("--step", "0.8:0.1:0.1"),
+        ("--speed", "0.1:1:0.001"),
+        ("--step", "a:b"),
+    ] {
+        let (ok, _, err) = biped(&["sweep", flag, value, "--out", dir.to_str().unwrap()]);
+        assert!(!ok && err.contains(flag) && err.contains(value), "{err}");
+    }
+}
+
 #[test]
 fn the_default_scenario_printed_is_a_valid_scenario() {
     let (ok, out, _) = biped(&["scenario", "--print-default"]);

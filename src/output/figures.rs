@@ -16,7 +16,7 @@ use plotters::style::FontStyle;
 const FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
 
 /// Registers the bundled font as "sans-serif" (once per process).
-fn register_font() {
+pub(crate) fn register_font() {
     static ONCE: std::sync::Once = std::sync::Once::new();
     ONCE.call_once(|| {
         let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, FONT);
@@ -65,7 +65,9 @@ macro_rules! both {
     }};
 }
 
-fn err<E: std::fmt::Debug>(e: E) -> String {
+pub(crate) use both;
+
+pub(crate) fn err<E: std::fmt::Debug>(e: E) -> String {
     format!("drawing failed: {e:?}")
 }
 

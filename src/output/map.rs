@@ -1,0 +1,135 @@
+//! The stability map of `biped sweep`: step size × speed, one cell per run coloured by its
+//! outcome (the kind of fall told apart), the paper's two operating points (0.4 m at 0.4 m/s,
+//! 0.8 m at 0.8 m/s) marked, the legend beside the map.
+
+use std::path::{Path, PathBuf};
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use super::figures::{both, err, register_font};
+use crate::error::CliError;
+use crate::sweep::SweepRun;
+
+/// The categories of [`SweepRun::category`] in the legend's order, with their colours.
+const CATEGORIES: [(&str, RGBColor); 7] = [
+    ("walks", RGBColor(60, 170, 80)),
+    ("walks, knee past straight", RGBColor(230, 190, 40)),
+    ("falls: tipping", RGBColor(215, 70, 55)),
+    ("falls: collapse", RGBColor(140, 30, 30)),
+    ("falls: lift-off", RGBColor(130, 70, 170)),
+    ("refused", RGBColor(170, 170, 170)),
+    ("other failure", RGBColor(60, 60, 60)),
+];
+
+/// The legend entry of a run's category.
+fn entry(category: &str) -> usize {
+    CATEGORIES
+        .iter()
+        .position(|(c, _)| *c == category)
+        .unwrap_or(CATEGORIES.len() - 1)
+}
+
+/// Writes stability_map.svg and stability_map.png into `dir`.
+pub fn write(
+    runs: &[SweepRun],
+    steps: &[f64],
+    speeds: &[f64],
+    dir: &Path,
+) -> Result<Vec<PathBuf>, CliError> {
+    register_font();
+    Ok(both!(dir, "stability_map", (1300, 800), |root| draw(
+        &root, runs, steps, speeds
+    )))
+}
+
+/// Half the spacing of an axis' values (0.05 for a single value).
+fn half(values: &[f64]) -> f64 {
+    if values.len() > 1 {
+        0.5 * (values[1] - values[0])
+    } else {
+        0.05
+    }
+}
+
+fn draw<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    runs: &[SweepRun],
+    steps: &[f64],
+    speeds: &[f64],
+) -> Result<(), String> {
+    root.fill(&WHITE).map_err(err)?;
+    let (area, legend) = root.split_horizontally(1000);
+    let (hs, hv) = (half(steps), half(speeds));
+    let x = (speeds[0] - hv)..(speeds[speeds.len() - 1] + hv);
+    let y = (steps[0] - hs)..(steps[steps.len() - 1] + hs);
+    let mut chart = ChartBuilder::on(&area)
+        .caption(
+            "Stability map: one walking phase from standing, then a stop",
+            ("sans-serif", 26),
+        )
+        .margin(20)
+        .x_label_area_size(50)
+        .y_label_area_size(70)
+        .build_cartesian_2d(x, y)
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_desc("commanded speed (m/s)")
+        .y_desc("step size (m)")
+        .label_style(("sans-serif", 18))
+        .draw()
+        .map_err(err)?;
+    let mut counts = [0usize; CATEGORIES.len()];
+    let cells: Vec<_> = runs
+        .iter()
+        .map(|r| {
+            let k = entry(&r.category());
+            counts[k] += 1;
+            Rectangle::new(
+                [
+                    (r.speed - 0.96 * hv, r.step - 0.96 * hs),
+                    (r.speed + 0.96 * hv, r.step + 0.96 * hs),
+                ],
+                CATEGORIES[k].1.filled(),
+            )
+        })
+        .collect();
+    chart.draw_series(cells).map_err(err)?;
+    // the paper's operating points
+    chart
+        .draw_series(
+            [(0.4, 0.4), (0.8, 0.8)]
+                .into_iter()
+                .map(|(v, s)| Circle::new((v, s), 9, BLACK.stroke_width(3))),
+        )
+        .map_err(err)?;
+    // the legend, beside the map
+    let font = ("sans-serif", 18).into_font();
+    let mut y = 90;
+    for (k, (name, colour)) in CATEGORIES.iter().enumerate() {
+        legend
+            .draw(&Rectangle::new([(10, y - 9), (28, y + 9)], colour.filled()))
+            .map_err(err)?;
+        legend
+            .draw(&Text::new(
+                format!("{name} ({})", counts[k]),
+                (38, y - 9),
+                font.clone(),
+            ))
+            .map_err(err)?;
+        y += 32;
+    }
+    legend
+        .draw(&Circle::new((19, y), 8, BLACK.stroke_width(3)))
+        .map_err(err)?;
+    legend
+        .draw(&Text::new(
+            "the paper's operating points",
+            (38, y - 9),
+            font,
+        ))
+        .map_err(err)?;
+    Ok(())
+}

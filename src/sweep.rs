@@ -1,0 +1,319 @@
+//! `biped sweep`: a grid of step size × speed derived from a base scenario — one walking phase
+//! from its standing start, then a stop — simulated on all cores, written as sweep.csv (one row
+//! per run) and the stability map (stability_map.svg, .png).
+
+use std::path::{Path, PathBuf};
+
+use clap::Args;
+use rayon::prelude::*;
+use simulation::{Scenario, Statistics, Summary, simulate};
+
+use crate::error::CliError;
+use crate::output;
+
+/// The most values one axis of a sweep may have.
+pub const MAX_AXIS_VALUES: usize = 200;
+
+/// The most runs one sweep may have.
+pub const MAX_RUNS: usize = 10_000;
+
+/// Arguments of `biped sweep`.
+#[derive(Args, Debug)]
+pub struct SweepArgs {
+    /// The base scenario file (TOML): its models, controller, plant and initial state; its
+    /// first phase gives the pelvis height and swing height. Default: scenarios/paper.toml.
+    #[arg(long)]
+    scenario: Option<PathBuf>,
+    /// Step sizes, m: LO:HI:STEP (both ends included).
+    #[arg(long, default_value = "0.1:0.8:0.1")]
+    step: String,
+    /// Speeds, m/s: LO:HI:STEP.
+    #[arg(long, default_value = "0.1:1.2:0.1")]
+    speed: String,
+    /// Duration of the walking phase, s; then the stop phase.
+    #[arg(long, default_value_t = 5.0)]
+    walk: f64,
+    /// Duration of the stop phase, s.
+    #[arg(long, default_value_t = 3.0)]
+    stop: f64,
+    /// Output folder, created if missing.
+    #[arg(long, default_value = "out/sweep")]
+    out: PathBuf,
+}
+
+/// The values LO, LO + STEP, … ≤ HI of `text` ("LO:HI:STEP") for `flag`.
+pub fn axis(flag: &'static str, text: &str) -> Result<Vec<f64>, CliError> {
+    let bad = |reason: String| CliError::Flag {
+        flag,
+        value: text.into(),
+        reason,
+    };
+    let parts: Vec<&str> = text.split(':').collect();
+    let [lo, hi, step] = parts.as_slice() else {
+        return Err(bad("must be LO:HI:STEP".into()));
+    };
+    let number = |s: &str| -> Result<f64, CliError> {
+        s.trim()
+            .parse::<f64>()
+            .ok()
+            .filter(|v| v.is_finite())
+            .ok_or_else(|| bad(format!("{s:?} is not a finite number")))
+    };
+    let (lo, hi, step) = (number(lo)?, number(hi)?, number(step)?);
+    if step <= 0.0 || hi < lo {
+        return Err(bad("needs STEP > 0 and HI ≥ LO".into()));
+    }
+    let count = ((hi - lo) / step + 1e-9).floor() + 1.0;
+    if count > MAX_AXIS_VALUES as f64 {
+        return Err(bad(format!("{count} values; at most {MAX_AXIS_VALUES}")));
+    }
+    // values as decimal multiples of STEP, rounded to 1e-9 so that 0.1 + 2 · 0.1 prints as 0.3
+    Ok((0..count as usize)
+        .map(|k| ((lo + k as f64 * step) * 1e9).round() / 1e9)
+        .collect())
+}
+
+/// What one run of the sweep gave.
+#[derive(Debug, Clone)]
+pub struct SweepRun {
+    /// Step size, m.
+    pub step: f64,
+    /// Speed, m/s.
+    pub speed: f64,
+    /// The outcome.
+    pub outcome: SweepOutcome,
+}
+
+/// How one run ended.
+#[derive(Debug, Clone)]
+pub enum SweepOutcome {
+    /// The scenario check refused the combination before the run.
+    Refused {
+        /// The check's message.
+        reason: String,
+    },
+    /// It ran; the summary says how.
+    Ran(Box<Summary>),
+}
+
+impl SweepRun {
+    /// The map's category: "walks", "walks, knee past straight", "refused", or for a fall
+    /// "falls: " and the fall's kind ("tipping", "collapse", "lift-off", …).
+    pub fn category(&self) -> String {
+        match &self.outcome {
+            SweepOutcome::Ran(s) if s.fell.fell => {
+                format!("falls: {}", s.fell.kind.unwrap_or("failure"))
+            }
+            _ => self.class().into(),
+        }
+    }
+
+    /// "walks", "walks, knee past straight", "falls" or "refused".
+    pub fn class(&self) -> &'static str {
+        match &self.outcome {
+            SweepOutcome::Refused { .. } => "refused",
+            SweepOutcome::Ran(s) if s.fell.fell => "falls",
+            SweepOutcome::Ran(s) if s.limits.min_knee_offset.iter().any(|k| *k < 0.0) => {
+                "walks, knee past straight"
+            }
+            SweepOutcome::Ran(_) => "walks",
+        }
+    }
+}
+
+/// The scenario of one run: `base` (TOML text of a scenario file) with its phases replaced by
+/// one walking phase of `step` and `speed` for `walk` s, then a stop for `stop` s, validated as
+/// any scenario file.
+pub fn derived(
+    base: &str,
+    file: &Path,
+    step: f64,
+    speed: f64,
+    walk: f64,
+    stop: f64,
+) -> Result<Scenario, String> {
+    let mut doc: toml::Table = base.parse().map_err(|e| format!("{e}"))?;
+    let first = doc
+        .get("phase")
+        .and_then(|p| p.as_array())
+        .and_then(|p| p.first())
+        .and_then(|p| p.as_table())
+        .cloned()
+        .ok_or("the base scenario has no [[phase]]")?;
+    let keep = |key: &str| first.get(key).cloned();
+    let phase = |start: f64, step: f64, speed: f64, swing: Option<toml::Value>| {
+        let mut t = toml::Table::new();
+        t.insert("start".into(), start.into());
+        t.insert("step".into(), step.into());
+        t.insert("speed".into(), speed.into());
+        if let Some(h) = keep("pelvis_height") {
+            t.insert("pelvis_height".into(), h);
+        }
+        if let Some(h) = swing {
+            t.insert("swing_height".into(), h);
+        }
+        toml::Value::Table(t)
+    };
+    doc.insert(
+        "phase".into(),
+        toml::Value::Array(vec![
+            phase(0.0, step, speed, keep("swing_height")),
+            phase(walk, 0.0, 0.0, Some(0.0.into())),
+        ]),
+    );
+    doc.insert("duration".into(), (walk + stop).into());
+    let text = toml::to_string(&doc).map_err(|e| e.to_string())?;
+    Scenario::from_toml(&text, file).map_err(|e| e.to_string())
+}
+
+/// Runs `biped sweep`.
+pub fn run(args: &SweepArgs) -> Result<(), CliError> {
+    let (steps, speeds) = (axis("--step", &args.step)?, axis("--speed", &args.speed)?);
+    if steps.len() * speeds.len() > MAX_RUNS {
+        return Err(CliError::Flag {
+            flag: "--step/--speed",
+            value: format!("{} × {}", args.step, args.speed),
+            reason: format!("{} runs; at most {MAX_RUNS}", steps.len() * speeds.len()),
+        });
+    }
+    for (flag, v) in [("--walk", args.walk), ("--stop", args.stop)] {
+        if !(v.is_finite() && v > 0.0 && v <= 600.0) {
+            return Err(CliError::Flag {
+                flag,
+                value: v.to_string(),
+                reason: "must be a duration in s, 0 < d ≤ 600".into(),
+            });
+        }
+    }
+    let (text, file) = match &args.scenario {
+        Some(path) => (
+            std::fs::read_to_string(path).map_err(|source| CliError::Read {
+                path: path.clone(),
+                source,
+            })?,
+            path.clone(),
+        ),
+        None => (
+            simulation::PAPER.to_string(),
+            PathBuf::from("scenarios/paper.toml"),
+        ),
+    };
+    // the base itself must be valid: its errors name its file and field
+    Scenario::from_toml(&text, &file)?;
+    crate::create_folder(&args.out)?;
+    let grid: Vec<(f64, f64)> = steps
+        .iter()
+        .flat_map(|&s| speeds.iter().map(move |&v| (s, v)))
+        .collect();
+    let bar = crate::walk::progress_bar_of(grid.len() as u64);
+    let runs: Vec<SweepRun> = grid
+        .par_iter()
+        .map(|&(step, speed)| {
+            let outcome = match derived(&text, &file, step, speed, args.walk, args.stop) {
+                Err(reason) => SweepOutcome::Refused { reason },
+                Ok(scenario) => {
+                    let mut stats = Statistics::new(&scenario);
+                    let run = simulate(&scenario, &mut stats);
+                    SweepOutcome::Ran(Box::new(Summary::new(&scenario, &run, &stats)))
+                }
+            };
+            if let Some(b) = &bar {
+                b.inc(1);
+            }
+            SweepRun {
+                step,
+                speed,
+                outcome,
+            }
+        })
+        .collect();
+    if let Some(b) = &bar {
+        b.finish_and_clear();
+    }
+    let csv = args.out.join("sweep.csv");
+    std::fs::write(&csv, table(&runs)).map_err(|e| CliError::Write {
+        path: csv.clone(),
+        message: e.to_string(),
+    })?;
+    let files = output::map::write(&runs, &steps, &speeds, &args.out)?;
+    let count = |class: &str| runs.iter().filter(|r| r.class() == class).count();
+    crate::say(&format!(
+        "{} runs: {} walk, {} walk with a knee past straight, {} fall, {} refused by the \
+         scenario check\nwrote {} and {}\n",
+        runs.len(),
+        count("walks"),
+        count("walks, knee past straight"),
+        count("falls"),
+        count("refused"),
+        csv.display(),
+        files
+            .iter()
+            .map(|f| f.display().to_string())
+            .collect::<Vec<_>>()
+            .join(", ")
+    ));
+    Ok(())
+}
+
+/// sweep.csv: one row per run.
+fn table(runs: &[SweepRun]) -> String {
+    let mut s = String::from(
+        "step_m,speed_mps,outcome,fall,fall_t_s,mean_pelvis_vx_mps,speed_error_mps,zmp_min_m,\
+         zmp_max_m,max_abs_torque_Nm,min_knee_offset_m,max_touch_down_speed_mps,reason\n",
+    );
+    let num = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v}"));
+    for r in runs {
+        match &r.outcome {
+            SweepOutcome::Refused { reason } => {
+                s += &format!(
+                    "{},{},refused,,,,,,,,,,{}\n",
+                    r.step,
+                    r.speed,
+                    quoted(reason)
+                );
+            }
+            SweepOutcome::Ran(sum) => {
+                let walk = sum.phases.first();
+                let vx = walk.and_then(|p| p.mean_pelvis_vx);
+                let torque = sum
+                    .phases
+                    .iter()
+                    .flat_map(|p| p.max_abs_torque)
+                    .fold(0.0f64, f64::max);
+                let zmp = sum
+                    .phases
+                    .iter()
+                    .fold([f64::INFINITY, f64::NEG_INFINITY], |z, p| {
+                        [z[0].min(p.zmp_between[0]), z[1].max(p.zmp_between[1])]
+                    });
+                let knee = sum.limits.min_knee_offset[0].min(sum.limits.min_knee_offset[1]);
+                s += &format!(
+                    "{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
+                    r.step,
+                    r.speed,
+                    quoted(r.class()),
+                    sum.fell.kind.unwrap_or(""),
+                    num(sum.fell.t),
+                    num(vx),
+                    num(vx.map(|v| v - r.speed)),
+                    zmp[0],
+                    zmp[1],
+                    torque,
+                    knee,
+                    sum.max_touch_down_speed,
+                    quoted(sum.fell.reason.as_deref().unwrap_or(""))
+                );
+            }
+        }
+    }
+    s
+}
+
+/// A CSV field in double quotes when it holds a comma, a quote or a line break.
+fn quoted(text: &str) -> String {
+    if text.contains([',', '"', '\n']) {
+        format!("\"{}\"", text.replace('"', "\"\""))
+    } else {
+        text.into()
+    }
+}

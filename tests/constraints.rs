@@ -40,6 +40,16 @@ impl Case {
         }
     }
 
+    /// A standing-like random state (knees bent forward, feet near the floor, rates up to
+    /// 1 rad/s) and a random request ω̇ of up to 20 rad/s².
+    fn standing_like(model: &dyn BipedModel, rng: &mut Rng) -> (Case, [f64; DOF]) {
+        let mut q = rng.six(-0.3, 0.3);
+        q[1] = rng.uniform(0.2, 1.0);
+        q[4] = -rng.uniform(0.2, 1.0);
+        let case = Case::new(model, q, rng.six(-1.0, 1.0));
+        (case, rng.six(-20.0, 20.0))
+    }
+
     fn inputs<'a>(&'a self, _model: &'a dyn BipedModel) -> ConstraintInputs<'a> {
         ConstraintInputs {
             q: &self.q,
@@ -127,11 +137,7 @@ fn the_task_weighting_answer_is_optimal_for_jt_d_j() {
     for model in models() {
         let mut checked = 0;
         for _ in 0..3000 {
-            let mut q = rng.six(-0.3, 0.3);
-            q[1] = rng.uniform(0.2, 1.0);
-            q[4] = -rng.uniform(0.2, 1.0);
-            let case = Case::new(model, q, rng.six(-1.0, 1.0));
-            let dw = rng.six(-20.0, 20.0);
+            let (case, dw) = Case::standing_like(model, &mut rng);
             let out = case.solve(model, &config, &dw);
             if out.relaxed != 0 || out.active == 0 {
                 continue;
@@ -239,12 +245,8 @@ fn every_limit_holds_at_the_solution_measured_independently() {
         let (mut checked, mut active) = (0, 0);
         for _ in 0..3000 {
             // standing-like states: knees bent forward, feet near the floor
-            let mut q = rng.six(-0.3, 0.3);
-            q[1] = rng.uniform(0.2, 1.0);
-            q[4] = -rng.uniform(0.2, 1.0);
-            let w = rng.six(-1.0, 1.0);
-            let case = Case::new(model, q, w);
-            let dw = rng.six(-20.0, 20.0);
+            let (case, dw) = Case::standing_like(model, &mut rng);
+            let (q, w) = (case.q, case.w);
             let out = case.solve(model, &config, &dw);
             if out.relaxed != 0 {
                 continue; // rows given up: checked by the infeasible test
@@ -383,11 +385,7 @@ fn the_warm_start_gives_the_cold_answer() {
     for model in models() {
         let mut warm_hits = 0;
         for _ in 0..3000 {
-            let mut q = rng.six(-0.3, 0.3);
-            q[1] = rng.uniform(0.2, 1.0);
-            q[4] = -rng.uniform(0.2, 1.0);
-            let case = Case::new(model, q, rng.six(-1.0, 1.0));
-            let dw = rng.six(-20.0, 20.0);
+            let (case, dw) = Case::standing_like(model, &mut rng);
             let inputs = case.inputs(model);
             let cold = constrained_ctrl(&inputs, &rows_of(model, &config), &dw, 0);
             if cold.relaxed != 0 || cold.active == 0 {

@@ -166,26 +166,37 @@ impl<'m> FloatingPlant<'m> {
         s: &FloatingState,
         torques: &[f64; DOF],
     ) -> Option<([f64; N], Contact)> {
+        let e = self.equations(s, torques);
+        let a = Ldlt::new(&e.mass)?.solve(&e.force)?;
+        Some((a, e.contact))
+    }
+
+    /// M, the total generalized force f + Q_T + Q_c and the contact at `s` under `torques`.
+    fn equations(&self, s: &FloatingState, torques: &[f64; DOF]) -> Equations {
         let (trig, foot) = trig_of(&s.x);
         let rates: [f64; 7] = core::array::from_fn(|k| s.u[2 + k]);
-        let m = self.model.floating_mass_matrix(&trig, &foot);
-        let mut q = self.model.floating_forces(&trig, &foot, &rates);
+        let mass = self.model.floating_mass_matrix(&trig, &foot);
+        let mut force = self.model.floating_forces(&trig, &foot, &rates);
         for k in 0..DOF {
-            q[3 + k] += torques[k];
-            q[2 + k] -= torques[k];
+            force[3 + k] += torques[k];
+            force[2 + k] -= torques[k];
         }
         let points = self.model.floating_contact_points(&trig, &foot);
         let contact = contact_at(&self.contact, s, &points);
         for p in 0..CONTACT_POINTS {
-            let f = contact.force[p];
-            q[0] += f[0];
-            q[1] += f[1];
-            for j in 0..7 {
-                q[2 + j] += f[0] * points[p][0][1 + j] + f[1] * points[p][1][1 + j];
+            for axis in 0..2 {
+                let j = point_row(&points, p, axis);
+                for i in 0..N {
+                    force[i] += contact.force[p][axis] * j[i];
+                }
             }
         }
-        let a = Ldlt::new(&m)?.solve(&q)?;
-        Some((a, contact))
+        Equations {
+            mass,
+            force,
+            points,
+            contact,
+        }
     }
 
     /// One classical Runge–Kutta step of `h` seconds with the torques held; the contact at the
@@ -234,44 +245,29 @@ impl FloatingPlant<'_> {
         torques: &[f64; DOF],
         h: f64,
     ) -> Option<(FloatingState, Contact)> {
-        let (trig, foot) = trig_of(&s.x);
-        let rates: [f64; 7] = core::array::from_fn(|k| s.u[2 + k]);
-        let mut m = self.model.floating_mass_matrix(&trig, &foot);
-        let mut q = self.model.floating_forces(&trig, &foot, &rates);
-        for k in 0..DOF {
-            q[3 + k] += torques[k];
-            q[2 + k] -= torques[k];
-        }
-        let points = self.model.floating_contact_points(&trig, &foot);
-        let contact = contact_at(&self.contact, s, &points);
+        let Equations {
+            mut mass,
+            force,
+            points,
+            contact,
+        } = self.equations(s, torques);
         for p in 0..CONTACT_POINTS {
-            let f = contact.force[p];
-            // the point's Jacobian row of each axis over u: (1, 0 | ∂p/∂θ) and (0, 1 | ∂p/∂θ)
-            let row = |axis: usize| -> [f64; N] {
-                core::array::from_fn(|i| match i {
-                    0 | 1 => f64::from(u8::from(i == axis)),
-                    _ => points[p][axis][i - 1],
-                })
-            };
             let damping = self
                 .contact
                 .damping(contact.position[p][1], contact.velocity[p]);
-            for axis in 0..2 {
-                let j = row(axis);
-                for i in 0..N {
-                    q[i] += f[axis] * j[i];
+            for (axis, d) in damping.into_iter().enumerate() {
+                if d == 0.0 {
+                    continue;
                 }
-                let d = damping[axis];
-                if d != 0.0 {
-                    for i in 0..N {
-                        for k in 0..=i {
-                            m[i][k] -= h * d * j[i] * j[k];
-                        }
+                let j = point_row(&points, p, axis);
+                for i in 0..N {
+                    for k in 0..=i {
+                        mass[i][k] -= h * d * j[i] * j[k];
                     }
                 }
             }
         }
-        let du = Ldlt::new(&m)?.solve(&q.map(|v| h * v))?;
+        let du = Ldlt::new(&mass)?.solve(&force.map(|v| h * v))?;
         let u: [f64; N] = core::array::from_fn(|i| s.u[i] + du[i]);
         let next = FloatingState {
             x: core::array::from_fn(|i| s.x[i] + h * u[i]),
@@ -280,6 +276,24 @@ impl FloatingPlant<'_> {
         let finite = next.x.iter().chain(&next.u).all(|v| v.is_finite());
         finite.then_some((next, contact))
     }
+}
+
+/// The terms of the forward dynamics at one state.
+struct Equations {
+    mass: [[f64; N]; N],
+    force: [f64; N],
+    points: [[[f64; 8]; 2]; 4],
+    contact: Contact,
+}
+
+/// The Jacobian row of contact point `p`'s coordinate `axis` over u:
+/// (1, 0 | ∂p/∂θ0..θ6) for x and (0, 1 | …) for y.
+#[inline]
+fn point_row(points: &[[[f64; 8]; 2]; 4], p: usize, axis: usize) -> [f64; N] {
+    core::array::from_fn(|i| match i {
+        0 | 1 => f64::from(u8::from(i == axis)),
+        _ => points[p][axis][i - 1],
+    })
 }
 
 /// The contact of state `s` from the generated points (relative to O, with derivatives).

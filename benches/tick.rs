@@ -1,22 +1,15 @@
 //! Timing of the control tick, the dynamics terms, forward dynamics and a whole walk.
 //! Run: `cargo bench --bench tick` (see benches/README.md).
 
+#[path = "../examples/common/states.rs"]
+mod states;
+
 use std::hint::black_box;
 
 use controller::models::paper::Paper;
-use controller::{BipedModel, Controller, ControllerConfig, DOF, Projection, TaskParameters, Trig};
+use controller::{BipedModel, Controller, ControllerConfig, DOF, Projection, Trig};
 use criterion::{Criterion, criterion_group, criterion_main};
-use simulation::{JointState, Ldlt, Recorded, Scenario, forward_dynamics, rkn_step, simulate};
-
-/// The default walk's records in its 0.4 m phase (t in 2..3 s).
-fn walk_records() -> Vec<simulation::Record> {
-    let mut run = Recorded::all();
-    simulate(&Scenario::paper(), &mut run);
-    run.records
-        .into_iter()
-        .filter(|r| r.t > 2.0 && r.t < 3.0)
-        .collect()
-}
+use simulation::{JointState, Ldlt, Scenario, forward_dynamics, rkn_step, simulate};
 
 /// The first record whose state makes `pick` true.
 fn state_where(
@@ -32,35 +25,10 @@ fn state_where(
 
 fn bench(c: &mut Criterion) {
     let scenario = Scenario::paper();
-    let records = walk_records();
-    let task = TaskParameters {
-        step_size: 0.4,
-        speed: 0.4,
-        pelvis_height: 0.9,
-        swing_height: 0.0,
-    };
-    let config = ControllerConfig {
-        trunk: scenario.controller.trunk,
-        ik_epsilon: scenario.controller.ik_epsilon,
-        ..ControllerConfig::default()
-    };
+    let records = states::walk_records();
     // plans of a step that started at t = 2 (the records were taken in the 0.4 m phase)
-    let planned = |projection: Projection| {
-        let mut c = Controller::new(
-            &Paper,
-            ControllerConfig {
-                projection,
-                ..config
-            },
-            task,
-            0.0,
-        );
-        for k in 1..=2 {
-            c.begin_step(k as f64);
-        }
-        c
-    };
-    let controller = planned(config.projection);
+    let planned = states::planned;
+    let controller = planned(ControllerConfig::default().projection);
     // the default scenario's operator: perpendicular in the null space of the swing foot
     let protected = planned(Projection::SwingProtected);
     let constrained = planned(Projection::Constrained);

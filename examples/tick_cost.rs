@@ -6,9 +6,11 @@
 //! instructions divided by 200 N are the tick's instruction count, which a noisy machine does
 //! not change (benches/README.md).
 
+#[path = "common/states.rs"]
+mod states;
+
 use controller::models::paper::Paper;
-use controller::{Controller, ControllerConfig, DOF, Projection, TaskParameters};
-use simulation::{Recorded, Scenario, simulate};
+use controller::{Controller, ControllerConfig, DOF, Projection};
 use std::hint::black_box;
 use std::time::Instant;
 
@@ -26,42 +28,9 @@ fn main() {
     let mut args = std::env::args().skip(1);
     let case = args.next().unwrap_or_else(|| "constrained-active".into());
     let n: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(10_000);
-    let scenario = Scenario::paper();
-    let mut run = Recorded::all();
-    simulate(&scenario, &mut run);
-    let records: Vec<_> = run
-        .records
-        .into_iter()
-        .filter(|r| r.t > 2.0 && r.t < 3.0)
-        .collect();
-    let task = TaskParameters {
-        step_size: 0.4,
-        speed: 0.4,
-        pelvis_height: 0.9,
-        swing_height: 0.0,
-    };
-    let config = ControllerConfig {
-        trunk: scenario.controller.trunk,
-        ik_epsilon: scenario.controller.ik_epsilon,
-        ..ControllerConfig::default()
-    };
-    let planned = |projection: Projection| {
-        let mut c = Controller::new(
-            &Paper,
-            ControllerConfig {
-                projection,
-                ..config
-            },
-            task,
-            0.0,
-        );
-        for k in 1..=2 {
-            c.begin_step(k as f64);
-        }
-        c
-    };
-    let paper = planned(config.projection);
-    let constrained = planned(Projection::Constrained);
+    let records = states::walk_records();
+    let paper = states::planned(ControllerConfig::default().projection);
+    let constrained = states::planned(Projection::Constrained);
     let active = |c: &Controller<'_, Paper>, r: &simulation::Record| {
         c.tick(r.t, &r.q, &r.w).zmp.active.is_some()
     };

@@ -1,0 +1,43 @@
+//! The states and controllers the tick benchmarks run on, shared by `benches/tick.rs` and
+//! `examples/tick_cost.rs` (included by path): the default walk's records in its 0.4 m phase
+//! (t in 2..3 s) and controllers planned as in a step that started at t = 2.
+
+use controller::models::paper::Paper;
+use controller::{Controller, ControllerConfig, Projection, TaskParameters};
+use simulation::{Record, Recorded, Scenario, simulate};
+
+/// The default walk's records with t in (2, 3) s.
+pub fn walk_records() -> Vec<Record> {
+    let mut run = Recorded::all();
+    simulate(&Scenario::paper(), &mut run);
+    run.records
+        .into_iter()
+        .filter(|r| r.t > 2.0 && r.t < 3.0)
+        .collect()
+}
+
+/// The default scenario's controller settings (trunk rule, IK threshold) with `projection`.
+pub fn config(projection: Projection) -> ControllerConfig {
+    let scenario = Scenario::paper();
+    ControllerConfig {
+        trunk: scenario.controller.trunk,
+        ik_epsilon: scenario.controller.ik_epsilon,
+        projection,
+        ..ControllerConfig::default()
+    }
+}
+
+/// A controller with `projection` whose third step (0.4 m at 0.4 m/s) began at t = 2 s.
+pub fn planned(projection: Projection) -> Controller<'static, Paper> {
+    let task = TaskParameters {
+        step_size: 0.4,
+        speed: 0.4,
+        pelvis_height: 0.9,
+        swing_height: 0.0,
+    };
+    let mut c = Controller::new(&Paper, config(projection), task, 0.0);
+    for k in 1..=2 {
+        c.begin_step(k as f64);
+    }
+    c
+}

@@ -286,15 +286,7 @@ pub fn slacks(
 /// The 31 rows c·ω̇ ≥ d of the module docs; rows of classes switched off are zero rows that
 /// always hold (c = 0, d = −1), so the bit positions never move.
 pub fn constraint_rows(inputs: &ConstraintInputs, set: &ConstraintSet) -> ConstraintRows {
-    let rows = TickRows::new(inputs, set);
-    let mut out = ConstraintRows {
-        normal: [[0.0; DOF]; CONSTRAINT_ROWS],
-        bound: [0.0; CONSTRAINT_ROWS],
-    };
-    for i in 0..CONSTRAINT_ROWS {
-        (out.normal[i], out.bound[i]) = rows.row(i);
-    }
-    out
+    TickRows::new(inputs, set).all()
 }
 
 /// A slack above −1e-9 of its row's own unit (N, N m, m/s², rad/s²: physically nothing) is
@@ -395,6 +387,18 @@ impl<'i, 'a> TickRows<'i, 'a> {
             f(29, foot.slack(set.sole[0], lambda));
             f(30, foot.slack(set.sole[1], lambda));
         }
+    }
+
+    /// All 31 rows.
+    fn all(&self) -> ConstraintRows {
+        let mut out = ConstraintRows {
+            normal: [[0.0; DOF]; CONSTRAINT_ROWS],
+            bound: [0.0; CONSTRAINT_ROWS],
+        };
+        for i in 0..CONSTRAINT_ROWS {
+            (out.normal[i], out.bound[i]) = self.row(i);
+        }
+        out
     }
 
     /// Row `i` (0..31): (c_i, d_i) with c_i·ω̇ ≥ d_i; a row of a class switched off (or `i` ≥
@@ -701,13 +705,7 @@ impl ConstrainedControl {
             return;
         }
         let w = metric.weight();
-        let mut raw = ConstraintRows {
-            normal: [[0.0; DOF]; CONSTRAINT_ROWS],
-            bound: [0.0; CONSTRAINT_ROWS],
-        };
-        for i in 0..CONSTRAINT_ROWS {
-            (raw.normal[i], raw.bound[i]) = tick.row(i);
-        }
+        let raw = tick.all();
         let order = [RowClass::Kinematics, RowClass::Torques, RowClass::Friction];
         let mut given_up = 0u8;
         let mut rows = raw.inequalities(given_up);

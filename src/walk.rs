@@ -33,9 +33,14 @@ pub struct WalkArgs {
     /// Override the scenario's controller rate, Hz (validated as the file's).
     #[arg(long)]
     rate: Option<f64>,
-    /// Override the scenario's plant integrator steps per controller tick.
+    /// Override the scenario's plant integrator steps per controller tick (the rigid-foot
+    /// plant; the contact plant's step is `contact.step`).
     #[arg(long)]
     substeps: Option<u32>,
+    /// Override the scenario's plant type: rigid-foot (the stance foot welded to the floor,
+    /// the paper's assumption) or contact (the free biped on a compliant floor).
+    #[arg(long)]
+    plant: Option<String>,
     /// Write one row of trajectory.csv every N ticks (the summary still sees every tick).
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..))]
     record_every: u64,
@@ -50,6 +55,7 @@ pub fn run(args: &WalkArgs) -> Result<(), CliError> {
         projection: args.projection.clone(),
         rate: args.rate,
         substeps: args.substeps,
+        plant_type: args.plant.clone(),
     };
     let scenario = match &args.scenario {
         Some(path) => Scenario::from_path_with(path, &overrides)?,
@@ -107,7 +113,7 @@ pub fn run(args: &WalkArgs) -> Result<(), CliError> {
         let files = output::figures::write(&scenario, records, &args.out)?;
         let html = output::animation::write(&scenario, records, &args.out, 0.02)?;
         crate::say(&format!(
-            "wrote {} figure files (fig4..fig8, SVG and PNG) and {}\n",
+            "wrote {} figure files (fig4..fig9, SVG and PNG) and {}\n",
             files.len(),
             html.display()
         ));

@@ -148,23 +148,23 @@ fn the_limits_hold_on_the_bodies(scenario: &Scenario, rec: &Recorded) {
 
 /// The swing foot never goes below the floor while it swings: its lowest sole point (heel or
 /// toe, from the plant's geometry) stays above the floor to 1e-7 m from 50 ms after each leg
-/// exchange on, and within 10 µm of it before. The exchange puts the landed foot level on the
-/// floor, which moves the old stance foot by the landing's height and tilt (measured: 4.5 µm
-/// below, lifted out by the sole barrier within about 20 ms; the relabelling the contact plant
-/// of the next issue removes).
+/// exchange on, and before that no deeper than the landing foot's height at the exchange
+/// (plus 1 µm). The exchange puts the landed foot level on the floor, which moves the old
+/// stance foot down by the landing's height and tilt (measured: 4.5 µm below after a landing
+/// at 4.8 µm, lifted out by the sole barrier within about 20 ms; the contact plant,
+/// `plant_type = "contact"`, has no relabelling).
 #[test]
 fn the_swing_foot_stays_above_the_floor() {
     let (run, rec) = recorded(&Scenario::paper());
     let mut worst = [0.0f64; 2];
     for r in &rec.records {
-        let since = run
-            .touch_downs
-            .iter()
-            .rev()
-            .find(|td| td.t <= r.t + 1e-9)
-            .map_or(f64::INFINITY, |td| r.t - td.t);
+        let last = run.touch_downs.iter().rev().find(|td| td.t <= r.t + 1e-9);
+        let since = last.map_or(f64::INFINITY, |td| r.t - td.t);
         let settled = since >= 0.050;
-        let floor = if settled { -1e-7 } else { -1e-5 };
+        let floor = match last {
+            Some(td) if !settled => -(td.sole_height.abs() + 1e-6),
+            _ => -1e-7,
+        };
         assert!(
             r.swing_sole >= floor,
             "t = {}: swing sole {} m ({since} s after the exchange)",

@@ -33,8 +33,14 @@ pub use robot::plant::{
     stance_moment,
 };
 pub use robot::touch_down::{TouchDown, touch_down};
-pub use run::{Edge, Fall, Observer, Outcome, Record, Recorded, Run, TouchDownEvent, simulate};
-pub use scenario::{MAX_INTEGRATOR_STEPS, Overrides, PAPER, Phase, Scenario, TouchDownRule};
+pub use run::{
+    BodyPoint, Edge, Fall, FeetRecord, Observer, Outcome, Record, Recorded, Run, TouchDownEvent,
+    initial_state, measured, simulate,
+};
+pub use scenario::{
+    ContactPlant, MAX_INTEGRATOR_STEPS, Overrides, PAPER, Phase, PlantType, Scenario, TouchDownRule,
+};
 pub use summary::{
-    FallSummary, Last, LimitSummary, LimitTicks, PhaseStatistics, PhaseSummary, Statistics, Summary,
+    FallSummary, FeetSummary, Last, LimitSummary, LimitTicks, PhaseStatistics, PhaseSummary,
+    Statistics, Summary,
 };

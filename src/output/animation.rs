@@ -1,5 +1,6 @@
 //! `walk.html`: one self-contained page (no network) that animates the stick figure over time,
-//! with play/pause and a time slider, the footprint and the ZMP under the stance foot.
+//! with play/pause and a time slider, the footprint, the ZMP under the stance foot and the
+//! floor's normal force at every heel and toe in contact (an arrow 0.1 m per 500 N).
 //!
 //! Opened with `#selftest` appended to its URL, the page checks itself — it draws frames while
 //! playing, and moving the slider moves the figure — and writes the result into
@@ -44,14 +45,22 @@ pub fn write(
         } else {
             "null".into()
         };
+        let loads: Vec<String> = (0..4)
+            .filter(|&p| r.feet.force[p][1] > 0.0)
+            .map(|p| {
+                let [x, y] = r.feet.position[p];
+                format!("[{x:.4},{y:.4},{:.1}]", r.feet.force[p][1])
+            })
+            .collect();
         frames.push_str(&format!(
-            "{{\"t\":{:.3},\"s\":{:.4},\"z\":{},\"c\":{:.4},\"p\":{},\"l\":[{}]}}",
+            "{{\"t\":{:.3},\"s\":{:.4},\"z\":{},\"c\":{:.4},\"p\":{},\"l\":[{}],\"k\":[{}]}}",
             r.t,
             r.stance_x,
             zmp,
             r.stance_x + r.cm[0],
             r.projection,
-            lines.join(",")
+            lines.join(","),
+            loads.join(",")
         ));
     }
     frames.push(']');

@@ -6,8 +6,9 @@ use std::io::Write;
 use simulation::Record;
 
 /// An upper estimate of one row's length, bytes (the default walk's rows average about 502
-/// bytes, the longest 520), for refusing outputs that would be too large before the run.
-pub const BYTES_PER_ROW: u64 = 540;
+/// bytes, the longest 520, before the feet's 16 columns of up to 16 bytes), for refusing
+/// outputs that would be too large before the run.
+pub const BYTES_PER_ROW: u64 = 800;
 
 /// The column names, in order.
 pub fn header() -> String {
@@ -51,6 +52,16 @@ pub fn header() -> String {
         .into_iter()
         .map(String::from),
     );
+    for point in ["stance_heel", "stance_toe", "swing_heel", "swing_toe"] {
+        for what in ["fx", "fy", "height"] {
+            h.push(format!("{point}_{what}"));
+        }
+    }
+    h.extend(
+        ["foot_angle", "slip", "stance_lowest", "swing_lowest"]
+            .into_iter()
+            .map(String::from),
+    );
     h.join(",")
 }
 
@@ -83,7 +94,7 @@ fn row(out: &mut impl Write, r: &Record) -> std::io::Result<()> {
     for v in rest {
         write!(out, ",{v:.9}")?;
     }
-    writeln!(
+    write!(
         out,
         ",{},{:.6},{:.6},{},{:.6},{:.6},{:.6},{:.6},{},{},{:.6},{:.6}",
         r.projection,
@@ -98,6 +109,20 @@ fn row(out: &mut impl Write, r: &Record) -> std::io::Result<()> {
         r.relaxed,
         r.knee_offset[0],
         r.knee_offset[1]
+    )?;
+    let f = &r.feet;
+    for p in 0..4 {
+        write!(
+            out,
+            ",{:.3},{:.3},{:.9}",
+            f.force[p][0], f.force[p][1], f.position[p][1]
+        )?;
+    }
+    let lowest = f.lowest();
+    writeln!(
+        out,
+        ",{:.9},{:.9},{:.9},{:.9}",
+        f.foot_angle, f.slip, lowest[0], lowest[1]
     )
 }
 

@@ -1,6 +1,6 @@
 //! The four figures of the paper's sec. 6 from one run, as SVG and PNG: fig4_walk (stick
-//! diagram), fig5_zmp_cm, fig6_velocities, fig7_torques; and fig8_limits, how much of each limit
-//! of the robot the run used. Text is drawn with the bundled DejaVu Sans (assets/fonts), so PNGs
+//! diagram), fig5_zmp_cm, fig6_velocities, fig7_torques; fig8_limits, how much of each limit
+//! of the robot the run used; and fig9_contact, the floor's forces at the heels and toes. Text is drawn with the bundled DejaVu Sans (assets/fonts), so PNGs
 //! render on a machine without system fonts.
 
 use std::path::{Path, PathBuf};
@@ -163,15 +163,17 @@ fn phase_changes(records: &[Record]) -> Vec<f64> {
         .collect()
 }
 
-/// The joints of the stick figure in the absolute floor frame, as polylines.
+/// The joints of the stick figure in the absolute floor frame, as polylines: the stance foot
+/// from its heel and toe as recorded (turned, on the contact plant, when it turns), the legs
+/// and trunk from the plant's body points.
 pub fn stick(scenario: &Scenario, r: &Record) -> Vec<Vec<(f64, f64)>> {
-    let p = scenario.plant.parameters();
     let pts = scenario.plant.body_points(&Trig::new(&r.q));
-    let x0 = r.stance_x;
-    let a = |v: [f64; 2]| (v[0] + x0, v[1]);
+    let (x0, y0) = (r.stance_x, r.feet.ankle_height);
+    let a = |v: [f64; 2]| (v[0] + x0, v[1] + y0);
+    let point = |p: usize| (r.feet.position[p][0], r.feet.position[p][1]);
     vec![
-        vec![(x0 + p.footprint_min, 0.0), (x0 + p.footprint_max, 0.0)],
-        vec![(x0, 0.0), a(pts[0]), a(pts[1]), a(pts[2])],
+        vec![point(0), point(1)],
+        vec![(x0, y0), a(pts[0]), a(pts[1]), a(pts[2])],
         vec![a(pts[1]), a(pts[3]), a(pts[4])],
         vec![a(pts[5]), a(pts[6])],
     ]
@@ -310,11 +312,41 @@ pub fn write(scenario: &Scenario, run: &[Record], dir: &Path) -> Result<Vec<Path
     files.extend(both!(dir, "fig7_torques", (1400, 600), |root| draw_chart(
         &root, &fig7
     )));
-    let fig8 = limits_chart(scenario, run, changes);
+    let fig8 = limits_chart(scenario, run, changes.clone());
     files.extend(both!(dir, "fig8_limits", (1400, 600), |root| draw_chart(
         &root, &fig8
     )));
+    let fig9 = contact_chart(run, changes);
+    files.extend(both!(dir, "fig9_contact", (1400, 600), |root| draw_chart(
+        &root, &fig9
+    )));
     Ok(files)
+}
+
+/// The floor's forces on the feet: the normal force at each heel and toe and the total
+/// tangential force (on the rigid-foot plant, the stance foot's reaction split between its
+/// heel and toe with the same resultant and moment).
+fn contact_chart(run: &[Record], changes: Vec<f64>) -> Chart {
+    let point = |name: &str, color: RGBColor, p: usize| {
+        series(run, name, color, move |r: &Record| r.feet.force[p][1])
+    };
+    let mut tangential = series(run, "total tangential F_x", RGBColor(120, 120, 120), |r| {
+        r.feet.force.iter().map(|f| f[0]).sum()
+    });
+    tangential.dashed = true;
+    Chart {
+        title: "Fig. 9 — the floor's forces on the feet: normal force at heel and toe".into(),
+        y_label: "force (N)".into(),
+        series: vec![
+            point("stance heel", RGBColor(30, 90, 200), 0),
+            point("stance toe", RGBColor(20, 150, 60), 1),
+            point("swing heel", RGBColor(200, 120, 20), 2),
+            point("swing toe", RGBColor(150, 40, 150), 3),
+            tangential,
+        ],
+        levels: vec![],
+        phase_changes: changes,
+    }
 }
 
 /// Each limit's use as a ratio, 1 at the limit: the largest |T_i| / T_max,i, |F_x| / (μ F_y),

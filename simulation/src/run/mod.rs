@@ -7,18 +7,20 @@
 //! touch-downs), so memory does not grow with the duration; the summary's statistics are an
 //! observer too ([`crate::Statistics`]), paid for by the callers that want them.
 
+mod contact;
 mod fall;
 mod record;
 
-pub use fall::{Edge, Fall, Outcome};
-pub use record::{Observer, Record, Recorded};
+pub use contact::{initial_state, measured};
+pub use fall::{BodyPoint, Edge, Fall, Outcome};
+pub use record::{FeetRecord, Observer, Record, Recorded};
 
 use controller::{BipedModel, Controller, DOF, Tick, TickTerms, Trig, dot, sigma_min};
 
 use crate::robot::ldlt::Ldlt;
 use crate::robot::plant::{JointState, StanceReaction, rkn_step, rkn_step_from, stance_moment};
 use crate::robot::touch_down::{TouchDown, touch_down};
-use crate::scenario::{Scenario, TouchDownRule};
+use crate::scenario::{PlantType, Scenario, TouchDownRule};
 
 /// A touch-down, with its time and step.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -31,6 +33,9 @@ pub struct TouchDownEvent {
     pub sole_height: f64,
     /// What happened.
     pub touch_down: TouchDown,
+    /// The largest floor force on the landing foot in the 0.1 s after it landed, N (the
+    /// contact plant; `None` on the rigid-foot plant, whose impact is an impulse).
+    pub peak_force: Option<f64>,
 }
 
 /// A simulated run: how it ended and what the summary needs (bounded: one entry per step, not
@@ -85,9 +90,17 @@ struct PlantTick {
     fy: f64,
 }
 
-/// Simulates `scenario` from its initial state, streaming one [`Record`] per tick to
-/// `observer`.
+/// Simulates `scenario` from its initial state on its plant type, streaming one [`Record`]
+/// per tick to `observer`.
 pub fn simulate(scenario: &Scenario, observer: &mut impl Observer) -> Run {
+    match &scenario.plant_type {
+        PlantType::RigidFoot => simulate_rigid(scenario, observer),
+        PlantType::Contact(settings) => contact::simulate_contact(scenario, settings, observer),
+    }
+}
+
+/// The run on the rigid-foot plant.
+fn simulate_rigid(scenario: &Scenario, observer: &mut impl Observer) -> Run {
     let mut sim = Simulation::new(scenario);
     let ticks = scenario.ticks();
     for k in 0..=ticks {
@@ -260,6 +273,7 @@ impl<'s> Simulation<'s> {
             step: self.controller.plan().index,
             sole_height,
             touch_down: td,
+            peak_force: None,
         });
         self.state = td.state;
         self.stance ^= 1;
@@ -323,6 +337,13 @@ impl<'s> Simulation<'s> {
             ik_damped: tick.ik_damped,
             sigma_min: sigma_min(&tick.leg_blocks),
             energy,
+            feet: rigid_feet(
+                [fp.footprint_min, fp.footprint_max],
+                [plant.terms.zmp.horizontal_at(&response.dw), response.fy],
+                response.zmp,
+                &p.body_points(plant.trig),
+                self.stance_x,
+            ),
         }
     }
 
@@ -360,7 +381,39 @@ impl<'s> Simulation<'s> {
     }
 }
 
-/// Height of the swing foot's lowest sole point (heel or toe), m above the floor.
+/// The rigid-foot plant's feet: the stance foot's ground reaction `force` [F_x, F_y] (N) at
+/// the ZMP `zmp` (m) as the two forces at its heel and toe (`footprint`, m) with the same
+/// resultant and moment; the swing foot's heel and toe where `points` put them, all relative
+/// to the stance ankle at floor x `ankle`.
+fn rigid_feet(
+    footprint: [f64; 2],
+    force: [f64; 2],
+    zmp: f64,
+    points: &[[f64; 2]; 8],
+    ankle: f64,
+) -> FeetRecord {
+    let [heel, toe] = footprint;
+    let share = ((toe - zmp) / (toe - heel)).clamp(0.0, 1.0);
+    let share = if share.is_finite() { share } else { 0.5 };
+    FeetRecord {
+        force: [
+            [share * force[0], share * force[1]],
+            [(1.0 - share) * force[0], (1.0 - share) * force[1]],
+            [0.0; 2],
+            [0.0; 2],
+        ],
+        position: [
+            [ankle + heel, 0.0],
+            [ankle + toe, 0.0],
+            [ankle + points[5][0], points[5][1]],
+            [ankle + points[6][0], points[6][1]],
+        ],
+        ankle_height: 0.0,
+        foot_angle: 0.0,
+        slip: 0.0,
+    }
+}
+
 /// The knees' distances in front of their ankle–hip lines, m (stance, swing), from the plant's
 /// body points: positive for a knee bent forward, negative past straight.
 fn knee_offsets(model: &(impl BipedModel + ?Sized), trig: &Trig) -> [f64; 2] {
@@ -378,6 +431,7 @@ fn knee_offsets(model: &(impl BipedModel + ?Sized), trig: &Trig) -> [f64; 2] {
     ]
 }
 
+/// Height of the swing foot's lowest sole point (heel or toe), m above the floor.
 fn swing_sole(model: &(impl BipedModel + ?Sized), trig: &Trig) -> f64 {
     let points = model.body_points(trig);
     points[5][1].min(points[6][1])

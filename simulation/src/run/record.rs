@@ -65,6 +65,44 @@ pub struct Record {
     /// Knee flexion measured on the bodies, stance and swing leg: the knee's distance in front
     /// of the ankle–hip line (m; negative: bent backwards, past straight).
     pub knee_offset: [f64; 2],
+    /// The feet on the floor.
+    pub feet: FeetRecord,
+}
+
+/// The feet on the floor at a tick. Points in the order stance heel, stance toe, swing heel,
+/// swing toe; floor frame (+x forward, +y up).
+///
+/// On the contact plant these are the contact forces of the plant. On the rigid-foot plant the
+/// stance foot's ground reaction (F_x, F_y, ZMP) is the resultant of the forces at its heel and
+/// toe, split between them so that their moments balance (the equivalent two-point load); the
+/// swing foot carries none.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct FeetRecord {
+    /// Per point: the floor's force [F_x (tangential), F_y (normal)] on the foot, N.
+    pub force: [[f64; 2]; 4],
+    /// Per point: position [x, y] in the floor frame, m (y < 0: pressed into the compliant
+    /// floor).
+    pub position: [[f64; 2]; 4],
+    /// The stance ankle's height above the floor, m (0 on the rigid-foot plant; the
+    /// fixed-stance positions of [`Record`] are relative to the stance ankle).
+    pub ankle_height: f64,
+    /// The stance foot's angle to the floor θ0, rad (counter-clockwise: toes up; 0 on the
+    /// rigid-foot plant). The controller works with the measured pose: its q1 is the shank's
+    /// angle to the floor (IMU and leg kinematics), whatever the foot's.
+    pub foot_angle: f64,
+    /// How far the stance foot slid along the floor since it landed, m (the smaller
+    /// displacement of its heel and toe: a foot rolling over one of them does not slide).
+    pub slip: f64,
+}
+
+impl FeetRecord {
+    /// The lowest point of the stance and of the swing foot above the floor, m.
+    pub fn lowest(&self) -> [f64; 2] {
+        [
+            self.position[0][1].min(self.position[1][1]),
+            self.position[2][1].min(self.position[3][1]),
+        ]
+    }
 }
 
 /// Receives a run's records as they are made (the run keeps none) and its progress.

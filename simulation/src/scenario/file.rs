@@ -18,9 +18,27 @@ pub(crate) struct ScenarioFile {
     pub assume_no_tipping: Option<bool>,
     pub touch_down_speed: Option<f64>,
     pub touch_down_max_delay: Option<f64>,
+    pub plant_type: Option<String>,
     pub initial: InitialFile,
     pub phase: Vec<PhaseFile>,
     pub constraints: Option<ConstraintsFile>,
+    pub contact: Option<ContactFile>,
+}
+
+/// The contact plant's floor and its fall thresholds (`plant_type = "contact"`).
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct ContactFile {
+    pub stiffness: Option<f64>,
+    pub exponent: Option<f64>,
+    pub dissipation: Option<f64>,
+    pub friction: Option<f64>,
+    pub slip_velocity: Option<f64>,
+    pub step: Option<f64>,
+    pub touch_down_force: Option<f64>,
+    pub tip_angle: Option<f64>,
+    pub slip: Option<f64>,
+    pub flight: Option<f64>,
 }
 
 /// The constraint block's settings (`projection = "constrained"`).

@@ -9,6 +9,7 @@ use std::path::{Path, PathBuf};
 use controller::{BipedModel, ControllerConfig, DOF, TaskParameters};
 
 use crate::error::ScenarioError;
+use crate::robot::contact::ContactModel;
 use file::ScenarioFile;
 use validate::Check;
 pub use validate::MAX_INTEGRATOR_STEPS;
@@ -26,6 +27,8 @@ pub struct Overrides {
     pub rate: Option<f64>,
     /// `--substeps`: plant integrator steps per tick.
     pub substeps: Option<u32>,
+    /// `--plant`: the plant type's name (`"rigid-foot"` or `"contact"`).
+    pub plant_type: Option<String>,
 }
 
 impl Overrides {
@@ -40,6 +43,9 @@ impl Overrides {
         if let Some(n) = self.substeps {
             raw.substeps = Some(n);
         }
+        if let Some(p) = &self.plant_type {
+            raw.plant_type = Some(p.clone());
+        }
     }
 
     /// The command-line flag that overrides `field`, if it was given.
@@ -48,6 +54,7 @@ impl Overrides {
             "projection" if self.projection.is_some() => Some("--projection"),
             "rate" if self.rate.is_some() => Some("--rate"),
             "substeps" if self.substeps.is_some() => Some("--substeps"),
+            "plant_type" if self.plant_type.is_some() => Some("--plant"),
             _ => None,
         }
     }
@@ -76,6 +83,43 @@ pub struct TouchDownRule {
     pub max_delay: f64,
 }
 
+/// The simulated robot's body–floor interface.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum PlantType {
+    /// The paper's assumption: the stance foot welded flat to the floor (the fixed-stance
+    /// model, [`crate::rkn_step`]), the legs exchanged by an impact map at touch-down.
+    RigidFoot,
+    /// The free biped ([`crate::FloatingPlant`]) whose heels and toes touch the floor through
+    /// compliant contact forces.
+    Contact(ContactPlant),
+}
+
+/// The contact plant of a scenario: the floor, the integrator step and what counts as a
+/// touch-down and as a fall.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactPlant {
+    /// The contact law of the floor (its friction coefficient is the floor's μ).
+    pub law: ContactModel,
+    /// The integrator step, s (the semi-implicit step, [`crate::FloatingPlant::step_semi_implicit`]).
+    pub step: f64,
+    /// The swing foot has landed once its floor force exceeds this, N.
+    pub touch_down_force: f64,
+    /// A stance foot turned further than this (about heel or toe) has tipped, rad.
+    pub tip_angle: f64,
+    /// A stance foot that slid further than this since it landed has slipped, m.
+    pub slip: f64,
+    /// No point of either foot on the floor for longer than this is a fall (the robot
+    /// jumped), s.
+    pub flight: f64,
+}
+
+impl ContactPlant {
+    /// Integrator steps per controller tick at `rate` Hz: the step divides the tick.
+    pub fn substeps(&self, rate: f64) -> u32 {
+        (1.0 / (rate * self.step) - 1e-9).ceil().max(1.0) as u32
+    }
+}
+
 /// A validated scenario.
 #[derive(Debug, Clone)]
 pub struct Scenario {
@@ -97,6 +141,8 @@ pub struct Scenario {
     pub assume_no_tipping: bool,
     /// When the legs are exchanged.
     pub touch_down: TouchDownRule,
+    /// The simulated robot's body–floor interface.
+    pub plant_type: PlantType,
     /// Initial joint angles (velocities are zero), rad.
     pub initial: [f64; DOF],
     /// The phases, in order of start time; the first starts at 0.
@@ -175,6 +221,7 @@ impl Scenario {
         let (duration, rate, substeps) = check.integrator(raw)?;
         let controller = check.controller(raw, model, rate)?;
         let touch_down = check.touch_down(raw)?;
+        let plant_type = check.plant_type(raw, plant, &controller, rate, duration)?;
         if raw.phase.is_empty() {
             return Err(check.invalid(
                 "phase",
@@ -198,6 +245,7 @@ impl Scenario {
             controller,
             assume_no_tipping: raw.assume_no_tipping.unwrap_or(false),
             touch_down,
+            plant_type,
             initial: check.initial(&raw.initial, model)?,
             phases,
             source: file.to_path_buf(),

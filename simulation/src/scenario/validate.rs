@@ -8,9 +8,10 @@ use controller::{
     Weighting, models, standing_pose,
 };
 
-use super::TouchDownRule;
-use super::file::{ConstraintsFile, InitialFile, PhaseFile, ScenarioFile};
+use super::file::{ConstraintsFile, ContactFile, InitialFile, PhaseFile, ScenarioFile};
+use super::{ContactPlant, PlantType, TouchDownRule};
 use crate::error::ScenarioError;
+use crate::robot::contact::ContactModel;
 
 /// The most integrator steps (duration × rate × substeps) one run may take: about a minute of
 /// computation on this project's machine (see README), and a bound on any input.
@@ -298,6 +299,141 @@ impl Check<'_> {
                 0.0,
                 0.5,
                 "must be a time in s between 0 (the paper's rule) and 0.5",
+            )?,
+        })
+    }
+
+    /// `plant_type` and the `[contact]` section: the floor's law (μ defaults to the constraint
+    /// block's), the integrator step and the fall thresholds; the work within bounds.
+    pub fn plant_type(
+        &self,
+        raw: &ScenarioFile,
+        plant: &dyn BipedModel,
+        controller: &ControllerConfig,
+        rate: f64,
+        duration: f64,
+    ) -> Result<PlantType, ScenarioError> {
+        match raw.plant_type.as_deref() {
+            None | Some("rigid-foot") => {
+                // a [contact] section is checked even when it is not used
+                if let Some(c) = &raw.contact {
+                    self.contact(c, plant, controller.constraints.friction)?;
+                }
+                Ok(PlantType::RigidFoot)
+            }
+            Some("contact") => {
+                let empty = ContactFile::default();
+                let c = raw.contact.as_ref().unwrap_or(&empty);
+                let contact = self.contact(c, plant, controller.constraints.friction)?;
+                let steps = duration * rate * contact.substeps(rate) as f64;
+                if steps > MAX_INTEGRATOR_STEPS {
+                    return Err(self.invalid(
+                        "contact.step",
+                        contact.step.to_string(),
+                        format!(
+                            "{steps:.3e} integrator steps over {duration} s, more than the \
+                             {MAX_INTEGRATOR_STEPS:.0e} a run may take; use a larger step or a \
+                             shorter run"
+                        ),
+                    ));
+                }
+                Ok(PlantType::Contact(contact))
+            }
+            Some(other) => Err(self.invalid(
+                "plant_type",
+                format!("{other:?}"),
+                "must be \"rigid-foot\" (the stance foot welded to the floor, the paper's \
+                 assumption) or \"contact\" (the free biped on a compliant floor)"
+                    .into(),
+            )),
+        }
+    }
+
+    /// The `[contact]` section; defaults of [`ContactModel`], the step 0.5 ms, touch-down at
+    /// 3 % of the weight, falls at 0.1 rad of foot rotation, 2 cm of slip, 50 ms of flight.
+    fn contact(
+        &self,
+        c: &ContactFile,
+        plant: &dyn BipedModel,
+        friction: f64,
+    ) -> Result<ContactPlant, ScenarioError> {
+        let d = ContactModel::default();
+        let p = plant.parameters();
+        let weight = p.total_mass * p.gravity;
+        let law = ContactModel {
+            stiffness: self.number(
+                "contact.stiffness",
+                c.stiffness.unwrap_or(d.stiffness),
+                1e3,
+                1e10,
+                "must be a stiffness in N/m^n between 1e3 and 1e10",
+            )?,
+            exponent: self.number(
+                "contact.exponent",
+                c.exponent.unwrap_or(d.exponent),
+                1.0,
+                3.0,
+                "must be a Hunt–Crossley exponent between 1 (linear) and 3 (1.5: Hertz)",
+            )?,
+            dissipation: self.number(
+                "contact.dissipation",
+                c.dissipation.unwrap_or(d.dissipation),
+                0.0,
+                10.0,
+                "must be a Hunt–Crossley dissipation in s/m between 0 and 10",
+            )?,
+            friction: self.number(
+                "contact.friction",
+                c.friction.unwrap_or(friction),
+                0.0,
+                10.0,
+                "must be a friction coefficient between 0 and 10",
+            )?,
+            slip_velocity: self.number(
+                "contact.slip_velocity",
+                c.slip_velocity.unwrap_or(d.slip_velocity),
+                1e-5,
+                1.0,
+                "must be a speed in m/s between 1e-5 and 1",
+            )?,
+        };
+        Ok(ContactPlant {
+            law,
+            step: self.number(
+                "contact.step",
+                c.step.unwrap_or(5e-4),
+                1e-6,
+                1e-3,
+                "must be an integrator step in s between 1e-6 and 1e-3 (at 1 ms the centre of \
+                 pressure is 4 cm off, see README)",
+            )?,
+            touch_down_force: self.number(
+                "contact.touch_down_force",
+                c.touch_down_force.unwrap_or(0.03 * weight),
+                1e-3,
+                weight,
+                &format!("must be a force in N between 0.001 and the weight m g = {weight:.1}"),
+            )?,
+            tip_angle: self.number(
+                "contact.tip_angle",
+                c.tip_angle.unwrap_or(0.1),
+                1e-3,
+                1.5,
+                "must be an angle in rad between 0.001 and 1.5",
+            )?,
+            slip: self.number(
+                "contact.slip",
+                c.slip.unwrap_or(0.02),
+                1e-5,
+                1.0,
+                "must be a distance in m between 1e-5 and 1",
+            )?,
+            flight: self.number(
+                "contact.flight",
+                c.flight.unwrap_or(0.05),
+                0.0,
+                10.0,
+                "must be a time in s between 0 and 10",
             )?,
         })
     }

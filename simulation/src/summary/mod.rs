@@ -4,16 +4,18 @@
 
 use serde::Serialize;
 
+mod feet;
 mod limits;
 mod statistics;
 
+pub use feet::FeetSummary;
 pub use limits::{LimitSummary, LimitTicks};
 pub use statistics::{Last, PhaseStatistics, Statistics};
 
 use controller::{DOF, equilibrium_trunk_angle};
 
 use crate::run::{Outcome, Run};
-use crate::scenario::{Phase, Scenario};
+use crate::scenario::{Phase, PlantType, Scenario};
 
 /// Summary of one phase of the scenario.
 #[derive(Debug, Clone, Serialize)]
@@ -149,6 +151,13 @@ pub struct Summary {
     pub final_max_abs_dw: Option<f64>,
     /// How close the run came to the robot's limits (knees, torques, floor, friction).
     pub limits: LimitSummary,
+    /// The simulated robot's body–floor interface: "rigid-foot" or "contact".
+    pub plant_type: String,
+    /// The feet on the floor (stance-foot rotation and slip, lowest points, floor force).
+    pub feet: FeetSummary,
+    /// Largest floor force on a landing foot in the 0.1 s after it landed, N (the contact
+    /// plant; null on the rigid-foot plant, whose impacts are impulses).
+    pub max_touch_down_force: Option<f64>,
 }
 
 impl Summary {
@@ -194,14 +203,27 @@ impl Summary {
             }),
             final_max_abs_dw: stats.final_max_abs_dw(),
             limits: *stats.limits(),
+            plant_type: match scenario.plant_type {
+                PlantType::RigidFoot => "rigid-foot",
+                PlantType::Contact(_) => "contact",
+            }
+            .into(),
+            feet: *stats.feet(),
+            max_touch_down_force: tds.iter().filter_map(|t| t.peak_force).reduce(f64::max),
         }
     }
 
     /// A short human-readable account.
     pub fn text(&self) -> String {
         let mut s = format!(
-            "scenario {} — model {}, plant {}, projection {}, {} Hz, {:.2} s simulated\n",
-            self.scenario, self.model, self.plant, self.projection, self.rate, self.simulated_time
+            "scenario {} — model {}, plant {} ({}), projection {}, {} Hz, {:.2} s simulated\n",
+            self.scenario,
+            self.model,
+            self.plant,
+            self.plant_type,
+            self.projection,
+            self.rate,
+            self.simulated_time
         );
         s += &format!(
             "trunk end angle {:.4} rad; this model's static-equilibrium angle (sec. 5) {} rad; \
@@ -259,6 +281,20 @@ impl Summary {
             l.ticks_at_limit.kinematics,
             l.relaxed_ticks
         );
+        if let Some(force) = self.max_touch_down_force {
+            let f = &self.feet;
+            s += &format!(
+                "feet: stance foot turned ≤ {:.2} mrad ({:.2} mrad in single support), slid ≤ \
+                 {:.2} mm; swinging foot ≥ {:.2} mm, lowest point {:.2} mm; floor force ≤ {:.0} \
+                 N, landing ≤ {force:.0} N\n",
+                1e3 * f.max_foot_rotation,
+                1e3 * f.max_foot_rotation_single_support,
+                1e3 * f.max_slip,
+                1e3 * f.lowest_swinging,
+                1e3 * f.lowest_point,
+                f.max_floor_force,
+            );
+        }
         match &self.fell.reason {
             Some(r) => {
                 s += &format!(

@@ -3,6 +3,7 @@
 
 use controller::DOF;
 
+use super::feet::FeetSummary;
 use super::limits::LimitSummary;
 use crate::run::{Observer, Record};
 use crate::scenario::Scenario;
@@ -94,6 +95,7 @@ pub struct Statistics {
     previous_w: Option<[f64; DOF]>,
     dt: f64,
     limits: LimitSummary,
+    feet: FeetSummary,
     plant: &'static controller::ModelParameters,
 }
 
@@ -111,6 +113,7 @@ impl Statistics {
             previous_w: None,
             dt,
             limits: LimitSummary::new(scenario.plant.parameters()),
+            feet: FeetSummary::default(),
             plant: scenario.plant.parameters(),
         }
     }
@@ -119,6 +122,7 @@ impl Statistics {
     pub fn observe(&mut self, r: &Record) {
         self.ik_damped += usize::from(r.ik_damped);
         self.limits.observe(r, self.plant);
+        self.feet.observe(r);
         self.track_step(r);
         let p = self.phase_mut(r.phase);
         p.records += 1;
@@ -202,6 +206,11 @@ impl Statistics {
     /// The limit extremes.
     pub fn limits(&self) -> &LimitSummary {
         &self.limits
+    }
+
+    /// The feet's extremes.
+    pub fn feet(&self) -> &FeetSummary {
+        &self.feet
     }
 
     /// The last record's time, ZMP, CM and rates.

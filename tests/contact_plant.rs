@@ -168,6 +168,22 @@ fn balancing(
     core::array::from_fn(|k| -gravity[k] + 200.0 * (q0[k] - q[k]) - 1.0 * w[k])
 }
 
+/// A pose of `model` on one foot: the stance foot under the hip's 6 cm forward lean, the
+/// other foot lifted (knee bent 0.6 rad).
+fn one_foot_pose(model: &dyn controller::BipedModel) -> [f64; DOF] {
+    let mut q = standing_pose(model, [0.06, 0.95 * leg(model)], 0.0, 0.0).expect("standing");
+    (q[3], q[4], q[5]) = (q[3] + 0.3, q[4] - 0.6, q[5] + 0.3);
+    q
+}
+
+/// The joint angles and rates of `s` as the controller measures them (q1 the shank's angle
+/// to the floor).
+fn measured(s: &FloatingState) -> ([f64; DOF], [f64; DOF]) {
+    let (mut q, mut w) = s.joints();
+    (q[0], w[0]) = (q[0] + s.x[2], w[0] + s.u[2]);
+    (q, w)
+}
+
 /// Standing on one foot, the other lifted, held by the fixed-stance model's gravity torques:
 /// the free biped on the contact floor stays on its foot (it turns by < 1 mrad), the floor
 /// carries its weight, and the centre of pressure of the contact forces is the fixed-stance
@@ -179,9 +195,7 @@ fn on_one_foot_the_centre_of_pressure_is_the_fixed_stance_zmp() {
     let law = ContactModel::default();
     for model in models() {
         let p = model.parameters();
-        let leg = p.shank.length + p.thigh.length;
-        let mut q0 = standing_pose(model, [0.06, 0.95 * leg], 0.0, 0.0).expect("standing");
-        (q0[3], q0[4], q0[5]) = (q0[3] + 0.3, q0[4] - 0.6, q0[5] + 0.3); // lift the other foot
+        let q0 = one_foot_pose(model);
         let plant = FloatingPlant::new(model, law);
         let weight = p.total_mass * p.gravity;
         let start = law.static_depth(weight / 2.0);
@@ -222,5 +236,128 @@ fn on_one_foot_the_centre_of_pressure_is_the_fixed_stance_zmp() {
             p.name
         );
         assert!(contact.force[2][1] == 0.0 && contact.force[3][1] == 0.0);
+    }
+}
+
+/// The floor's prediction for a body at rest on a heel and a toe at floor x `heel`, `toe`
+/// (m) under weight `weight` (N) with its centre of mass at floor x `cm`: the moment balance
+/// gives each point's load, the contact law the depth that carries it, m.
+fn static_sinks(law: &ContactModel, weight: f64, cm: f64, heel: f64, toe: f64) -> [f64; 2] {
+    let on_toe = weight * (cm - heel) / (toe - heel);
+    [law.static_depth(weight - on_toe), law.static_depth(on_toe)]
+}
+
+/// Dropped from 3 mm onto one foot (the other lifted), held by the fixed-stance gravity
+/// torques, the biped comes to rest where the contact law predicts: each point of the foot
+/// sunk to the depth that carries its share of the weight (the shares from the moment balance
+/// about the centre of mass) to 1 %, the points at rest. A wrong exponent, a stiffness applied
+/// twice or a force at the wrong point moves the sinks by far more.
+#[test]
+fn a_biped_dropped_on_one_foot_comes_to_rest_at_the_static_sink() {
+    let law = ContactModel::default();
+    for model in models() {
+        let p = model.parameters();
+        let q0 = one_foot_pose(model);
+        let plant = FloatingPlant::new(model, law);
+        let mut s = FloatingState::from_joints(&q0, &[0.0; DOF], [0.0, 0.003]);
+        let mut touched = false;
+        for _ in 0..4000 {
+            let (q, w) = measured(&s);
+            let torques = balancing(model, &q0, &q, &w);
+            for _ in 0..2 {
+                let (next, c) = plant
+                    .step_semi_implicit(&s, &torques, 5e-4)
+                    .expect("finite");
+                touched |= c.force[0][1] > 0.0;
+                s = next;
+            }
+        }
+        assert!(touched);
+        let c = plant.contact(&s);
+        let (q, w) = measured(&s);
+        let cm = s.x[0]
+            + model
+                .centre_of_mass(&controller::Trig::new(&q), &w)
+                .position[0];
+        let weight = p.total_mass * p.gravity;
+        let predicted = static_sinks(&law, weight, cm, c.position[0][0], c.position[1][0]);
+        for (point, want) in predicted.into_iter().enumerate() {
+            let depth = -c.position[point][1];
+            assert!(
+                (depth - want).abs() < 0.01 * want,
+                "{}: point {point} sunk {depth} m, predicted {want} m",
+                p.name
+            );
+            let speed = c.velocity[point][0].hypot(c.velocity[point][1]);
+            assert!(
+                speed < 1e-4,
+                "{}: point {point} moves at {speed} m/s",
+                p.name
+            );
+        }
+    }
+}
+
+/// Pushed along the floor at its ankle while it stands on one foot, held by the gravity
+/// torques, the biped slides when the push exceeds μ m g: the foot runs away, the floor's
+/// friction is saturated at μ F_n (to the regularisation's v/√(v² + v_s²)), and the centre of
+/// mass accelerates at (F − |ΣF_t|)/m (Newton on the whole body: a contact force mapped to the
+/// wrong coordinates breaks it). Below μ m g it does not slide away: it creeps at the
+/// regularised friction's rate v = v_s r/√(1 − r²), r = F/(μ m g) (the price of a continuous
+/// friction law; soft-contact engines creep alike), to 2 %.
+#[test]
+fn a_pushed_biped_slides_above_mu_weight_and_creeps_below() {
+    let law = ContactModel::default();
+    let model = models()[0];
+    let p = model.parameters();
+    let weight = p.total_mass * p.gravity;
+    let q0 = one_foot_pose(model);
+    for ratio in [0.5, 1.1] {
+        let push = ratio * law.friction * weight;
+        let plant = FloatingPlant::new(model, law).with_push([push, 0.0]);
+        let depth = law.static_depth(weight / 2.0);
+        let mut s = FloatingState::from_joints(&q0, &[0.0; DOF], [0.0, -depth]);
+        let (mut x, mut v_cm) = (Vec::new(), Vec::new());
+        let mut impulse = 0.0; // ∫ (F + ΣF_t) dt over ticks 50..200, N s
+        for k in 0..400 {
+            let (q, w) = measured(&s);
+            let torques = balancing(model, &q0, &q, &w);
+            for _ in 0..2 {
+                let (next, c) = plant
+                    .step_semi_implicit(&s, &torques, 5e-4)
+                    .expect("finite");
+                let tangential: f64 = c.force.iter().map(|f| f[0]).sum();
+                let normal: f64 = c.force.iter().map(|f| f[1]).sum();
+                if ratio > 1.0 && (50..200).contains(&k) {
+                    impulse += (push + tangential) * 5e-4;
+                    let v = c.velocity[0][0];
+                    let saturated = law.friction * normal * v / v.hypot(law.slip_velocity);
+                    assert!(
+                        (tangential + saturated).abs() < 1e-6 * saturated,
+                        "sliding: friction {tangential} N, μ F_n = {saturated} N"
+                    );
+                }
+                s = next;
+            }
+            let (q, w) = measured(&s);
+            let cm = model.centre_of_mass(&controller::Trig::new(&q), &w);
+            x.push(s.x[0]);
+            v_cm.push(s.u[0] + cm.velocity[0]);
+        }
+        if ratio < 1.0 {
+            let creep = law.slip_velocity * ratio / (1.0 - ratio * ratio).sqrt();
+            let measured = (x[399] - x[199]) / 0.2;
+            assert!(
+                (measured - creep).abs() < 0.02 * creep,
+                "below μ m g: creeps at {measured} m/s, the law's {creep}"
+            );
+        } else {
+            assert!(x[199] > 0.05, "above μ m g: slid only {} m", x[199]);
+            let gained = p.total_mass * (v_cm[199] - v_cm[49]);
+            assert!(
+                (gained - impulse).abs() < 0.02 * impulse,
+                "momentum gained {gained} N s, impulse of push and friction {impulse} N s"
+            );
+        }
     }
 }

@@ -134,12 +134,27 @@ fn trig_of(x: &[f64; N]) -> (Trig, [f64; 2]) {
 pub struct FloatingPlant<'m> {
     model: &'m dyn BipedModel,
     contact: ContactModel,
+    /// A constant external force at the root ankle O, [F_x, F_y] N (floor frame).
+    push: [f64; 2],
 }
 
 impl<'m> FloatingPlant<'m> {
     /// The plant of `model` with the contact law `contact`.
     pub fn new(model: &'m dyn BipedModel, contact: ContactModel) -> FloatingPlant<'m> {
-        FloatingPlant { model, contact }
+        FloatingPlant {
+            model,
+            contact,
+            push: [0.0; 2],
+        }
+    }
+
+    /// The same plant with a constant external force `force` ([F_x, F_y], N, floor frame) at
+    /// the root ankle O (its generalized force is the force itself on x_O, y_O).
+    pub fn with_push(self, force: [f64; 2]) -> FloatingPlant<'m> {
+        FloatingPlant {
+            push: force,
+            ..self
+        }
     }
 
     /// The model.
@@ -181,6 +196,8 @@ impl<'m> FloatingPlant<'m> {
             force[3 + k] += torques[k];
             force[2 + k] -= torques[k];
         }
+        force[0] += self.push[0];
+        force[1] += self.push[1];
         let points = self.model.floating_contact_points(&trig, &foot);
         let contact = contact_at(&self.contact, s, &points);
         for p in 0..CONTACT_POINTS {

@@ -280,7 +280,11 @@ impl<'s> ContactSimulation<'s> {
         self.landed_at = [now.position[0][0], now.position[1][0]];
         self.swing_lifted = false;
         self.phase = self.scenario.phase_at(t);
-        self.controller.begin_step(t);
+        // the gait keeps its clock: a foot that lands early (on a compliant floor the landing
+        // foot touches the surface before the stance ankle's level) begins the next step at
+        // the planned end, a late one when it lands
+        let start = t.max(self.controller.plan().end);
+        self.controller.begin_step(start);
     }
 
     /// The feet's record of contact `c` at the current state.

@@ -50,9 +50,7 @@ impl ContactModel {
         if !(height < 0.0) {
             return [0.0, 0.0];
         }
-        let depth = -height;
-        let normal =
-            self.stiffness * depth.powf(self.exponent) * (1.0 - self.dissipation * velocity[1]);
+        let normal = self.elastic(-height) * (1.0 - self.dissipation * velocity[1]);
         let normal = normal.max(0.0);
         let slip = velocity[0];
         let tangential = -self.friction * normal * slip
@@ -68,8 +66,7 @@ impl ContactModel {
         if !(height < 0.0) {
             return [0.0, 0.0];
         }
-        let depth = -height;
-        let elastic = self.stiffness * depth.powf(self.exponent);
+        let elastic = self.elastic(-height);
         let normal = elastic * (1.0 - self.dissipation * velocity[1]);
         if !(normal > 0.0) {
             return [0.0, 0.0];
@@ -80,6 +77,17 @@ impl ContactModel {
             -self.friction * normal * vs * vs / (r * r.sqrt()),
             -elastic * self.dissipation,
         ]
+    }
+
+    /// k δⁿ, N (δ ≥ 0): Hertz's n = 1.5 as δ √δ, a third of `powf`'s cost.
+    #[inline]
+    fn elastic(&self, depth: f64) -> f64 {
+        let power = if self.exponent == 1.5 {
+            depth * depth.sqrt()
+        } else {
+            depth.powf(self.exponent)
+        };
+        self.stiffness * power
     }
 
     /// The depth at which the normal force of a point at rest carries `load` N, m.

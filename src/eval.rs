@@ -79,14 +79,7 @@ fn values<const N: usize>(v: &[f64]) -> Result<[f64; N], CliError> {
 
 /// Runs `biped eval`.
 pub fn run(args: &EvalArgs) -> Result<(), CliError> {
-    let model = controller::models::by_name(&args.model).ok_or_else(|| CliError::Flag {
-        flag: "--model",
-        value: format!("{:?}", args.model),
-        reason: format!(
-            "no such model; the generated models are: {}",
-            controller::models::names().collect::<Vec<_>>().join(", ")
-        ),
-    })?;
+    let model = crate::model_named(&args.model)?;
     let (q, w, dw): (Vec<f64>, Vec<f64>, Option<Vec<f64>>) = match &args.state {
         Some(path) => {
             let text = std::fs::read_to_string(path).map_err(|source| CliError::Read {

@@ -4,6 +4,7 @@
 //! biped walk [--scenario FILE] [--out DIR] [--projection NAME] [--rate HZ] [--substeps N]
 //!            [--record-every N] [--no-figures]
 //! biped eval --model NAME (--state FILE.json | --q .. --w .. [--dw ..])
+//! biped export --model NAME --format urdf|mjcf [--base fixed|floating] --out FILE
 //! biped scenario --print-default
 //! ```
 
@@ -14,6 +15,7 @@ use clap::{Parser, Subcommand};
 
 mod error;
 mod eval;
+mod export;
 mod output;
 mod sweep;
 mod walk;
@@ -42,6 +44,9 @@ enum Command {
     /// standing start, then a stop) on all cores; write sweep.csv and the stability map
     /// (stability_map.svg, .png).
     Sweep(sweep::SweepArgs),
+    /// Write a generated model as URDF (ROS, Pinocchio) or MJCF (MuJoCo): the same bodies,
+    /// joints q1..q6, limits and the feet's heels and toes, for other tools.
+    Export(export::ExportArgs),
     /// Scenario files.
     Scenario {
         /// Print the annotated default scenario (a starting point for new ones).
@@ -56,6 +61,7 @@ fn main() -> ExitCode {
         Command::Walk(args) => walk::run(&args),
         Command::Eval(args) => eval::run(&args),
         Command::Sweep(args) => sweep::run(&args),
+        Command::Export(args) => export::run(&args),
         Command::Scenario { print_default } => {
             if print_default {
                 say(simulation::PAPER);
@@ -81,6 +87,18 @@ fn main() -> ExitCode {
 fn say(text: &str) {
     use std::io::Write;
     let _ = std::io::stdout().write_all(text.as_bytes());
+}
+
+/// The generated model named by `--model`.
+fn model_named(name: &str) -> Result<&'static dyn controller::BipedModel, CliError> {
+    controller::models::by_name(name).ok_or_else(|| CliError::Flag {
+        flag: "--model",
+        value: format!("{name:?}"),
+        reason: format!(
+            "no such model; the generated models are: {}",
+            controller::models::names().collect::<Vec<_>>().join(", ")
+        ),
+    })
 }
 
 /// The output folder, created if missing.

@@ -16,6 +16,7 @@ const TREE: &[&str] = &[
     ".cargo",
     "codegen",
     "controller",
+    "export",
     "simulation",
     "src",
     "models",

@@ -50,3 +50,58 @@ fn writes_the_generated_code_of_any_model_file_with_stats() {
     );
     assert!(!dir.join("bad.rs").exists());
 }
+
+/// `--export`: a model file that is not compiled in, written as URDF and MJCF without a
+/// derivation (no Symbolica runs): its name and numbers appear as the model file has them; a
+/// bad friction coefficient is refused with the flag and the value.
+#[test]
+fn exports_a_model_file_as_urdf_and_mjcf() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let dir = std::env::temp_dir().join(format!("biped-codegen-export-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let text = std::fs::read_to_string(root.join("models/paper.toml")).unwrap();
+    let custom = text
+        .replacen("name = \"paper\"", "name = \"custom\"", 1)
+        .replacen("mass = 50.0", "mass = 61.5", 1);
+    assert_ne!(custom, text);
+    let model = dir.join("custom.toml");
+    std::fs::write(&model, custom).unwrap();
+    for (format, expect) in [
+        (
+            "urdf",
+            ["<robot name=\"custom\">", "<mass value=\"61.5\"/>"],
+        ),
+        ("mjcf", ["<mujoco model=\"custom\">", "mass=\"61.5\""]),
+    ] {
+        let out = dir.join(format!("custom.{format}"));
+        let run = Command::new(env!("CARGO_BIN_EXE_biped-codegen"))
+            .args(["--model", model.to_str().unwrap(), "--export", format])
+            .args(["--out", out.to_str().unwrap()])
+            .output()
+            .unwrap();
+        assert!(
+            run.status.success(),
+            "{}",
+            String::from_utf8_lossy(&run.stderr)
+        );
+        let doc = std::fs::read_to_string(&out).unwrap();
+        for e in expect {
+            assert!(doc.contains(e), "{format}: no {e}");
+        }
+    }
+    let run = Command::new(env!("CARGO_BIN_EXE_biped-codegen"))
+        .args(["--model", model.to_str().unwrap(), "--export", "urdf"])
+        .args([
+            "--friction=-1",
+            "--out",
+            dir.join("x.urdf").to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(
+        !run.status.success() && stderr.contains("--friction") && stderr.contains("-1"),
+        "{stderr}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

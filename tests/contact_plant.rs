@@ -168,6 +168,30 @@ fn balancing(
     core::array::from_fn(|k| -gravity[k] + 200.0 * (q0[k] - q[k]) - 1.0 * w[k])
 }
 
+/// `ticks` control periods of 1 ms on `plant` from `s`, the torques of [`balancing`] towards
+/// `q0` from the measured state (q1 the shank's angle to the floor) held over two semi-implicit
+/// steps of 0.5 ms; `each_step(tick, contact)` sees every step's contact, `each_tick(state)`
+/// the state after every tick.
+fn balanced(
+    plant: &FloatingPlant,
+    q0: &[f64; DOF],
+    s: &mut FloatingState,
+    ticks: usize,
+    mut each_step: impl FnMut(usize, &simulation::Contact),
+    mut each_tick: impl FnMut(&FloatingState),
+) {
+    for k in 0..ticks {
+        let (q, w) = measured(s);
+        let torques = balancing(plant.model(), q0, &q, &w);
+        for _ in 0..2 {
+            let (next, c) = plant.step_semi_implicit(s, &torques, 5e-4).expect("finite");
+            each_step(k, &c);
+            *s = next;
+        }
+        each_tick(s);
+    }
+}
+
 /// A pose of `model` on one foot: the stance foot under the hip's 6 cm forward lean, the
 /// other foot lifted (knee bent 0.6 rad).
 fn one_foot_pose(model: &dyn controller::BipedModel) -> [f64; DOF] {
@@ -200,20 +224,14 @@ fn on_one_foot_the_centre_of_pressure_is_the_fixed_stance_zmp() {
         let weight = p.total_mass * p.gravity;
         let start = law.static_depth(weight / 2.0);
         let mut s = FloatingState::from_joints(&q0, &[0.0; DOF], [0.0, -start]);
-        let mut contact = plant.contact(&s);
-        for _ in 0..1000 {
-            let (q, w) = s.joints();
-            let torques = balancing(model, &q0, &q, &w);
-            for _ in 0..2 {
-                let (next, c) = plant
-                    .step_semi_implicit(&s, &torques, 5e-4)
-                    .expect("finite");
-                for (f, pos) in c.force.iter().zip(&c.position) {
-                    assert!(f[1] >= 0.0 && pos[1] > -2.0 * law.static_depth(weight));
-                }
-                (s, contact) = (next, c);
+        let deepest = -2.0 * law.static_depth(weight);
+        let each_step = |_: usize, c: &simulation::Contact| {
+            for (f, pos) in c.force.iter().zip(&c.position) {
+                assert!(f[1] >= 0.0 && pos[1] > deepest);
             }
-        }
+        };
+        balanced(&plant, &q0, &mut s, 1000, each_step, |_| {});
+        let contact = plant.contact(&s);
         let (q, _) = s.joints();
         let z = model.zmp_coefficients(&controller::Trig::new(&q), &[0.0; DOF]);
         let zmp = s.x[0] + z.moment0 / z.vertical0;
@@ -261,17 +279,8 @@ fn a_biped_dropped_on_one_foot_comes_to_rest_at_the_static_sink() {
         let plant = FloatingPlant::new(model, law);
         let mut s = FloatingState::from_joints(&q0, &[0.0; DOF], [0.0, 0.003]);
         let mut touched = false;
-        for _ in 0..4000 {
-            let (q, w) = measured(&s);
-            let torques = balancing(model, &q0, &q, &w);
-            for _ in 0..2 {
-                let (next, c) = plant
-                    .step_semi_implicit(&s, &torques, 5e-4)
-                    .expect("finite");
-                touched |= c.force[0][1] > 0.0;
-                s = next;
-            }
-        }
+        let each_step = |_: usize, c: &simulation::Contact| touched |= c.force[0][1] > 0.0;
+        balanced(&plant, &q0, &mut s, 4000, each_step, |_| {});
         assert!(touched);
         let c = plant.contact(&s);
         let (q, w) = measured(&s);
@@ -319,31 +328,26 @@ fn a_pushed_biped_slides_above_mu_weight_and_creeps_below() {
         let mut s = FloatingState::from_joints(&q0, &[0.0; DOF], [0.0, -depth]);
         let (mut x, mut v_cm) = (Vec::new(), Vec::new());
         let mut impulse = 0.0; // ∫ (F + ΣF_t) dt over ticks 50..200, N s
-        for k in 0..400 {
-            let (q, w) = measured(&s);
-            let torques = balancing(model, &q0, &q, &w);
-            for _ in 0..2 {
-                let (next, c) = plant
-                    .step_semi_implicit(&s, &torques, 5e-4)
-                    .expect("finite");
-                let tangential: f64 = c.force.iter().map(|f| f[0]).sum();
-                let normal: f64 = c.force.iter().map(|f| f[1]).sum();
-                if ratio > 1.0 && (50..200).contains(&k) {
-                    impulse += (push + tangential) * 5e-4;
-                    let v = c.velocity[0][0];
-                    let saturated = law.friction * normal * v / v.hypot(law.slip_velocity);
-                    assert!(
-                        (tangential + saturated).abs() < 1e-6 * saturated,
-                        "sliding: friction {tangential} N, μ F_n = {saturated} N"
-                    );
-                }
-                s = next;
+        let each_step = |k: usize, c: &simulation::Contact| {
+            let tangential: f64 = c.force.iter().map(|f| f[0]).sum();
+            let normal: f64 = c.force.iter().map(|f| f[1]).sum();
+            if ratio > 1.0 && (50..200).contains(&k) {
+                impulse += (push + tangential) * 5e-4;
+                let v = c.velocity[0][0];
+                let saturated = law.friction * normal * v / v.hypot(law.slip_velocity);
+                assert!(
+                    (tangential + saturated).abs() < 1e-6 * saturated,
+                    "sliding: friction {tangential} N, μ F_n = {saturated} N"
+                );
             }
-            let (q, w) = measured(&s);
+        };
+        let each_tick = |s: &FloatingState| {
+            let (q, w) = measured(s);
             let cm = model.centre_of_mass(&controller::Trig::new(&q), &w);
             x.push(s.x[0]);
             v_cm.push(s.u[0] + cm.velocity[0]);
-        }
+        };
+        balanced(&plant, &q0, &mut s, 400, each_step, each_tick);
         if ratio < 1.0 {
             let creep = law.slip_velocity * ratio / (1.0 - ratio * ratio).sqrt();
             let measured = (x[399] - x[199]) / 0.2;

@@ -29,29 +29,28 @@ pub(super) fn simulate_contact(
     settings: &ContactPlant,
     observer: &mut impl Observer,
 ) -> Run {
-    let mut sim = ContactSimulation::new(scenario, settings);
-    let ticks = scenario.ticks();
-    for k in 0..=ticks {
-        let t = k as f64 / scenario.rate;
-        if k % 500 == 0 {
-            observer.progress(k as f64 / ticks.max(1) as f64);
-        }
-        if let Err(fall) = sim.tick(t, k == ticks, observer) {
-            let (q, w) = measured(&sim.state);
-            sim.outcome = Outcome::Fell {
-                t,
-                fall,
-                state: JointState { q, w },
-            };
-            break;
-        }
+    super::drive(
+        scenario,
+        ContactSimulation::new(scenario, settings),
+        observer,
+    )
+}
+
+impl super::ClosedLoop for ContactSimulation<'_> {
+    fn tick(&mut self, t: f64, last: bool, observer: &mut impl Observer) -> Result<(), Fall> {
+        ContactSimulation::tick(self, t, last, observer)
     }
-    observer.progress(1.0);
-    Run {
-        touch_downs: sim.touch_downs,
-        outcome: sim.outcome,
-        stance_positions: sim.stance_positions,
-        ticks: sim.ticks,
+    fn joint_state(&self) -> JointState {
+        let (q, w) = measured(&self.state);
+        JointState { q, w }
+    }
+    fn into_run(self, outcome: Outcome) -> Run {
+        Run {
+            touch_downs: self.touch_downs,
+            outcome,
+            stance_positions: self.stance_positions,
+            ticks: self.ticks,
+        }
     }
 }
 
@@ -130,7 +129,6 @@ struct ContactSimulation<'s> {
     touch_downs: Vec<TouchDownEvent>,
     stance_positions: Vec<f64>,
     ticks: usize,
-    outcome: Outcome,
     same_model: bool,
 }
 
@@ -160,7 +158,6 @@ impl<'s> ContactSimulation<'s> {
             touch_downs: Vec::new(),
             stance_positions: vec![state.x[0]],
             ticks: 0,
-            outcome: Outcome::Completed,
             same_model: scenario.model.parameters().source_sha256
                 == scenario.plant.parameters().source_sha256,
         }

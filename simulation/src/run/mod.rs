@@ -99,30 +99,57 @@ pub fn simulate(scenario: &Scenario, observer: &mut impl Observer) -> Run {
     }
 }
 
-/// The run on the rigid-foot plant.
-fn simulate_rigid(scenario: &Scenario, observer: &mut impl Observer) -> Run {
-    let mut sim = Simulation::new(scenario);
+/// A plant's closed loop, tick by tick: what [`drive`] runs.
+trait ClosedLoop {
+    /// One controller tick at `t` (`last`: the run's last, not integrated past).
+    fn tick(&mut self, t: f64, last: bool, observer: &mut impl Observer) -> Result<(), Fall>;
+    /// The joint state the controller measures now.
+    fn joint_state(&self) -> JointState;
+    /// The run, ended with `outcome`.
+    fn into_run(self, outcome: Outcome) -> Run;
+}
+
+/// Runs `sim` over `scenario`'s ticks until its duration or a fall, reporting progress.
+fn drive(scenario: &Scenario, mut sim: impl ClosedLoop, observer: &mut impl Observer) -> Run {
     let ticks = scenario.ticks();
+    let mut outcome = Outcome::Completed;
     for k in 0..=ticks {
         let t = k as f64 / scenario.rate;
         if k % 500 == 0 {
             observer.progress(k as f64 / ticks.max(1) as f64);
         }
         if let Err(fall) = sim.tick(t, k == ticks, observer) {
-            sim.outcome = Outcome::Fell {
+            outcome = Outcome::Fell {
                 t,
                 fall,
-                state: sim.state,
+                state: sim.joint_state(),
             };
             break;
         }
     }
     observer.progress(1.0);
-    Run {
-        touch_downs: sim.touch_downs,
-        outcome: sim.outcome,
-        stance_positions: sim.stance_positions,
-        ticks: sim.ticks,
+    sim.into_run(outcome)
+}
+
+/// The run on the rigid-foot plant.
+fn simulate_rigid(scenario: &Scenario, observer: &mut impl Observer) -> Run {
+    drive(scenario, Simulation::new(scenario), observer)
+}
+
+impl ClosedLoop for Simulation<'_> {
+    fn tick(&mut self, t: f64, last: bool, observer: &mut impl Observer) -> Result<(), Fall> {
+        Simulation::tick(self, t, last, observer)
+    }
+    fn joint_state(&self) -> JointState {
+        self.state
+    }
+    fn into_run(self, outcome: Outcome) -> Run {
+        Run {
+            touch_downs: self.touch_downs,
+            outcome,
+            stance_positions: self.stance_positions,
+            ticks: self.ticks,
+        }
     }
 }
 
@@ -137,7 +164,6 @@ struct Simulation<'s> {
     touch_downs: Vec<TouchDownEvent>,
     stance_positions: Vec<f64>,
     ticks: usize,
-    outcome: Outcome,
     /// Models generated from the same file have the same functions: one evaluation serves both.
     same_model: bool,
 }
@@ -162,7 +188,6 @@ impl<'s> Simulation<'s> {
             touch_downs: Vec::new(),
             stance_positions: vec![0.0],
             ticks: 0,
-            outcome: Outcome::Completed,
             same_model: scenario.model.parameters().source_sha256
                 == scenario.plant.parameters().source_sha256,
         }

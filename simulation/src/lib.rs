@@ -34,8 +34,8 @@ pub use robot::plant::{
 };
 pub use robot::touch_down::{TouchDown, touch_down};
 pub use run::{
-    BodyPoint, Edge, Fall, FeetRecord, Observer, Outcome, Record, Recorded, Run, TouchDownEvent,
-    initial_state, measured, simulate,
+    BodyPoint, Edge, Fall, FeetRecord, MAX_DELAY, Observer, Outcome, Record, Recorded, Run, Sensor,
+    SensorSettings, TouchDownEvent, initial_state, measured, simulate,
 };
 pub use scenario::{
     ContactPlant, MAX_INTEGRATOR_STEPS, Overrides, PAPER, Phase, PlantType, Scenario, TouchDownRule,

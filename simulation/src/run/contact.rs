@@ -1,9 +1,9 @@
 //! The closed loop of Fig. 2 on the contact plant: the free biped ([`FloatingPlant`]) whose
 //! heels and toes touch a compliant floor. The controller sees what a robot measures — joint
 //! angles and rates, and the stance foot's angle to the floor (an IMU and leg kinematics), so
-//! its q1 is the shank's angle to the floor whatever the foot does — and its torques, clipped
-//! to the actuators' limits (the model's T_max), are held over the tick while the plant takes
-//! semi-implicit steps. Nothing is put anywhere: the legs
+//! its q1 is the shank's angle to the floor whatever the foot does (with the scenario's sensor
+//! noise and delay) — and its torques, clipped to the actuators' limits (the model's T_max,
+//! `saturate_torques`), are held over the tick while the plant takes semi-implicit steps. Nothing is put anywhere: the legs
 //! are exchanged when the swing foot's floor force exceeds the scenario's threshold (the
 //! touch-down's impact is the contact's own), by re-rooting the coordinates at the landing
 //! foot; the ground reaction is the contact forces' centre of pressure at every integrator
@@ -130,6 +130,8 @@ struct ContactSimulation<'s> {
     stance_positions: Vec<f64>,
     ticks: usize,
     same_model: bool,
+    /// The sensors, unless the controller sees the state as it is.
+    sensor: Option<super::Sensor>,
 }
 
 impl<'s> ContactSimulation<'s> {
@@ -160,6 +162,7 @@ impl<'s> ContactSimulation<'s> {
             ticks: 0,
             same_model: scenario.model.parameters().source_sha256
                 == scenario.plant.parameters().source_sha256,
+            sensor: (!scenario.sensor.is_perfect()).then(|| super::Sensor::new(scenario.sensor)),
         }
     }
 
@@ -175,7 +178,12 @@ impl<'s> ContactSimulation<'s> {
         let (q, w) = measured(&self.state);
         let trig = Trig::new(&q);
         let terms = self.scenario.plant.tick_terms(&trig, &w);
-        let mut tick = if self.same_model {
+        let mut tick = if let Some(sensor) = &mut self.sensor {
+            let angle: [f64; DOF + 1] = core::array::from_fn(|k| self.state.x[2 + k]);
+            let rate: [f64; DOF + 1] = core::array::from_fn(|k| self.state.u[2 + k]);
+            let (q, w) = sensor.measure(self.stance, &angle, &rate);
+            self.controller.tick(t, &q, &w)
+        } else if self.same_model {
             self.controller.tick_with_terms(t, &q, &terms, &w)
         } else {
             let model = self.scenario.model.tick_terms(&trig, &w);
@@ -184,7 +192,9 @@ impl<'s> ContactSimulation<'s> {
         if !tick.torques.iter().all(|x| x.is_finite()) {
             return Err(Fall::NonFiniteTorques);
         }
-        saturate(&mut tick.torques, self.scenario.plant);
+        if self.scenario.saturate_torques {
+            super::saturate(&mut tick.torques, self.scenario.plant);
+        }
         let mut window = Window::new();
         window.include(&contact, self.state.x[0]);
         let next = if last {
@@ -420,18 +430,6 @@ impl<'s> ContactSimulation<'s> {
             return Err(Fall::Collapse { pelvis_height });
         }
         Ok(())
-    }
-}
-
-/// The robot's actuators: each torque clipped to the plant model's T_max,i (what the
-/// constraint block keeps unless it has to give the torque rows up, `Record::relaxed`).
-fn saturate(torques: &mut [f64; DOF], plant: &dyn BipedModel) {
-    let limits = &plant.parameters().limits;
-    for (k, t) in torques.iter_mut().enumerate() {
-        let max = limits.joint(k).torque;
-        if max > 0.0 {
-            *t = t.clamp(-max, max);
-        }
     }
 }
 

@@ -10,10 +10,12 @@
 mod contact;
 mod fall;
 mod record;
+mod sensor;
 
 pub use contact::{initial_state, measured};
 pub use fall::{BodyPoint, Edge, Fall, Outcome};
 pub use record::{FeetRecord, Observer, Record, Recorded};
+pub use sensor::{MAX_DELAY, Sensor, SensorSettings};
 
 use controller::{BipedModel, Controller, DOF, Tick, TickTerms, Trig, dot, sigma_min};
 
@@ -166,6 +168,8 @@ struct Simulation<'s> {
     ticks: usize,
     /// Models generated from the same file have the same functions: one evaluation serves both.
     same_model: bool,
+    /// The sensors, unless the controller sees the state as it is.
+    sensor: Option<Sensor>,
 }
 
 impl<'s> Simulation<'s> {
@@ -190,6 +194,7 @@ impl<'s> Simulation<'s> {
             ticks: 0,
             same_model: scenario.model.parameters().source_sha256
                 == scenario.plant.parameters().source_sha256,
+            sensor: (!scenario.sensor.is_perfect()).then(|| Sensor::new(scenario.sensor)),
         }
     }
 
@@ -218,7 +223,11 @@ impl<'s> Simulation<'s> {
             terms: &terms,
             mass: mass.as_ref(),
         };
-        let tick = if self.same_model {
+        let mut tick = if let Some(sensor) = &mut self.sensor {
+            let (angle, rate) = (with_foot(&self.state.q), with_foot(&self.state.w));
+            let (q, w) = sensor.measure(self.stance, &angle, &rate);
+            self.controller.tick(t, &q, &w)
+        } else if self.same_model {
             self.controller
                 .tick_with_terms(t, &self.state.q, &terms, &self.state.w)
         } else {
@@ -228,6 +237,9 @@ impl<'s> Simulation<'s> {
         };
         if !tick.torques.iter().all(|x| x.is_finite()) {
             return Err(Fall::NonFiniteTorques);
+        }
+        if self.scenario.saturate_torques {
+            saturate(&mut tick.torques, self.scenario.plant);
         }
         let response = self.plant_reaction(&plant, &tick.torques)?;
         // the ground reaction from this tick to the next, the tick's own included
@@ -403,6 +415,25 @@ impl<'s> Simulation<'s> {
             });
         }
         Ok(())
+    }
+}
+
+/// The bodies' absolute angles (or rates) θ0..θ6 of fixed-stance joint angles (rates) `q`:
+/// the welded stance foot's 0 first.
+fn with_foot(q: &[f64; DOF]) -> [f64; DOF + 1] {
+    let a = controller::absolute(q);
+    core::array::from_fn(|k| if k == 0 { 0.0 } else { a[k - 1] })
+}
+
+/// The robot's actuators: each torque clipped to the plant model's T_max,i (what the
+/// constraint block keeps unless it has to give the torque rows up, `Record::relaxed`).
+fn saturate(torques: &mut [f64; DOF], plant: &dyn BipedModel) {
+    let limits = &plant.parameters().limits;
+    for (k, t) in torques.iter_mut().enumerate() {
+        let max = limits.joint(k).torque;
+        if max > 0.0 {
+            *t = t.clamp(-max, max);
+        }
     }
 }
 

@@ -23,6 +23,18 @@ pub(crate) struct ScenarioFile {
     pub phase: Vec<PhaseFile>,
     pub constraints: Option<ConstraintsFile>,
     pub contact: Option<ContactFile>,
+    pub sensor: Option<SensorFile>,
+    pub saturate_torques: Option<bool>,
+}
+
+/// The sensors' imperfections.
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct SensorFile {
+    pub angle_noise: Option<f64>,
+    pub rate_noise: Option<f64>,
+    pub delay: Option<f64>,
+    pub seed: Option<u64>,
 }
 
 /// The contact plant's floor and its fall thresholds (`plant_type = "contact"`).

@@ -143,6 +143,11 @@ pub struct Scenario {
     pub touch_down: TouchDownRule,
     /// The simulated robot's body–floor interface.
     pub plant_type: PlantType,
+    /// What the controller measures of the plant (noise, delay).
+    pub sensor: crate::run::SensorSettings,
+    /// Whether the plant's actuators clip the torques to the model's T_max (default: on the
+    /// contact plant, not on the rigid-foot plant).
+    pub saturate_torques: bool,
     /// Initial joint angles (velocities are zero), rad.
     pub initial: [f64; DOF],
     /// The phases, in order of start time; the first starts at 0.
@@ -222,6 +227,7 @@ impl Scenario {
         let controller = check.controller(raw, model, rate)?;
         let touch_down = check.touch_down(raw)?;
         let plant_type = check.plant_type(raw, plant, &controller, rate, duration)?;
+        let sensor = check.sensor(raw.sensor.as_ref(), rate)?;
         if raw.phase.is_empty() {
             return Err(check.invalid(
                 "phase",
@@ -246,6 +252,10 @@ impl Scenario {
             assume_no_tipping: raw.assume_no_tipping.unwrap_or(false),
             touch_down,
             plant_type,
+            sensor,
+            saturate_torques: raw
+                .saturate_torques
+                .unwrap_or(matches!(plant_type, PlantType::Contact(_))),
             initial: check.initial(&raw.initial, model)?,
             phases,
             source: file.to_path_buf(),

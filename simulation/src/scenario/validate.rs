@@ -8,10 +8,11 @@ use controller::{
     Weighting, models, standing_pose,
 };
 
-use super::file::{ConstraintsFile, ContactFile, InitialFile, PhaseFile, ScenarioFile};
+use super::file::{ConstraintsFile, ContactFile, InitialFile, PhaseFile, ScenarioFile, SensorFile};
 use super::{ContactPlant, PlantType, TouchDownRule};
 use crate::error::ScenarioError;
 use crate::robot::contact::ContactModel;
+use crate::run::{MAX_DELAY, SensorSettings};
 
 /// The most integrator steps (duration × rate × substeps) one run may take: about a minute of
 /// computation on this project's machine (see README), and a bound on any input.
@@ -435,6 +436,57 @@ impl Check<'_> {
                 10.0,
                 "must be a time in s between 0 and 10",
             )?,
+        })
+    }
+
+    /// The `[sensor]` section: noise (standard deviations) and delay (s, a whole number of
+    /// ticks at `rate` Hz, at most [`MAX_DELAY`] ticks); none by default.
+    pub fn sensor(
+        &self,
+        raw: Option<&SensorFile>,
+        rate: f64,
+    ) -> Result<SensorSettings, ScenarioError> {
+        let Some(s) = raw else {
+            return Ok(SensorSettings::default());
+        };
+        let angle_noise = self.number(
+            "sensor.angle_noise",
+            s.angle_noise.unwrap_or(0.0),
+            0.0,
+            0.1,
+            "must be a standard deviation in rad between 0 and 0.1",
+        )?;
+        let rate_noise = self.number(
+            "sensor.rate_noise",
+            s.rate_noise.unwrap_or(0.0),
+            0.0,
+            10.0,
+            "must be a standard deviation in rad/s between 0 and 10",
+        )?;
+        let max = MAX_DELAY as f64 / rate;
+        let delay = self.number(
+            "sensor.delay",
+            s.delay.unwrap_or(0.0),
+            0.0,
+            max,
+            &format!("must be a delay in s between 0 and {max} ({MAX_DELAY} ticks at {rate} Hz)"),
+        )?;
+        let ticks = delay * rate;
+        if (ticks - ticks.round()).abs() > 1e-6 {
+            return Err(self.invalid(
+                "sensor.delay",
+                delay.to_string(),
+                format!(
+                    "must be a whole number of controller ticks ({} s at {rate} Hz)",
+                    1.0 / rate
+                ),
+            ));
+        }
+        Ok(SensorSettings {
+            angle_noise,
+            rate_noise,
+            delay: ticks.round() as usize,
+            seed: s.seed.unwrap_or(1),
         })
     }
 

@@ -1,0 +1,202 @@
+//! What the robot's sensors give the controller: the bodies' angles and rates as an IMU and
+//! joint encoders measure them, `delay` ticks old and with Gaussian noise (seeded, so a run
+//! repeats exactly). The controller's measured q1 is the stance shank's angle to the floor and
+//! q_k = θ_k − θ_(k−1) the joint angles, as on the contact plant.
+//!
+//! The history is kept per body (foot A, shank A, …, foot B: the bodies, not the labels), so a
+//! delayed measurement taken before a leg exchange is read in the labelling after it — as a
+//! robot's software relabels its sensors when it changes the stance leg. Memory is bounded:
+//! at most [`MAX_DELAY`] + 1 states.
+
+use controller::DOF;
+
+/// The longest delay, ticks.
+pub const MAX_DELAY: usize = 100;
+
+/// The sensors' imperfections (a scenario's `[sensor]`).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct SensorSettings {
+    /// Standard deviation of the noise on every angle, rad.
+    pub angle_noise: f64,
+    /// Standard deviation of the noise on every rate, rad/s.
+    pub rate_noise: f64,
+    /// Age of the measurement, ticks (≤ [`MAX_DELAY`]).
+    pub delay: usize,
+    /// Seed of the noise.
+    pub seed: u64,
+}
+
+impl SensorSettings {
+    /// Whether the controller sees the plant's state as it is.
+    pub fn is_perfect(&self) -> bool {
+        self.angle_noise == 0.0 && self.rate_noise == 0.0 && self.delay == 0
+    }
+}
+
+/// The bodies' absolute angles and rates, in body order (foot A … foot B), rad and rad/s.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+struct Bodies {
+    angle: [f64; DOF + 1],
+    rate: [f64; DOF + 1],
+}
+
+/// The sensors of one run.
+#[derive(Debug, Clone)]
+pub struct Sensor {
+    settings: SensorSettings,
+    history: [Bodies; MAX_DELAY + 1],
+    /// Index of the newest entry.
+    newest: usize,
+    /// Entries written so far (saturating at the history's length).
+    written: usize,
+    rng: u64,
+}
+
+impl Sensor {
+    /// Sensors with `settings` (the delay clipped to [`MAX_DELAY`]).
+    pub fn new(settings: SensorSettings) -> Sensor {
+        Sensor {
+            settings: SensorSettings {
+                delay: settings.delay.min(MAX_DELAY),
+                ..settings
+            },
+            history: [Bodies::default(); MAX_DELAY + 1],
+            newest: 0,
+            written: 0,
+            rng: settings.seed ^ 0x9E37_79B9_7F4A_7C15,
+        }
+    }
+
+    /// Takes the plant's bodies at this tick — absolute angles `angle` θ0..θ6 and rates `rate`
+    /// in the labelling of stance foot `stance` (0: foot A, 1: foot B) — and returns what the
+    /// controller measures in that labelling: the state `delay` ticks old (the oldest kept
+    /// before that), with noise.
+    pub fn measure(
+        &mut self,
+        stance: u8,
+        angle: &[f64; DOF + 1],
+        rate: &[f64; DOF + 1],
+    ) -> ([f64; DOF], [f64; DOF]) {
+        self.newest = (self.newest + 1) % self.history.len();
+        self.history[self.newest] = Bodies {
+            angle: in_body_order(stance, angle),
+            rate: in_body_order(stance, rate),
+        };
+        self.written = (self.written + 1).min(self.history.len());
+        let age = self.settings.delay.min(self.written - 1);
+        let seen = self.history[(self.newest + self.history.len() - age) % self.history.len()];
+        let (theta, omega) = (
+            in_body_order(stance, &seen.angle),
+            in_body_order(stance, &seen.rate),
+        );
+        let mut q = [0.0; DOF];
+        let mut w = [0.0; DOF];
+        for k in 0..DOF {
+            // q1: the shank's angle to the floor; then joint angles
+            let (prev, prev_rate) = if k == 0 {
+                (0.0, 0.0)
+            } else {
+                (theta[k], omega[k])
+            };
+            q[k] = theta[k + 1] - prev + self.settings.angle_noise * self.normal();
+            w[k] = omega[k + 1] - prev_rate + self.settings.rate_noise * self.normal();
+        }
+        (q, w)
+    }
+
+    /// A standard normal number (Box–Muller on two splitmix64 uniforms).
+    fn normal(&mut self) -> f64 {
+        if self.settings.angle_noise == 0.0 && self.settings.rate_noise == 0.0 {
+            return 0.0;
+        }
+        let u1 = (self.next() >> 11) as f64 / (1u64 << 53) as f64;
+        let u2 = (self.next() >> 11) as f64 / (1u64 << 53) as f64;
+        (-2.0 * (1.0 - u1).ln()).sqrt() * (core::f64::consts::TAU * u2).cos()
+    }
+
+    fn next(&mut self) -> u64 {
+        self.rng = self.rng.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.rng;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+}
+
+/// Values in stance labelling `stance` reordered into body order (and back: the map is its own
+/// inverse): foot B first when B stands.
+fn in_body_order(stance: u8, v: &[f64; DOF + 1]) -> [f64; DOF + 1] {
+    if stance == 0 {
+        *v
+    } else {
+        core::array::from_fn(|k| v[DOF - k])
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn bodies(k: usize) -> [f64; DOF + 1] {
+        core::array::from_fn(|i| 0.01 * (k * 10 + i) as f64)
+    }
+
+    /// A perfect sensor gives q1 = θ1 and the joint differences of the tick's own state.
+    #[test]
+    fn a_perfect_sensor_measures_the_state_itself() {
+        let mut s = Sensor::new(SensorSettings::default());
+        let a = bodies(3);
+        let (q, w) = s.measure(0, &a, &a);
+        assert_eq!(q[0], a[1]);
+        for k in 1..DOF {
+            assert_eq!(q[k], a[k + 1] - a[k]);
+        }
+        assert_eq!(q, w);
+    }
+
+    /// With a delay of d the measurement is the state d ticks old, read in the labelling of
+    /// now: after a leg exchange the old bodies come back in the new order.
+    #[test]
+    fn a_delayed_sensor_reads_old_states_in_the_new_labelling() {
+        let mut s = Sensor::new(SensorSettings {
+            delay: 2,
+            ..SensorSettings::default()
+        });
+        let states: Vec<_> = (0..5).map(bodies).collect();
+        let mut seen = Vec::new();
+        for (k, a) in states.iter().enumerate() {
+            // the stance changes at tick 3: the plant's labels reverse
+            let stance = u8::from(k >= 3);
+            let labelled = in_body_order(stance, a);
+            seen.push(s.measure(stance, &labelled, &labelled).0);
+        }
+        // tick 4 sees tick 2's bodies, in the labelling of stance B
+        let old = in_body_order(1, &states[2]);
+        assert_eq!(seen[4][0], old[1]);
+        assert_eq!(seen[4][3], old[4] - old[3]);
+        // the first ticks see the oldest state there is
+        assert_eq!(seen[0], seen[1]);
+    }
+
+    /// Noise of standard deviation σ: the measured angles scatter with σ about the true ones
+    /// (10 000 draws, to 3 %), and the same seed repeats them.
+    #[test]
+    fn noise_has_its_standard_deviation_and_repeats_with_its_seed() {
+        let settings = SensorSettings {
+            angle_noise: 0.01,
+            rate_noise: 0.0,
+            delay: 0,
+            seed: 7,
+        };
+        let (mut a, mut b) = (Sensor::new(settings), Sensor::new(settings));
+        let zero = [0.0; DOF + 1];
+        let mut sum2 = 0.0;
+        for _ in 0..10_000 {
+            let (q, _) = a.measure(0, &zero, &zero);
+            assert_eq!(q, b.measure(0, &zero, &zero).0);
+            sum2 += q.iter().map(|x| x * x).sum::<f64>();
+        }
+        let sigma = (sum2 / (10_000.0 * DOF as f64)).sqrt();
+        assert!((sigma - 0.01).abs() < 3e-4, "{sigma}");
+    }
+}

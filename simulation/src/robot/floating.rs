@@ -134,8 +134,8 @@ fn trig_of(x: &[f64; N]) -> (Trig, [f64; 2]) {
 pub struct FloatingPlant<'m> {
     model: &'m dyn BipedModel,
     contact: ContactModel,
-    /// A constant external force at the root ankle O, [F_x, F_y] N (floor frame).
-    push: [f64; 2],
+    /// A generalized external force held constant, on x_O, y_O, θ0..θ6 (N, N m).
+    external: [f64; N],
 }
 
 impl<'m> FloatingPlant<'m> {
@@ -144,17 +144,22 @@ impl<'m> FloatingPlant<'m> {
         FloatingPlant {
             model,
             contact,
-            push: [0.0; 2],
+            external: [0.0; N],
         }
     }
 
     /// The same plant with a constant external force `force` ([F_x, F_y], N, floor frame) at
     /// the root ankle O (its generalized force is the force itself on x_O, y_O).
     pub fn with_push(self, force: [f64; 2]) -> FloatingPlant<'m> {
-        FloatingPlant {
-            push: force,
-            ..self
-        }
+        let mut external = [0.0; N];
+        (external[0], external[1]) = (force[0], force[1]);
+        self.with_external(external)
+    }
+
+    /// The same plant with the generalized external force `external` on x_O, y_O, θ0..θ6
+    /// (N, N m), held constant (as the torques are over a step).
+    pub fn with_external(self, external: [f64; N]) -> FloatingPlant<'m> {
+        FloatingPlant { external, ..self }
     }
 
     /// The model.
@@ -196,8 +201,9 @@ impl<'m> FloatingPlant<'m> {
             force[3 + k] += torques[k];
             force[2 + k] -= torques[k];
         }
-        force[0] += self.push[0];
-        force[1] += self.push[1];
+        for (f, e) in force.iter_mut().zip(&self.external) {
+            *f += e;
+        }
         let points = self.model.floating_contact_points(&trig, &foot);
         let contact = contact_at(&self.contact, s, &points);
         for p in 0..CONTACT_POINTS {

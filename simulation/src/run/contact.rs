@@ -200,7 +200,7 @@ impl<'s> ContactSimulation<'s> {
         let next = if last {
             self.state
         } else {
-            self.integrate(&tick.torques, &mut window)?
+            self.integrate(t, &tick.torques, &mut window)?
         };
         self.flight = if window.airborne {
             self.flight + 1.0 / self.scenario.rate
@@ -230,12 +230,17 @@ impl<'s> ContactSimulation<'s> {
     }
 
     /// The plant over one tick with `torques` held; the contact of every step in `window`.
-    fn integrate(&self, torques: &[f64; DOF], window: &mut Window) -> Result<FloatingState, Fall> {
+    fn integrate(
+        &self,
+        t: f64,
+        torques: &[f64; DOF],
+        window: &mut Window,
+    ) -> Result<FloatingState, Fall> {
         let h = 1.0 / (self.scenario.rate * self.substeps as f64);
+        let plant = self.plant.with_external(self.pushes_at(t));
         let mut s = self.state;
         for k in 0..self.substeps {
-            let (next, c) = self
-                .plant
+            let (next, c) = plant
                 .step_semi_implicit(&s, torques, h)
                 .ok_or(Fall::Diverged)?;
             if k > 0 {
@@ -244,6 +249,23 @@ impl<'s> ContactSimulation<'s> {
             s = next;
         }
         Ok(s)
+    }
+
+    /// The generalized force of the pushes acting at `t` on the floating coordinates, held
+    /// over the tick: their force on x_O, y_O and their moments on the stance leg's and the
+    /// trunk's angles.
+    fn pushes_at(&self, t: f64) -> [f64; controller::FLOATING_DOF] {
+        let mut q = [0.0; controller::FLOATING_DOF];
+        let p = self.scenario.plant.parameters();
+        for push in self.scenario.pushes.iter().filter(|x| x.acts(t)) {
+            let on = push.on_angles(p, [self.state.x[3], self.state.x[4], self.state.x[5]]);
+            q[0] += push.force[0];
+            q[1] += push.force[1];
+            for k in 0..3 {
+                q[3 + k] += on[k];
+            }
+        }
+        q
     }
 
     /// Whether the swing foot has landed: its floor force is above the threshold, and either

@@ -9,11 +9,13 @@
 
 mod contact;
 mod fall;
+mod push;
 mod record;
 mod sensor;
 
 pub use contact::{initial_state, measured};
 pub use fall::{BodyPoint, Edge, Fall, Outcome};
+pub use push::{Push, PushPoint};
 pub use record::{FeetRecord, Observer, Record, Recorded};
 pub use sensor::{MAX_DELAY, Sensor, SensorSettings};
 
@@ -90,6 +92,8 @@ struct PlantTick {
     dw: [f64; DOF],
     zmp: f64,
     fy: f64,
+    /// The pushes' total force [F_x, F_y] on the body, N: the stance foot carries the rest.
+    external: [f64; 2],
 }
 
 /// Simulates `scenario` from its initial state on its plant type, streaming one [`Record`]
@@ -241,14 +245,24 @@ impl<'s> Simulation<'s> {
         if self.scenario.saturate_torques {
             saturate(&mut tick.torques, self.scenario.plant);
         }
-        let response = self.plant_reaction(&plant, &tick.torques)?;
+        // a push adds its generalized force to the torques' (held over the tick like them)
+        let push = push::pushes_on_joints(
+            &self.scenario.pushes,
+            t,
+            self.scenario.plant.parameters(),
+            &self.state.q,
+        );
+        let applied = push.map_or(tick.torques, |(q, _)| {
+            core::array::from_fn(|k| tick.torques[k] + q[k])
+        });
+        let response = self.plant_reaction(&plant, &applied, &tick.torques, push)?;
         // the ground reaction from this tick to the next, the tick's own included
         let mut between = StanceReaction::new(stance_moment(self.scenario.plant, tick.torques[0]));
         between.include(response.fy);
         let next = if last {
             self.state
         } else {
-            self.integrate(&plant, &response, &tick.torques, &mut between)?
+            self.integrate(&plant, &response, &applied, &mut between)?
         };
         let ground = Ground::new(&between, response.zmp);
         self.ticks += 1;
@@ -260,19 +274,41 @@ impl<'s> Simulation<'s> {
         Ok(())
     }
 
-    /// The plant's accelerations and ground reaction under `torques`: the robot's own ZMP (the
-    /// plant may differ from the controller's model).
-    fn plant_reaction(&self, plant: &PlantTerms, torques: &[f64; DOF]) -> Result<PlantTick, Fall> {
+    /// The plant's accelerations and ground reaction under the generalized forces `applied`
+    /// (the joint torques `torques` and the pushes `push`: their generalized force and total
+    /// force): the robot's own ZMP (the plant may differ from the controller's model). A push
+    /// takes its share of the vertical load off the stance foot; the foot's moment about O is
+    /// its own balance (ankle torque and weight), so the ZMP is M_O over the foot's F_y.
+    fn plant_reaction(
+        &self,
+        plant: &PlantTerms,
+        applied: &[f64; DOF],
+        torques: &[f64; DOF],
+        push: Option<([f64; DOF], [f64; 2])>,
+    ) -> Result<PlantTick, Fall> {
         let terms = plant.terms;
-        let force: [f64; DOF] = core::array::from_fn(|i| terms.forces[i] + torques[i]);
+        let force: [f64; DOF] = core::array::from_fn(|i| terms.forces[i] + applied[i]);
         let dw = plant
             .mass
             .and_then(|m| m.solve(&force))
             .ok_or(Fall::Diverged)?;
-        Ok(PlantTick {
-            fy: terms.zmp.vertical_at(&dw),
-            zmp: terms.zmp.zmp_at(&dw).unwrap_or(f64::NAN),
-            dw,
+        Ok(match push {
+            None => PlantTick {
+                fy: terms.zmp.vertical_at(&dw),
+                zmp: terms.zmp.zmp_at(&dw).unwrap_or(f64::NAN),
+                dw,
+                external: [0.0; 2],
+            },
+            Some((_, external)) => {
+                let fy = terms.zmp.vertical_at(&dw) - external[1];
+                let moment = stance_moment(self.scenario.plant, torques[0]);
+                PlantTick {
+                    fy,
+                    zmp: controller::zmp(moment, fy).unwrap_or(f64::NAN),
+                    dw,
+                    external,
+                }
+            }
         })
     }
 
@@ -291,11 +327,17 @@ impl<'s> Simulation<'s> {
         let (mut next, first) =
             rkn_step_from(s.plant, &self.state, plant.trig, torques, h, &response.dw)
                 .ok_or(Fall::Diverged)?;
-        *reaction = reaction.merge(first);
+        // the stages' F_y is the whole body's; a push carries its share
+        let pushed = |mut r: StanceReaction| {
+            r.vertical_min -= response.external[1];
+            r.vertical_max -= response.external[1];
+            r
+        };
+        *reaction = reaction.merge(pushed(first));
         for _ in 1..s.substeps {
             let (state, stages) = rkn_step(s.plant, &next, torques, h).ok_or(Fall::Diverged)?;
             next = state;
-            *reaction = reaction.merge(stages);
+            *reaction = reaction.merge(pushed(stages));
         }
         Ok(next)
     }
@@ -365,7 +407,7 @@ impl<'s> Simulation<'s> {
             foot: [plant.terms.task[3], plant.terms.task[4]],
             foot_velocity,
             swing_sole: swing_sole(p, plant.trig),
-            fx: plant.terms.zmp.horizontal_at(&response.dw),
+            fx: plant.terms.zmp.horizontal_at(&response.dw) - response.external[0],
             active_rows: tick.constraints.active,
             requested: tick.requested,
             relaxed: tick.constraints.relaxed,
@@ -376,7 +418,10 @@ impl<'s> Simulation<'s> {
             energy,
             feet: rigid_feet(
                 [fp.footprint_min, fp.footprint_max],
-                [plant.terms.zmp.horizontal_at(&response.dw), response.fy],
+                [
+                    plant.terms.zmp.horizontal_at(&response.dw) - response.external[0],
+                    response.fy,
+                ],
                 response.zmp,
                 &p.body_points(plant.trig),
                 self.stance_x,

@@ -24,7 +24,19 @@ pub(crate) struct ScenarioFile {
     pub constraints: Option<ConstraintsFile>,
     pub contact: Option<ContactFile>,
     pub sensor: Option<SensorFile>,
+    #[serde(default)]
+    pub push: Vec<PushFile>,
     pub saturate_torques: Option<bool>,
+}
+
+/// A push: a force on a body for a while.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct PushFile {
+    pub start: f64,
+    pub duration: f64,
+    pub force: [f64; 2],
+    pub body: Option<String>,
 }
 
 /// The sensors' imperfections.

@@ -145,6 +145,8 @@ pub struct Scenario {
     pub plant_type: PlantType,
     /// What the controller measures of the plant (noise, delay).
     pub sensor: crate::run::SensorSettings,
+    /// Pushes on the robot.
+    pub pushes: Vec<crate::run::Push>,
     /// Whether the plant's actuators clip the torques to the model's T_max (default: on the
     /// contact plant, not on the rigid-foot plant).
     pub saturate_torques: bool,
@@ -228,6 +230,7 @@ impl Scenario {
         let touch_down = check.touch_down(raw)?;
         let plant_type = check.plant_type(raw, plant, &controller, rate, duration)?;
         let sensor = check.sensor(raw.sensor.as_ref(), rate)?;
+        let pushes = check.pushes(&raw.push, duration)?;
         if raw.phase.is_empty() {
             return Err(check.invalid(
                 "phase",
@@ -253,6 +256,7 @@ impl Scenario {
             touch_down,
             plant_type,
             sensor,
+            pushes,
             saturate_torques: raw
                 .saturate_torques
                 .unwrap_or(matches!(plant_type, PlantType::Contact(_))),

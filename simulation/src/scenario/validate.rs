@@ -8,11 +8,13 @@ use controller::{
     Weighting, models, standing_pose,
 };
 
-use super::file::{ConstraintsFile, ContactFile, InitialFile, PhaseFile, ScenarioFile, SensorFile};
+use super::file::{
+    ConstraintsFile, ContactFile, InitialFile, PhaseFile, PushFile, ScenarioFile, SensorFile,
+};
 use super::{ContactPlant, PlantType, TouchDownRule};
 use crate::error::ScenarioError;
 use crate::robot::contact::ContactModel;
-use crate::run::{MAX_DELAY, SensorSettings};
+use crate::run::{MAX_DELAY, Push, PushPoint, SensorSettings};
 
 /// The most integrator steps (duration × rate × substeps) one run may take: about a minute of
 /// computation on this project's machine (see README), and a bound on any input.
@@ -488,6 +490,64 @@ impl Check<'_> {
             delay: ticks.round() as usize,
             seed: s.seed.unwrap_or(1),
         })
+    }
+
+    /// The `[[push]]` entries: each within the run, at most 10 kN for at most 5 s, on the
+    /// trunk (its centre of mass; the default) or the pelvis; at most 1000 of them.
+    pub fn pushes(&self, raw: &[PushFile], duration: f64) -> Result<Vec<Push>, ScenarioError> {
+        if raw.len() > 1000 {
+            return Err(self.invalid(
+                "push",
+                format!("{} entries", raw.len()),
+                "at most 1000 pushes".into(),
+            ));
+        }
+        raw.iter()
+            .enumerate()
+            .map(|(i, p)| {
+                let f = |name: &str| format!("push[{i}].{name}");
+                let start = self.number(
+                    &f("start"),
+                    p.start,
+                    0.0,
+                    duration,
+                    "must lie within the run",
+                )?;
+                let duration = self.number(
+                    &f("duration"),
+                    p.duration,
+                    1e-4,
+                    5.0,
+                    "must be a time in s between 1e-4 and 5",
+                )?;
+                for (axis, v) in p.force.iter().enumerate() {
+                    self.number(
+                        &format!("push[{i}].force[{axis}]"),
+                        *v,
+                        -1e4,
+                        1e4,
+                        "must be a force in N between -10000 and 10000",
+                    )?;
+                }
+                let point = match p.body.as_deref() {
+                    None | Some("trunk") => PushPoint::Trunk,
+                    Some("pelvis") => PushPoint::Pelvis,
+                    Some(other) => {
+                        return Err(self.invalid(
+                            &f("body"),
+                            format!("{other:?}"),
+                            "must be \"trunk\" (its centre of mass) or \"pelvis\" (the hip)".into(),
+                        ));
+                    }
+                };
+                Ok(Push {
+                    start,
+                    duration,
+                    force: p.force,
+                    point,
+                })
+            })
+            .collect()
     }
 
     /// Phase `i`: its start (after `previous`, within `duration`) and task parameters that

@@ -1,0 +1,102 @@
+//! Pushes (`[[push]]` in a scenario): a force on the trunk or the pelvis for a while, on both
+//! plants — validated, obeying Newton on the whole body, and survived up to a measured size.
+
+use std::path::Path;
+
+use simulation::{Fall, Outcome, Record, Recorded, Scenario, ScenarioError, simulate};
+
+fn with_push(file: &str, push: &str) -> Result<Scenario, ScenarioError> {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(file);
+    let text = std::fs::read_to_string(&path).unwrap();
+    Scenario::from_toml(&format!("{text}\n[[push]]\n{push}\n"), &path)
+}
+
+fn run(s: &Scenario) -> (Outcome, Vec<Record>) {
+    let mut rec = Recorded::all();
+    let r = simulate(s, &mut rec);
+    (r.outcome, rec.records)
+}
+
+/// Bad pushes name the entry, the field and the value.
+#[test]
+fn bad_pushes_are_refused_with_the_field() {
+    for (push, field, value) in [
+        (
+            "start = 1.0\nduration = 0.0\nforce = [10.0, 0.0]",
+            "push[0].duration",
+            "0",
+        ),
+        (
+            "start = 99.0\nduration = 0.1\nforce = [10.0, 0.0]",
+            "push[0].start",
+            "99",
+        ),
+        (
+            "start = 1.0\nduration = 0.1\nforce = [1e5, 0.0]",
+            "push[0].force[0]",
+            "100000",
+        ),
+        (
+            "start = 1.0\nduration = 0.1\nforce = [1.0, 0.0]\nbody = \"head\"",
+            "push[0].body",
+            "head",
+        ),
+    ] {
+        let e = with_push("scenarios/paper.toml", push)
+            .expect_err(push)
+            .to_string();
+        assert!(e.contains(field) && e.contains(value), "{push}: {e}");
+    }
+}
+
+/// Newton on the whole body while it is pushed: the change of the centre of mass's momentum
+/// over the push is the impulse of the push and of the floor's horizontal force, to 1 % of the
+/// push's impulse — on the rigid foot (the floor's force from the plant's generated ground
+/// reaction less the push) and on the contact plant (the contact forces). The centre of mass's
+/// velocity comes from the generated centre-of-mass function, the floor's force from the
+/// records: a push applied at the wrong point or counted twice fails it.
+#[test]
+fn a_push_changes_the_momentum_by_its_impulse() {
+    for file in ["scenarios/paper.toml", "scenarios/contact.toml"] {
+        let s = with_push(file, "start = 2.3\nduration = 0.1\nforce = [60.0, -20.0]").unwrap();
+        let (_, rec) = run(&s);
+        let m = s.plant.parameters().total_mass;
+        let dt = 1.0 / s.rate;
+        let (a, b) = (2300, 2400);
+        // the CM velocity in the floor frame: relative to the stance ankle, which does not move
+        // on the rigid foot and creeps by micrometres on the contact floor (same step)
+        assert_eq!(
+            rec[a].step, rec[b].step,
+            "{file}: a touch-down inside the window"
+        );
+        let gained = m * (rec[b].cm[2] - rec[a].cm[2]);
+        let floor: f64 = rec[a..b].iter().map(|r| r.fx * dt).sum();
+        let impulse = 60.0 * 0.1;
+        assert!(
+            (gained - floor - impulse).abs() < 0.01 * impulse,
+            "{file}: momentum gained {gained} N s, floor {floor} N s + push {impulse} N s"
+        );
+    }
+}
+
+/// The walk at 0.4 m/s pushed at the trunk for 0.1 s in mid-step (t = 3.5 s) survives 10 N s
+/// forwards and 20 N s backwards on both plants (measured limits: forwards 14.8 N s on the
+/// rigid foot, 10.6 on the contact plant; backwards 33.6 and 24.8 N s), and 20 N s forwards
+/// ends in a physical fall.
+#[test]
+fn the_walk_survives_a_measured_push_and_falls_physically_beyond() {
+    for file in ["scenarios/paper.toml", "scenarios/contact.toml"] {
+        for (force, survives) in [(100.0, true), (-200.0, true), (200.0, false)] {
+            let push = format!("start = 3.5\nduration = 0.1\nforce = [{force:.1}, 0.0]");
+            let (outcome, _) = run(&with_push(file, &push).unwrap());
+            match (survives, outcome) {
+                (true, Outcome::Completed) => {}
+                (false, Outcome::Fell { fall, .. }) => assert!(
+                    !matches!(fall, Fall::Diverged | Fall::NonFiniteTorques),
+                    "{file}: {force} N: {fall}"
+                ),
+                (_, o) => panic!("{file}: {force} N for 0.1 s: {o:?}"),
+            }
+        }
+    }
+}

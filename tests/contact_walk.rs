@@ -230,3 +230,19 @@ fn halving_the_contact_step_converges() {
     eprintln!("0.5 vs 0.25 ms: {d1:e}, 0.25 vs 0.125 ms: {d2:e}");
     assert!(d2 < d1 && d1 < 1e-3, "{d1} → {d2}");
 }
+
+/// The contact plant's integrator step is `contact.step`, whatever the rate: at 100 Hz the
+/// rigid-foot plant's `substeps` rule does not apply and each tick takes 20 steps of 0.5 ms.
+#[test]
+fn the_contact_step_divides_any_controller_period() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/contact.toml");
+    let overrides = simulation::Overrides {
+        rate: Some(100.0),
+        ..simulation::Overrides::default()
+    };
+    let s = Scenario::from_path_with(&path, &overrides).expect("valid at 100 Hz");
+    let PlantType::Contact(c) = s.plant_type else {
+        panic!("contact plant")
+    };
+    assert_eq!(c.substeps(s.rate), 20);
+}

@@ -65,8 +65,10 @@ impl Check<'_> {
         })
     }
 
-    /// Duration (s), controller rate (Hz) and plant steps per tick, and the work they make.
+    /// Duration (s), controller rate (Hz) and plant steps per tick, and the work they make
+    /// (the rigid-foot plant's integrator; the contact plant's step is `contact.step`).
     pub fn integrator(&self, raw: &ScenarioFile) -> Result<(f64, f64, u32), ScenarioError> {
+        let rigid = raw.plant_type.as_deref() != Some("contact");
         let duration = self.number(
             "duration",
             raw.duration,
@@ -90,7 +92,7 @@ impl Check<'_> {
             ));
         }
         let h = 1.0 / (rate * substeps as f64);
-        if h > 2e-3 {
+        if rigid && h > 2e-3 {
             return Err(self.invalid(
                 "substeps",
                 substeps.to_string(),

@@ -12,12 +12,19 @@ use crate::error::CliError;
 use crate::sweep::SweepRun;
 
 /// The categories of [`SweepRun::category`] in the legend's order, with their colours.
-const CATEGORIES: [(&str, RGBColor); 7] = [
+/// The contact plant's physical falls (foot tipped or slipped, toppled, a body on the floor,
+/// airborne) have their own.
+const CATEGORIES: [(&str, RGBColor); 12] = [
     ("walks", RGBColor(60, 170, 80)),
     ("walks, knee past straight", RGBColor(230, 190, 40)),
     ("falls: tipping", RGBColor(215, 70, 55)),
     ("falls: collapse", RGBColor(140, 30, 30)),
     ("falls: lift-off", RGBColor(130, 70, 170)),
+    ("falls: foot-tipped", RGBColor(240, 140, 60)),
+    ("falls: foot-slipped", RGBColor(60, 130, 210)),
+    ("falls: toppled", RGBColor(200, 90, 160)),
+    ("falls: body-on-floor", RGBColor(110, 60, 30)),
+    ("falls: airborne", RGBColor(120, 200, 220)),
     ("refused", RGBColor(170, 170, 170)),
     ("other failure", RGBColor(60, 60, 60)),
 ];

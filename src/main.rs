@@ -4,6 +4,7 @@
 //! biped walk [--scenario FILE] [--out DIR] [--projection NAME] [--rate HZ] [--substeps N]
 //!            [--record-every N] [--no-figures]
 //! biped eval --model NAME (--state FILE.json | --q .. --w .. [--dw ..])
+//! biped robustness [--scenario FILE] [--samples N] [--seed S] [--out DIR]
 //! biped export --model NAME --format urdf|mjcf [--base fixed|floating] --out FILE
 //! biped scenario --print-default
 //! ```
@@ -17,6 +18,7 @@ mod error;
 mod eval;
 mod export;
 mod output;
+mod robustness;
 mod sweep;
 mod walk;
 
@@ -44,6 +46,10 @@ enum Command {
     /// standing start, then a stop) on all cores; write sweep.csv and the stability map
     /// (stability_map.svg, .png).
     Sweep(sweep::SweepArgs),
+    /// Measure a scenario's robustness: the largest push at the trunk survived forwards and
+    /// backwards, the controller rates that walk, the share of random standing starts that
+    /// complete, the largest sensor delay and noise survived; writes robustness.json.
+    Robustness(robustness::RobustnessArgs),
     /// Write a generated model as URDF (ROS, Pinocchio) or MJCF (MuJoCo): the same bodies,
     /// joints q1..q6, limits and the feet's heels and toes, for other tools.
     Export(export::ExportArgs),
@@ -62,6 +68,7 @@ fn main() -> ExitCode {
         Command::Eval(args) => eval::run(&args),
         Command::Sweep(args) => sweep::run(&args),
         Command::Export(args) => export::run(&args),
+        Command::Robustness(args) => robustness::run(&args),
         Command::Scenario { print_default } => {
             if print_default {
                 say(simulation::PAPER);

@@ -166,6 +166,23 @@ pub fn derived(
     Scenario::from_toml(&text, file).map_err(|e| e.to_string())
 }
 
+/// The text and name of the scenario file `path` (default: the bundled paper.toml).
+pub fn base_scenario(path: Option<&PathBuf>) -> Result<(String, PathBuf), CliError> {
+    Ok(match path {
+        Some(path) => (
+            std::fs::read_to_string(path).map_err(|source| CliError::Read {
+                path: path.clone(),
+                source,
+            })?,
+            path.clone(),
+        ),
+        None => (
+            simulation::PAPER.to_string(),
+            PathBuf::from("scenarios/paper.toml"),
+        ),
+    })
+}
+
 /// Runs `biped sweep`.
 pub fn run(args: &SweepArgs) -> Result<(), CliError> {
     let (steps, speeds) = (axis("--step", &args.step)?, axis("--speed", &args.speed)?);
@@ -185,19 +202,7 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
             });
         }
     }
-    let (text, file) = match &args.scenario {
-        Some(path) => (
-            std::fs::read_to_string(path).map_err(|source| CliError::Read {
-                path: path.clone(),
-                source,
-            })?,
-            path.clone(),
-        ),
-        None => (
-            simulation::PAPER.to_string(),
-            PathBuf::from("scenarios/paper.toml"),
-        ),
-    };
+    let (text, file) = base_scenario(args.scenario.as_ref())?;
     // the base itself must be valid: its errors name its file and field
     Scenario::from_toml(&text, &file)?;
     crate::create_folder(&args.out)?;

@@ -391,3 +391,49 @@ fn record_every_decimates_the_trajectory_only() {
     assert_eq!(summary["touch_downs"], 11);
     assert_eq!(summary["fell"]["fell"], false);
 }
+
+/// `biped robustness` measures the table on the default scenario and writes it as JSON: the
+/// pushes survived both ways (at least 10 N s — measured 14.8 and 33.5), 1000 Hz walks, the
+/// random starts counted (all inside the footprint, some completing), the sensor limits; a bad
+/// flag is refused with its name and value.
+#[test]
+fn robustness_measures_the_table() {
+    let dir = std::env::temp_dir().join(format!("biped-robustness-{}", std::process::id()));
+    let (ok, out, err) = biped(&[
+        "robustness",
+        "--samples",
+        "6",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(ok, "{err}");
+    assert!(out.contains("largest push"), "{out}");
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("robustness.json")).unwrap())
+            .unwrap();
+    for way in ["push_forwards", "push_backwards"] {
+        assert!(
+            json[way].as_f64().is_some_and(|v| v >= 10.0),
+            "{way}: {}",
+            json[way]
+        );
+    }
+    assert_eq!(json["rates"][0], serde_json::json!([1000.0, true]));
+    let (inside, done) = (
+        json["starts_inside"].as_u64(),
+        json["starts_completed"].as_u64(),
+    );
+    assert!(inside.is_some_and(|n| n <= 6) && done <= inside, "{json}");
+    let (ok, _, err) = biped(&[
+        "robustness",
+        "--push-duration",
+        "9",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(
+        !ok && err.contains("--push-duration") && err.contains('9'),
+        "{err}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -81,7 +81,7 @@ fn a_push_changes_the_momentum_by_its_impulse() {
 
 /// The walk at 0.4 m/s pushed at the trunk for 0.1 s in mid-step (t = 3.5 s) survives 10 N s
 /// forwards and 20 N s backwards on both plants (measured limits: forwards 14.8 N s on the
-/// rigid foot, 10.6 on the contact plant; backwards 33.6 and 24.8 N s), and 20 N s forwards
+/// rigid foot, 10.6 on the contact plant; backwards 33.5 and 24.8 N s; `biped robustness`), and 20 N s forwards
 /// ends in a physical fall.
 #[test]
 fn the_walk_survives_a_measured_push_and_falls_physically_beyond() {

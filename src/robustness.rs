@@ -1,0 +1,288 @@
+//! `biped robustness`: the robustness table of a scenario, measured — the largest push at the
+//! trunk survived forwards and backwards (bisection to 0.1 N s), the lowest controller rate
+//! that walks, the share of random standing starts (CM inside the footprint) that complete the
+//! experiment, and the largest sensor delay and angle noise survived. Every run is the
+//! scenario file with one field changed, validated as any scenario; the numbers go to
+//! robustness.json.
+
+use std::path::PathBuf;
+
+use clap::Args;
+use rayon::prelude::*;
+use serde::Serialize;
+use simulation::{Outcome, Scenario, simulate};
+
+use crate::error::CliError;
+
+/// Arguments of `biped robustness`.
+#[derive(Args, Debug)]
+pub struct RobustnessArgs {
+    /// The scenario file (TOML). Default: the bundled scenarios/paper.toml.
+    #[arg(long)]
+    scenario: Option<PathBuf>,
+    /// When the push starts, s (default: mid-step of the fourth step at 0.4 m/s).
+    #[arg(long, default_value_t = 3.5)]
+    push_at: f64,
+    /// How long the push lasts, s.
+    #[arg(long, default_value_t = 0.1)]
+    push_duration: f64,
+    /// Random standing starts drawn.
+    #[arg(long, default_value_t = 50, value_parser = clap::value_parser!(u32).range(1..=10_000))]
+    samples: u32,
+    /// Seed of the random starts.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Output folder, created if missing.
+    #[arg(long, default_value = "out/robustness")]
+    out: PathBuf,
+}
+
+/// The measured table.
+#[derive(Debug, Clone, Serialize)]
+pub struct Robustness {
+    /// The scenario file.
+    pub scenario: String,
+    /// Largest impulse at the trunk survived forwards (+x), N s (`None`: the first try falls).
+    pub push_forwards: Option<f64>,
+    /// The same backwards (−x).
+    pub push_backwards: Option<f64>,
+    /// The controller rates tried, Hz, and whether each walked.
+    pub rates: Vec<(f64, bool)>,
+    /// Random starts with the CM inside the footprint, and how many of them complete.
+    pub starts_inside: usize,
+    /// See `starts_inside`.
+    pub starts_completed: usize,
+    /// Starts drawn.
+    pub starts_drawn: usize,
+    /// Largest sensor delay survived, ticks (of 0..=10).
+    pub delay_ticks: Option<usize>,
+    /// Largest angle noise survived, rad (of 0, 0.1, 0.2, 0.5, 1, 2 mrad).
+    pub angle_noise: Option<f64>,
+}
+
+/// The base scenario's text with `edit` applied to its TOML table, validated.
+fn derived(
+    base: &str,
+    file: &std::path::Path,
+    edit: impl FnOnce(&mut toml::Table),
+) -> Option<Scenario> {
+    let mut doc: toml::Table = base.parse().ok()?;
+    edit(&mut doc);
+    let text = toml::to_string(&doc).ok()?;
+    Scenario::from_toml(&text, file).ok()
+}
+
+/// Whether `s` completes.
+fn walks(s: &Scenario) -> bool {
+    simulate(s, &mut ()).outcome == Outcome::Completed
+}
+
+fn table(pairs: &[(&str, toml::Value)]) -> toml::Value {
+    toml::Value::Table(
+        pairs
+            .iter()
+            .map(|(k, v)| (k.to_string(), v.clone()))
+            .collect(),
+    )
+}
+
+/// Runs `biped robustness`.
+pub fn run(args: &RobustnessArgs) -> Result<(), CliError> {
+    let (text, file) = crate::sweep::base_scenario(args.scenario.as_ref())?;
+    let base = Scenario::from_toml(&text, &file)?;
+    for (flag, v, hi) in [
+        ("--push-at", args.push_at, base.duration),
+        ("--push-duration", args.push_duration, 5.0),
+    ] {
+        if !(v.is_finite() && v > 0.0 && v <= hi) {
+            return Err(CliError::Flag {
+                flag,
+                value: v.to_string(),
+                reason: format!("must be a time in s, 0 < t ≤ {hi}"),
+            });
+        }
+    }
+    crate::create_folder(&args.out)?;
+    let pushed = |impulse: f64| {
+        derived(&text, &file, |doc| {
+            let push = table(&[
+                ("start", args.push_at.into()),
+                ("duration", args.push_duration.into()),
+                (
+                    "force",
+                    toml::Value::Array(vec![(impulse / args.push_duration).into(), 0.0.into()]),
+                ),
+                ("body", "trunk".into()),
+            ]);
+            doc.insert("push".into(), toml::Value::Array(vec![push]));
+        })
+        .is_some_and(|s| walks(&s))
+    };
+    let (push_forwards, push_backwards) = rayon::join(
+        || largest_survived(pushed),
+        || largest_survived(|i| pushed(-i)),
+    );
+    let rates: Vec<(f64, bool)> = [1000.0, 500.0, 250.0, 200.0, 100.0, 50.0]
+        .par_iter()
+        .map(|&rate| {
+            let barrier = base.controller.constraints.barrier_rate.min(0.5 * rate);
+            let s = derived(&text, &file, |doc| {
+                doc.insert("rate".into(), rate.into());
+                doc.insert("substeps".into(), ((500.0 / rate).ceil() as i64).into());
+                let c = doc
+                    .entry("constraints")
+                    .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+                if let Some(t) = c.as_table_mut() {
+                    t.insert("barrier_rate".into(), barrier.into());
+                }
+            });
+            (rate, s.is_some_and(|s| walks(&s)))
+        })
+        .collect();
+    let starts = random_starts(&base, args.samples as usize, args.seed);
+    let finished: Vec<bool> = starts
+        .par_iter()
+        .map(|&[px, py, trunk, swing]| {
+            derived(&text, &file, |doc| {
+                let initial = table(&[
+                    ("pelvis_x", px.into()),
+                    ("pelvis_y", py.into()),
+                    ("trunk", trunk.into()),
+                    ("swing_x", swing.into()),
+                ]);
+                doc.insert("initial".into(), initial);
+            })
+            .is_some_and(|s| walks(&s))
+        })
+        .collect();
+    let sensed = |key: &str, v: toml::Value| {
+        derived(&text, &file, |doc| {
+            doc.insert("sensor".into(), table(&[(key, v)]));
+        })
+        .is_some_and(|s| walks(&s))
+    };
+    let delays: Vec<bool> = (0..=10usize)
+        .into_par_iter()
+        .map(|d| sensed("delay", (d as f64 / base.rate).into()))
+        .collect();
+    let noises = [0.0, 1e-4, 2e-4, 5e-4, 1e-3, 2e-3];
+    let noisy: Vec<bool> = noises
+        .par_iter()
+        .map(|&n| sensed("angle_noise", n.into()))
+        .collect();
+    let r = Robustness {
+        scenario: file.display().to_string(),
+        push_forwards,
+        push_backwards,
+        rates,
+        starts_inside: starts.len(),
+        starts_completed: finished.iter().filter(|&&ok| ok).count(),
+        starts_drawn: args.samples as usize,
+        delay_ticks: delays.iter().take_while(|&&ok| ok).count().checked_sub(1),
+        angle_noise: noises
+            .iter()
+            .zip(&noisy)
+            .take_while(|(_, ok)| **ok)
+            .last()
+            .map(|(n, _)| *n),
+    };
+    let path = args.out.join("robustness.json");
+    let json = serde_json::to_string_pretty(&r).expect("serialisable");
+    std::fs::write(&path, json + "\n").map_err(|e| CliError::Write {
+        path: path.clone(),
+        message: e.to_string(),
+    })?;
+    crate::say(&text_of(&r));
+    crate::say(&format!("wrote {}\n", path.display()));
+    Ok(())
+}
+
+/// The largest impulse (N s, to 0.1) for which `survives` holds, scanning 1 N s steps up to
+/// 200 N s and bisecting the last step; `None` when 1 N s already falls.
+fn largest_survived(survives: impl Fn(f64) -> bool) -> Option<f64> {
+    let mut lo = 0.0;
+    let mut hi = None;
+    for i in 1..=200 {
+        if survives(i as f64) {
+            lo = i as f64;
+        } else {
+            hi = Some(i as f64);
+            break;
+        }
+    }
+    let Some(mut hi) = hi else { return Some(lo) };
+    while hi - lo > 0.1 + 1e-9 {
+        let mid = ((lo + hi) * 0.5 * 10.0).round() / 10.0;
+        if mid <= lo || mid >= hi {
+            break;
+        }
+        if survives(mid) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    (lo > 0.0).then_some(lo)
+}
+
+/// `samples` standing starts drawn uniformly (pelvis x −0.1…0.2 m, height 0.80…0.95 of the leg,
+/// trunk −0.3…0.3 rad, swing ankle x −0.3…0.3 m; splitmix64 of `seed`), kept when the legs can
+/// reach and the centre of mass lies inside the footprint.
+fn random_starts(base: &Scenario, samples: usize, seed: u64) -> Vec<[f64; 4]> {
+    let model = base.model;
+    let p = model.parameters();
+    let mut state = seed ^ 0x9E37_79B9_7F4A_7C15;
+    let mut uniform = |lo: f64, hi: f64| {
+        state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^= z >> 31;
+        lo + (hi - lo) * ((z >> 11) as f64 / (1u64 << 53) as f64)
+    };
+    (0..samples)
+        .filter_map(|_| {
+            let leg = p.leg_length();
+            let start = [
+                uniform(-0.1, 0.2),
+                uniform(0.80, 0.95) * leg,
+                uniform(-0.3, 0.3),
+                uniform(-0.3, 0.3),
+            ];
+            let q = controller::standing_pose(model, [start[0], start[1]], start[2], start[3])?;
+            let cm = model.centre_of_mass(&controller::Trig::new(&q), &[0.0; controller::DOF]);
+            let x = cm.position[0];
+            (x >= p.footprint_min && x <= p.footprint_max).then_some(start)
+        })
+        .collect()
+}
+
+fn text_of(r: &Robustness) -> String {
+    let n = |v: Option<f64>, unit: &str| v.map_or("none".into(), |v| format!("{v:.1} {unit}"));
+    let lowest = r
+        .rates
+        .iter()
+        .filter(|(_, ok)| *ok)
+        .map(|(rate, _)| *rate)
+        .fold(f64::INFINITY, f64::min);
+    format!(
+        "scenario {}\nlargest push at the trunk survived: forwards {}, backwards {}\n\
+         controller rates that walk: {} (lowest {} Hz)\n\
+         random standing starts with the CM inside the footprint: {} of {} drawn, {} complete\n\
+         largest sensor delay survived: {} ticks; largest angle noise survived: {} rad\n",
+        r.scenario,
+        n(r.push_forwards, "N s"),
+        n(r.push_backwards, "N s"),
+        r.rates
+            .iter()
+            .map(|(rate, ok)| format!("{rate} Hz {}", if *ok { "yes" } else { "no" }))
+            .collect::<Vec<_>>()
+            .join(", "),
+        lowest,
+        r.starts_inside,
+        r.starts_drawn,
+        r.starts_completed,
+        r.delay_ticks.map_or("none".into(), |d| d.to_string()),
+        r.angle_noise.map_or("none".into(), |v| format!("{v}")),
+    )
+}

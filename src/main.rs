@@ -36,7 +36,7 @@ struct Cli {
 #[derive(Subcommand, Debug)]
 enum Command {
     /// Simulate a scenario (default: the paper's experiment) and write trajectory.csv,
-    /// summary.json, the figures fig4..fig7 (SVG, PNG) and walk.html into the output folder
+    /// summary.json, the figures fig4..fig9 (SVG, PNG) and walk.html into the output folder
     /// (existing files there are overwritten).
     Walk(walk::WalkArgs),
     /// Evaluate a generated model at a state and print M, f, J, J̇ω, ZMP coefficients, centre

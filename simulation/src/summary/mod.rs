@@ -232,11 +232,18 @@ impl Summary {
             self.equilibrium_trunk_angle
                 .map_or("none".into(), |a| format!("{a:.4}"))
         );
+        // on the contact plant the run's ZMP is the contact forces' centre of pressure, in
+        // double support between the feet
+        let (zmp, between) = if self.plant_type == "contact" {
+            ("CoP", "integrator steps")
+        } else {
+            ("ZMP", "ticks")
+        };
         for p in &self.phases {
             let f = |v: Option<f64>| v.map_or("  —  ".into(), |v| format!("{v:.3}"));
             s += &format!(
                 "phase {}: step {} m at {} m/s, {} steps: mean vx pelvis {} CM {} m/s; \
-                 ZMP [{:.4}, {:.4}] m ([{:.4}, {:.4}] between ticks); projection active \
+                 {zmp} [{:.4}, {:.4}] m ([{:.4}, {:.4}] between {between}); projection active \
                  {:.1} %; max |T| {:.0} N m\n",
                 p.phase,
                 p.step,

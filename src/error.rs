@@ -8,6 +8,9 @@ pub enum CliError {
     /// A bad scenario file or command-line override.
     #[error(transparent)]
     Scenario(#[from] simulation::ScenarioError),
+    /// A bad reference trajectory (`track`).
+    #[error(transparent)]
+    Reference(#[from] simulation::ReferenceError),
     /// A folder could not be created.
     #[error("{}: cannot create the output folder: {source}", path.display())]
     CreateFolder {

@@ -3,6 +3,7 @@
 //! ```text
 //! biped walk [--scenario FILE] [--out DIR] [--projection NAME] [--rate HZ] [--substeps N]
 //!            [--record-every N] [--no-figures]
+//! biped track --reference FILE [--scenario FILE] [--horizon S] [--out DIR] [--plant NAME]
 //! biped eval --model NAME (--state FILE.json | --q .. --w .. [--dw ..])
 //! biped robustness [--scenario FILE] [--samples N] [--seed S] [--out DIR]
 //! biped export --model NAME --format urdf|mjcf [--base fixed|floating] --out FILE
@@ -20,6 +21,7 @@ mod export;
 mod output;
 mod robustness;
 mod sweep;
+mod track;
 mod walk;
 
 use error::CliError;
@@ -39,6 +41,10 @@ enum Command {
     /// summary.json, the figures fig4..fig9 (SVG, PNG) and walk.html into the output folder
     /// (existing files there are overwritten).
     Walk(walk::WalkArgs),
+    /// Follow an existing trajectory (a walk's trajectory.csv, motion capture, an optimiser's
+    /// output): the paper's control along a reference; writes walk's outputs with the
+    /// reference beside the actual motion (fig10_tracking) and the tracking error.
+    Track(track::TrackArgs),
     /// Evaluate a generated model at a state and print M, f, J, J̇ω, ZMP coefficients, centre
     /// of mass (and with --dw the ZMP and the inverse-dynamics torques) as JSON.
     Eval(eval::EvalArgs),
@@ -65,6 +71,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Walk(args) => walk::run(&args),
+        Command::Track(args) => track::run(&args),
         Command::Eval(args) => eval::run(&args),
         Command::Sweep(args) => sweep::run(&args),
         Command::Export(args) => export::run(&args),

@@ -65,26 +65,42 @@ pub fn run(args: &WalkArgs) -> Result<(), CliError> {
             &overrides,
         )?,
     };
-    check_output_size(&scenario, args.record_every)?;
-    crate::create_folder(&args.out)?;
-    let csv_path = args.out.join("trajectory.csv");
+    write_run(&scenario, &args.out, args.record_every, args.no_figures)
+}
+
+/// Simulates `scenario` and writes a run's outputs into `out`: trajectory.csv (one row in
+/// `record_every` ticks), summary.json and, unless `no_figures`, the figures and walk.html;
+/// the summary to stdout. `biped walk` and `biped track` both.
+pub fn write_run(
+    scenario: &Scenario,
+    out: &Path,
+    record_every: u64,
+    no_figures: bool,
+) -> Result<(), CliError> {
+    check_output_size(scenario, record_every)?;
+    crate::create_folder(out)?;
+    let csv_path = out.join("trajectory.csv");
     let file = std::fs::File::create(&csv_path).map_err(|e| CliError::Write {
         path: csv_path.clone(),
         message: e.to_string(),
     })?;
     let rows = scenario.ticks() + 1;
     let mut observer = WalkObserver {
-        statistics: simulation::Statistics::new(&scenario),
-        csv: output::csv::Writer::new(std::io::BufWriter::new(file), args.record_every),
+        statistics: simulation::Statistics::new(scenario),
+        csv: output::csv::Writer::new(
+            std::io::BufWriter::new(file),
+            record_every,
+            scenario.tracking.is_some(),
+        ),
         // with --no-figures nothing needs the rows: keep one in more than there are
-        figures: Recorded::every(if args.no_figures {
+        figures: Recorded::every(if no_figures {
             rows + 1
         } else {
             rows.div_ceil(FIGURE_RECORDS)
         }),
         bar: progress_bar(),
     };
-    let run = simulate(&scenario, &mut observer);
+    let run = simulate(scenario, &mut observer);
     if let Some(bar) = &observer.bar {
         bar.finish_and_clear();
     }
@@ -92,8 +108,8 @@ pub fn run(args: &WalkArgs) -> Result<(), CliError> {
         path: csv_path.clone(),
         message: e.to_string(),
     })?;
-    let summary = Summary::new(&scenario, &run, &observer.statistics);
-    let json_path = args.out.join("summary.json");
+    let summary = Summary::new(scenario, &run, &observer.statistics);
+    let json_path = out.join("summary.json");
     let json = serde_json::to_string_pretty(&summary).map_err(|e| CliError::Write {
         path: json_path.clone(),
         message: e.to_string(),
@@ -108,13 +124,14 @@ pub fn run(args: &WalkArgs) -> Result<(), CliError> {
         csv_path.display(),
         json_path.display()
     ));
-    if !args.no_figures {
+    if !no_figures {
         let records = &observer.figures.records;
-        let files = output::figures::write(&scenario, records, &args.out)?;
-        let html = output::animation::write(&scenario, records, &args.out, 0.02)?;
+        let files = output::figures::write(scenario, records, out)?;
+        let html = output::animation::write(scenario, records, out, 0.02)?;
         crate::say(&format!(
-            "wrote {} figure files (fig4..fig9, SVG and PNG) and {}\n",
+            "wrote {} figure files (fig4..fig{}, SVG and PNG) and {}\n",
             files.len(),
+            if scenario.tracking.is_some() { 10 } else { 9 },
             html.display()
         ));
     }

@@ -1,5 +1,6 @@
 //! The control tick allocates nothing: a counting global allocator (per thread) around ticks
-//! taken along the paper's walk, with the projection both inactive and active.
+//! taken along the paper's walk, with the projection both inactive and active, and the tick
+//! along a reference (`biped track`).
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
@@ -56,6 +57,20 @@ fn the_control_tick_allocates_nothing() {
         let tick = controller.tick(r.t, &r.q, &r.w);
         let after = ALLOCATIONS.with(Cell::get);
         assert_eq!(after, before, "the tick at t = {} allocated", r.t);
+        // and the tick along a reference (`biped track`): the recorded state as its own
+        // reference, commanding the recorded accelerations
+        let before = ALLOCATIONS.with(Cell::get);
+        let along = controller.track(&r.q, &r.w, &r.task, controller::TRACKING_HORIZON);
+        let after = ALLOCATIONS.with(Cell::get);
+        assert_eq!(after, before, "the tracking tick at t = {} allocated", r.t);
+        for j in 0..6 {
+            let scale = 1e-9 * (1.0 + tick.torques[j].abs());
+            assert!(
+                (along.torques[j] - tick.torques[j]).abs() < scale,
+                "t = {}",
+                r.t
+            );
+        }
         // the replayed controller reproduces the recorded torques
         for j in 0..6 {
             assert!((tick.torques[j] - r.torques[j]).abs() < 1e-9 * (1.0 + r.torques[j].abs()));

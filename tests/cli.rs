@@ -311,7 +311,7 @@ fn oversized_runs_and_bad_overrides_are_refused_before_the_run() {
             "hour",
             hour.clone(),
             vec![],
-            vec!["GB", "--record-every", "N ≥ 3"],
+            vec!["GB", "--record-every", "N ≥ 5"],
         ),
         (
             "megahertz",

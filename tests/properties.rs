@@ -1,5 +1,6 @@
-//! Property tests: the control tick on random finite states and task parameters never panics,
-//! and on physically meaningful states it always returns finite torques.
+//! Property tests: the control tick (walking, and along a reference) on random finite states
+//! and task parameters never panics, and on physically meaningful states it always returns
+//! finite torques.
 
 use controller::Projection;
 use controller::TaskParameters;
@@ -51,5 +52,39 @@ proptest! {
         let config = ControllerConfig { projection: op, ..ControllerConfig::default() };
         let c = Controller::new(models::ALL[0], config, task, 0.0);
         let _ = c.tick(t, &q, &w);
+    }
+
+    /// The tick along a reference: finite torques on meaningful states and references
+    /// (any projection, the constraint block's too), no panic on any finite input.
+    #[test]
+    fn tracking_tick_is_finite_on_meaningful_states(
+        q in prop::array::uniform6(-3.2f64..3.2),
+        w in prop::array::uniform6(-30.0f64..30.0),
+        position in prop::array::uniform6(-1.0f64..1.0),
+        velocity in prop::array::uniform6(-5.0f64..5.0),
+        acceleration in prop::array::uniform6(-50.0f64..50.0),
+        horizon in 0.01f64..2.0,
+        op in prop_oneof![projection(), Just(Projection::Constrained)],
+    ) {
+        let config = ControllerConfig { projection: op, ..ControllerConfig::default() };
+        let task = TaskParameters { step_size: 0.4, speed: 0.4, pelvis_height: 0.9, swing_height: 0.0 };
+        let c = Controller::new(models::ALL[0], config, task, 0.0);
+        let r = controller::TaskSample { position, velocity, acceleration };
+        let tick = c.track(&q, &w, &r, horizon);
+        prop_assert!(tick.torques.iter().all(|x| x.is_finite()), "{:?}", tick.torques);
+    }
+
+    #[test]
+    fn tracking_tick_never_panics_on_any_finite_input(
+        q in prop::array::uniform6(-1e6f64..1e6),
+        w in prop::array::uniform6(-1e100f64..1e100),
+        position in prop::array::uniform6(-1e100f64..1e100),
+        acceleration in prop::array::uniform6(-1e100f64..1e100),
+        horizon in -1e9f64..1e9,
+    ) {
+        let task = TaskParameters { step_size: 0.4, speed: 0.4, pelvis_height: 0.9, swing_height: 0.05 };
+        let c = Controller::new(models::ALL[0], ControllerConfig::default(), task, 0.0);
+        let r = controller::TaskSample { position, velocity: position, acceleration };
+        let _ = c.track(&q, &w, &r, horizon);
     }
 }

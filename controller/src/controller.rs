@@ -22,6 +22,8 @@ use crate::blocks::geometric_parameters::{
 use crate::blocks::inverse_dynamics::inverse_dynamics;
 use crate::blocks::inverse_kinematics::{EPSILON, joint_accelerations};
 use crate::blocks::nonlinear_ctrl::{Projection, ZmpControl, nonlinear_ctrl};
+use crate::blocks::task_change::TaskChange;
+use crate::blocks::tracking::{TaskSample, tracking_law};
 use crate::model::{BipedModel, DOF, TickTerms, Trig, zmp};
 
 /// Settings of the controller.
@@ -40,6 +42,8 @@ pub struct ControllerConfig {
     pub trunk: TrunkRule,
     /// The limits kept by [`Projection::Constrained`].
     pub constraints: ConstraintConfig,
+    /// How commanded task parameters reach the steps (the paper: [`TaskChange::Immediate`]).
+    pub task_change: TaskChange,
 }
 
 impl Default for ControllerConfig {
@@ -51,6 +55,7 @@ impl Default for ControllerConfig {
             zmp_margin: 0.004,
             trunk: TrunkRule::Equilibrium,
             constraints: ConstraintConfig::default(),
+            task_change: TaskChange::Immediate,
         }
     }
 }
@@ -120,7 +125,12 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
                 index: 0,
                 start: t,
                 end: t,
-                task,
+                // the biped stands before its first step
+                task: TaskParameters {
+                    step_size: 0.0,
+                    speed: 0.0,
+                    ..task
+                },
                 targets: geometric_parameters(&task, 0.0, 1.0),
                 standing: false,
             },
@@ -169,9 +179,12 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
     }
 
     fn plan_step(&mut self, t: f64, index: usize, previous_was_stop: bool) {
-        let task = self.next_task;
-        let trunk = self.trunk_angle(task.pelvis_height);
         let last = self.plan.targets.duration;
+        let task = self
+            .config
+            .task_change
+            .next(&self.plan.task, last, &self.next_task);
+        let trunk = self.trunk_angle(task.pelvis_height);
         let mut targets = geometric_parameters(&task, trunk, last);
         let standing = previous_was_stop && task.step_size == 0.0;
         if standing {
@@ -223,14 +236,67 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
             task_acceleration[i] = horizon.law(task.position[i], task.velocity[i], x1, v1);
             rhs[i] = task_acceleration[i] - terms.task_bias[i];
         }
-        let ik = joint_accelerations(&terms.jacobian, &rhs, self.config.ik_epsilon);
+        self.command(q, w, terms, &task, task_acceleration, &rhs)
+    }
+
+    /// One tick along an existing trajectory (block [`crate::tracking_law`] in place of the
+    /// geometric parameters and eq. (5) to the step's end): joint angles `q` (rad), rates `w`
+    /// (rad/s), the reference's state now `reference`, eq. (5) aimed over `horizon` s. The
+    /// step plan is not used. Allocation-free, finite on finite input like [`Self::tick`].
+    pub fn track(
+        &self,
+        q: &[f64; DOF],
+        w: &[f64; DOF],
+        reference: &TaskSample,
+        horizon: f64,
+    ) -> Tick {
+        self.track_with_terms(
+            q,
+            &self.model.tick_terms(&Trig::new(q), w),
+            w,
+            reference,
+            horizon,
+        )
+    }
+
+    /// [`Self::track`] with the model terms at (q, ω) already evaluated (as
+    /// [`Self::tick_with_terms`]).
+    pub fn track_with_terms(
+        &self,
+        q: &[f64; DOF],
+        terms: &TickTerms,
+        w: &[f64; DOF],
+        reference: &TaskSample,
+        horizon: f64,
+    ) -> Tick {
+        let task = forward_kinematics(terms, w);
+        let horizon = Horizon::new(horizon, self.config.dt_min);
+        let task_acceleration = tracking_law(&task, reference, &horizon);
+        let rhs: [f64; DOF] = core::array::from_fn(|i| task_acceleration[i] - terms.task_bias[i]);
+        self.command(q, w, terms, &task, task_acceleration, &rhs)
+    }
+
+    /// The blocks after eq. (5): the task accelerations `task_acceleration` at the actual
+    /// `task` state (`rhs`: less the task bias J̇ω) through the acceleration inverse
+    /// kinematics, the ZMP (or constraint) block and the inverse dynamics.
+    #[inline(always)]
+    fn command(
+        &self,
+        q: &[f64; DOF],
+        w: &[f64; DOF],
+        terms: &TickTerms,
+        task: &TaskState,
+        task_acceleration: [f64; DOF],
+        rhs: &[f64; DOF],
+    ) -> Tick {
+        let ik = joint_accelerations(&terms.jacobian, rhs, self.config.ik_epsilon);
         let p = self.model.parameters();
         let footprint = [
             p.footprint_min + self.config.zmp_margin,
             p.footprint_max - self.config.zmp_margin,
         ];
         let (zmp, constraints) = if self.config.projection == Projection::Constrained {
-            self.constrained(q, w, terms, &task, footprint, &ik.dw)
+            self.constrained(q, w, terms, task, footprint, &ik.dw)
         } else {
             let zmp = nonlinear_ctrl(
                 &terms.zmp,
@@ -253,7 +319,7 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
         };
         Tick {
             torques,
-            task,
+            task: *task,
             task_acceleration,
             horizontal,
             requested: ik.dw,

@@ -55,13 +55,15 @@ pub use blocks::ctrl::{DT_MIN, Horizon, time_law};
 pub use blocks::forward_kinematics::{TASK_COLUMNS, TaskState, forward_kinematics};
 pub use blocks::geometric_parameters::{
     GaitTargets, TaskParameters, TrunkRule, equilibrium_trunk_angle, geometric_parameters,
-    leg_angles, standing_pose,
+    leg_angles, standing_pose, task_pose,
 };
 pub use blocks::inverse_dynamics::inverse_dynamics;
 pub use blocks::inverse_kinematics::{
     EPSILON, JointAccelerations, TaskJacobianInverse, joint_accelerations, sigma_min,
 };
 pub use blocks::nonlinear_ctrl::{Projection, ZmpControl, nonlinear_ctrl};
+pub use blocks::task_change::TaskChange;
+pub use blocks::tracking::{TRACKING_HORIZON, TaskSample, tracking_law};
 pub use controller::{Controller, ControllerConfig, StepPlan, Tick};
 pub use model::{
     BipedModel, CentreOfMass, DOF, Energy, FLOATING_DOF, FootParameters, JointLimit, JointLimits,

@@ -19,12 +19,17 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 mod error;
+mod reference;
 mod robot;
 mod run;
 mod scenario;
 mod summary;
 
-pub use error::ScenarioError;
+pub use error::{ReferenceError, ScenarioError};
+pub use reference::{
+    ACCELERATION_COLUMNS, EXTRAPOLATION_REACH, MAX_REFERENCE_BYTES, MAX_REFERENCE_ROWS,
+    POSITION_COLUMNS, Reference, StanceChange, Tracking, VELOCITY_COLUMNS,
+};
 pub use robot::contact::ContactModel;
 pub use robot::floating::{CONTACT_POINTS, Contact, FloatingPlant, FloatingState};
 pub use robot::ldlt::Ldlt;
@@ -41,6 +46,6 @@ pub use scenario::{
     ContactPlant, MAX_INTEGRATOR_STEPS, Overrides, PAPER, Phase, PlantType, Scenario, TouchDownRule,
 };
 pub use summary::{
-    FallSummary, FeetSummary, Last, LimitSummary, LimitTicks, PhaseStatistics, PhaseSummary,
-    Statistics, Summary,
+    DEVIATION, FallSummary, FeetSummary, Last, LimitSummary, LimitTicks, MAX_DEVIATIONS,
+    PhaseStatistics, PhaseSummary, Statistics, Summary, TrackingStatistics, TrackingSummary,
 };

@@ -5,13 +5,13 @@ use std::io::Write;
 
 use simulation::Record;
 
-/// An upper estimate of one row's length, bytes (the default walk's rows average about 502
-/// bytes, the longest 520, before the feet's 16 columns of up to 16 bytes), for refusing
-/// outputs that would be too large before the run.
-pub const BYTES_PER_ROW: u64 = 800;
+/// An upper estimate of one row's length, bytes (the default walk's rows average 809 bytes,
+/// the longest 835; along a reference, with its 12 columns, 956 and 984), for refusing outputs
+/// that would be too large before the run.
+pub const BYTES_PER_ROW: u64 = 1200;
 
-/// The column names, in order.
-pub fn header() -> String {
+/// The column names, in order (`tracking`: a run along a reference, with its columns).
+pub fn header(tracking: bool) -> String {
     let mut h = vec!["t", "step", "stance", "stance_x"]
         .into_iter()
         .map(String::from)
@@ -62,12 +62,33 @@ pub fn header() -> String {
             .into_iter()
             .map(String::from),
     );
+    // the task state the reference format reads (simulation::POSITION_COLUMNS etc.): the
+    // columns above give pelvis x, y, vx, the trunk angle and the swing ankle's x, y, vx, vy
+    h.extend(
+        ["pelvis_vy", "trunk_rate", "swing_angle", "swing_rate"]
+            .into_iter()
+            .map(String::from),
+    );
+    h.extend(
+        simulation::ACCELERATION_COLUMNS
+            .iter()
+            .map(|c| c.to_string()),
+    );
+    h.extend(["zmp_requested", "deviation"].into_iter().map(String::from));
+    if tracking {
+        for c in simulation::POSITION_COLUMNS
+            .iter()
+            .chain(&simulation::VELOCITY_COLUMNS)
+        {
+            h.push(format!("ref_{c}"));
+        }
+    }
     h.join(",")
 }
 
 /// Writes one row of `r`.
 fn row(out: &mut impl Write, r: &Record) -> std::io::Result<()> {
-    write!(out, "{:.4},{},{},{:.6}", r.t, r.step, r.stance, r.stance_x)?;
+    write!(out, "{:.9},{},{},{:.9}", r.t, r.step, r.stance, r.stance_x)?;
     for v in r.q.iter().chain(&r.w) {
         write!(out, ",{v:.9}")?;
     }
@@ -119,15 +140,35 @@ fn row(out: &mut impl Write, r: &Record) -> std::io::Result<()> {
         )?;
     }
     let lowest = f.lowest();
-    writeln!(
+    write!(
         out,
         ",{:.9},{:.9},{:.9},{:.9}",
         f.foot_angle, f.slip, lowest[0], lowest[1]
-    )
+    )?;
+    let task = &r.task;
+    for v in [
+        task.velocity[1],
+        task.velocity[2],
+        task.position[5],
+        task.velocity[5],
+    ]
+    .iter()
+    .chain(&task.acceleration)
+    .chain(&[r.requested_zmp.unwrap_or(f64::NAN), r.deviation])
+    {
+        write!(out, ",{v:.9}")?;
+    }
+    if let Some(reference) = &r.reference {
+        for v in reference.position.iter().chain(&reference.velocity) {
+            write!(out, ",{v:.9}")?;
+        }
+    }
+    writeln!(out)
 }
 
 /// Streams rows to `out`, one in `every` records; the first write error is kept and
-/// returned by [`Writer::finish`] (later records are then dropped).
+/// returned by [`Writer::finish`] (later records are then dropped). A run along a reference
+/// has the reference's columns too (its records carry it).
 pub struct Writer<W: Write> {
     out: W,
     every: u64,
@@ -136,9 +177,9 @@ pub struct Writer<W: Write> {
 }
 
 impl<W: Write> Writer<W> {
-    /// A writer that has written the header.
-    pub fn new(mut out: W, every: u64) -> Writer<W> {
-        let error = writeln!(out, "{}", header()).err();
+    /// A writer that has written the header (`tracking`: with the reference's columns).
+    pub fn new(mut out: W, every: u64, tracking: bool) -> Writer<W> {
+        let error = writeln!(out, "{}", header(tracking)).err();
         Writer {
             out,
             every: every.max(1),

@@ -1,7 +1,9 @@
 //! The four figures of the paper's sec. 6 from one run, as SVG and PNG: fig4_walk (stick
 //! diagram), fig5_zmp_cm, fig6_velocities, fig7_torques; fig8_limits, how much of each limit
-//! of the robot the run used; and fig9_contact, the floor's forces at the heels and toes. Text is drawn with the bundled DejaVu Sans (assets/fonts), so PNGs
-//! render on a machine without system fonts.
+//! of the robot the run used; fig9_contact, the floor's forces at the heels and toes; and on a
+//! run along a reference (`biped track`) fig10_tracking, each task coordinate beside the
+//! reference. Text is drawn with the bundled DejaVu Sans (assets/fonts), so PNGs render on a
+//! machine without system fonts.
 
 use std::path::{Path, PathBuf};
 
@@ -29,6 +31,8 @@ struct Series {
     color: RGBColor,
     points: Vec<(f64, f64)>,
     dashed: bool,
+    /// Indices of `points` where the line breaks (a jump such as a stance change).
+    breaks: Vec<usize>,
 }
 
 /// A line chart over time.
@@ -124,10 +128,19 @@ fn draw_chart<DB: DrawingBackend>(
     }
     for s in &chart.series {
         let style = s.color.stroke_width(if s.dashed { 1 } else { 2 });
-        c.draw_series(LineSeries::new(s.points.iter().copied(), style))
-            .map_err(err)?
-            .label(s.name.as_str())
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
+        let ends = s.breaks.iter().copied().chain([s.points.len()]);
+        let mut start = 0;
+        for (k, end) in ends.enumerate() {
+            let pieces = c
+                .draw_series(LineSeries::new(s.points[start..end].iter().copied(), style))
+                .map_err(err)?;
+            if k == 0 {
+                pieces
+                    .label(s.name.as_str())
+                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
+            }
+            start = end;
+        }
     }
     c.configure_series_labels()
         .background_style(WHITE.mix(0.85))
@@ -151,7 +164,31 @@ fn series(records: &[Record], name: &str, color: RGBColor, f: impl Fn(&Record) -
             .filter(|p| p.1.is_finite())
             .collect(),
         dashed: false,
+        breaks: vec![],
     }
+}
+
+/// [`series`] broken at every stance change (for coordinates relative to the stance ankle,
+/// which jump there).
+fn stepwise(records: &[Record], name: &str, color: RGBColor, f: impl Fn(&Record) -> f64) -> Series {
+    let every = (records.len() / 4000).max(1);
+    let mut out = series(records, name, color, |_| 0.0);
+    out.points.clear();
+    let mut step = records.first().map_or(0, |r| r.step);
+    for (k, r) in records.iter().enumerate() {
+        if r.step != step {
+            step = r.step;
+            out.breaks.push(out.points.len());
+        } else if k % every != 0 {
+            continue;
+        }
+        let y = f(r);
+        if y.is_finite() {
+            out.points.push((r.t, y));
+        }
+    }
+    out.breaks.dedup();
+    out
 }
 
 /// The times at which a new phase's parameters took effect (at a step start).
@@ -274,18 +311,21 @@ pub fn write(scenario: &Scenario, run: &[Record], dir: &Path) -> Result<Vec<Path
     files.extend(both!(dir, "fig5_zmp_cm", (1400, 600), |root| draw_chart(
         &root, &fig5
     )));
-    let mut commanded = series(run, "commanded speed", RGBColor(200, 60, 60), |r| {
-        scenario.phases[r.phase].task.speed
-    });
-    commanded.dashed = true;
+    let mut fig6_series = vec![
+        series(run, "pelvis", RGBColor(30, 90, 200), |r| r.pelvis[2]),
+        series(run, "CM", RGBColor(20, 150, 60), |r| r.cm[2]),
+    ];
+    if scenario.tracking.is_none() {
+        let mut commanded = series(run, "commanded speed", RGBColor(200, 60, 60), |r| {
+            scenario.phases[r.phase].task.speed
+        });
+        commanded.dashed = true;
+        fig6_series.push(commanded);
+    }
     let fig6 = Chart {
         title: "Fig. 6 — horizontal velocities of pelvis and centre of mass".into(),
         y_label: "vx (m/s)".into(),
-        series: vec![
-            series(run, "pelvis", RGBColor(30, 90, 200), |r| r.pelvis[2]),
-            series(run, "CM", RGBColor(20, 150, 60), |r| r.cm[2]),
-            commanded,
-        ],
+        series: fig6_series,
         levels: vec![],
         phase_changes: changes.clone(),
     };
@@ -316,11 +356,63 @@ pub fn write(scenario: &Scenario, run: &[Record], dir: &Path) -> Result<Vec<Path
     files.extend(both!(dir, "fig8_limits", (1400, 600), |root| draw_chart(
         &root, &fig8
     )));
-    let fig9 = contact_chart(run, changes);
+    let fig9 = contact_chart(run, changes.clone());
     files.extend(both!(dir, "fig9_contact", (1400, 600), |root| draw_chart(
         &root, &fig9
     )));
+    if scenario.tracking.is_some() {
+        let panels = tracking_charts(run, &changes);
+        files.extend(both!(dir, "fig10_tracking", (1800, 1500), |root| {
+            draw_panels(&root, &panels)
+        }));
+    }
     Ok(files)
+}
+
+/// The charts in a grid of two columns.
+fn draw_panels<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    charts: &[Chart],
+) -> Result<(), String> {
+    root.fill(&WHITE).map_err(err)?;
+    let rows = charts.len().div_ceil(2);
+    for (area, chart) in root.split_evenly((rows, 2)).iter().zip(charts) {
+        draw_chart(area, chart)?;
+    }
+    Ok(())
+}
+
+/// Along a reference (`biped track`): each task coordinate as the robot moved (solid) beside
+/// the reference it followed (thin), with the run's RMS error in the title.
+fn tracking_charts(run: &[Record], changes: &[f64]) -> Vec<Chart> {
+    (0..controller::DOF)
+        .map(|i| {
+            let name = simulation::POSITION_COLUMNS[i];
+            let unit = if i == 2 || i == 5 { "rad" } else { "m" };
+            let errors: Vec<f64> = run
+                .iter()
+                .filter_map(|r| r.reference.map(|x| r.task.position[i] - x.position[i]))
+                .collect();
+            let rms =
+                (errors.iter().map(|e| e * e).sum::<f64>() / errors.len().max(1) as f64).sqrt();
+            let mut reference = stepwise(run, "reference", RGBColor(200, 60, 60), |r| {
+                r.reference.map_or(f64::NAN, |x| x.position[i])
+            });
+            reference.dashed = true;
+            Chart {
+                title: format!(
+                    "Fig. 10 — {name}: robot and reference (RMS error {rms:.2e} {unit})"
+                ),
+                y_label: format!("{name} ({unit})"),
+                series: vec![
+                    reference,
+                    stepwise(run, "robot", RGBColor(30, 90, 200), |r| r.task.position[i]),
+                ],
+                levels: vec![],
+                phase_changes: changes.to_vec(),
+            }
+        })
+        .collect()
 }
 
 /// The floor's forces on the feet: the normal force at each heel and toe and the total

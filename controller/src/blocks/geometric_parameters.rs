@@ -108,13 +108,22 @@ pub fn standing_pose(
     trunk: f64,
     swing_x: f64,
 ) -> Option<[f64; DOF]> {
+    task_pose(model, &[pelvis[0], pelvis[1], trunk, swing_x, 0.0, 0.0])
+}
+
+/// The joint angles q1..q6 (rad) that put the task coordinates at `position` (pelvis x, y m,
+/// trunk θ3 rad, swing ankle x, y m, swing foot θ6 rad, relative to the stance ankle), both
+/// knees bent forward: the inverse of the block *forward kinematics*. `None` when a leg cannot
+/// reach or the hip would be below an ankle.
+pub fn task_pose(model: &(impl BipedModel + ?Sized), position: &[f64; DOF]) -> Option<[f64; DOF]> {
     let p = model.parameters();
     let (l1, l2) = (p.shank.length, p.thigh.length);
-    let (t1, t2) = leg_angles(l1, l2, pelvis)?;
-    // swing leg: from the hip down to the ankle at (swing_x, 0): the same two-link problem
-    // with the ankle-to-hip vector hip - ankle.
-    let (t5, t4) = leg_angles(l1, l2, [pelvis[0] - swing_x, pelvis[1]])?;
-    Some(crate::model::relative(&[t1, t2, trunk, t4, t5, 0.0]))
+    let [x, y, trunk, swing_x, swing_y, foot] = *position;
+    let (t1, t2) = leg_angles(l1, l2, [x, y])?;
+    // swing leg: from the hip down to the ankle: the same two-link problem with the
+    // ankle-to-hip vector hip - ankle.
+    let (t5, t4) = leg_angles(l1, l2, [x - swing_x, y - swing_y])?;
+    Some(crate::model::relative(&[t1, t2, trunk, t4, t5, foot]))
 }
 
 /// Absolute shank and thigh angles (θ_shank, θ_thigh) of a two-link leg whose hip is at

@@ -1,7 +1,8 @@
 //! The blocks of the paper's Fig. 2, one file each, in the order the signal flows:
 //! task parameters → [`geometric_parameters`] → [`ctrl`] (eq. 5) → [`inverse_kinematics`]
 //! (accelerations) → [`nonlinear_ctrl`] (ZMP check and projection, sec. 4) →
-//! [`inverse_dynamics`] (eq. 1) → robot; [`forward_kinematics`] closes the loop.
+//! [`inverse_dynamics`] (eq. 1) → robot; [`forward_kinematics`] closes the loop. Along an
+//! existing trajectory [`tracking`] takes the place of the geometric parameters and ctrl.
 
 pub(crate) mod constraints;
 pub(crate) mod ctrl;
@@ -10,3 +11,5 @@ pub(crate) mod geometric_parameters;
 pub(crate) mod inverse_dynamics;
 pub(crate) mod inverse_kinematics;
 pub(crate) mod nonlinear_ctrl;
+pub(crate) mod task_change;
+pub(crate) mod tracking;

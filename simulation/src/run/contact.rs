@@ -10,7 +10,7 @@
 //! step; falls are the physical events of [`Fall`]: the stance foot tipped or slipped, no foot
 //! on the floor, a body point on the floor.
 
-use controller::{BipedModel, Controller, DOF, Tick, TickTerms, Trig, dot, sigma_min};
+use controller::{BipedModel, Controller, DOF, Tick, TickTerms, Trig, sigma_min};
 
 use super::{
     BodyPoint, Edge, Fall, FeetRecord, Observer, Outcome, Record, Run, TouchDownEvent, knee_offsets,
@@ -68,7 +68,7 @@ pub fn measured(s: &FloatingState) -> ([f64; DOF], [f64; DOF]) {
 pub fn initial_state(scenario: &Scenario, settings: &ContactPlant) -> FloatingState {
     let p = scenario.plant.parameters();
     let depth = settings.law.static_depth(0.25 * p.total_mass * p.gravity);
-    FloatingState::from_joints(&scenario.initial, &[0.0; DOF], [0.0, -depth])
+    FloatingState::from_joints(&scenario.initial, &scenario.initial_rates, [0.0, -depth])
 }
 
 /// The contact from one tick to the next, every integrator step: what the fall checks and
@@ -178,16 +178,17 @@ impl<'s> ContactSimulation<'s> {
         let (q, w) = measured(&self.state);
         let trig = Trig::new(&q);
         let terms = self.scenario.plant.tick_terms(&trig, &w);
-        let mut tick = if let Some(sensor) = &mut self.sensor {
+        let (mut tick, reference) = if let Some(sensor) = &mut self.sensor {
             let angle: [f64; DOF + 1] = core::array::from_fn(|k| self.state.x[2 + k]);
             let rate: [f64; DOF + 1] = core::array::from_fn(|k| self.state.u[2 + k]);
             let (q, w) = sensor.measure(self.stance, &angle, &rate);
-            self.controller.tick(t, &q, &w)
+            let model = self.scenario.model.tick_terms(&Trig::new(&q), &w);
+            super::control(self.scenario, &self.controller, t, (&q, &w), &model)
         } else if self.same_model {
-            self.controller.tick_with_terms(t, &q, &terms, &w)
+            super::control(self.scenario, &self.controller, t, (&q, &w), &terms)
         } else {
             let model = self.scenario.model.tick_terms(&trig, &w);
-            self.controller.tick_with_terms(t, &q, &model, &w)
+            super::control(self.scenario, &self.controller, t, (&q, &w), &model)
         };
         if !tick.torques.iter().all(|x| x.is_finite()) {
             return Err(Fall::NonFiniteTorques);
@@ -222,7 +223,9 @@ impl<'s> ContactSimulation<'s> {
                 feet,
                 window: &window,
             };
-            observer.record(&self.record(t, &view, &w, &tick));
+            let mut record = self.record(t, &view, &w, &tick);
+            record.reference = reference;
+            observer.record(&record);
         }
         self.check_fall((&trig, &w), &terms, &contact, &feet)?;
         self.state = next;
@@ -276,12 +279,29 @@ impl<'s> ContactSimulation<'s> {
         if load == 0.0 {
             self.swing_lifted = true;
         }
-        let plan = self.controller.plan();
-        if plan.standing || load <= self.settings.touch_down_force {
+        let (start, end, standing) = self.step_window();
+        if standing || load <= self.settings.touch_down_force {
             return false;
         }
-        let half = plan.start + 0.5 * (plan.end - plan.start);
-        (self.swing_lifted && t >= half) || self.controller.step_due(t)
+        let half = start + 0.5 * (end - start);
+        (self.swing_lifted && t >= half) || t >= end - 1e-9
+    }
+
+    /// The current step's start and planned end (s) and whether the biped stands: the gait's
+    /// plan, or along a reference its stance's window (to the next stance's first sample).
+    fn step_window(&self) -> (f64, f64, bool) {
+        let plan = self.controller.plan();
+        match &self.scenario.tracking {
+            None => (plan.start, plan.end, plan.standing),
+            Some(tracking) => {
+                let r = &tracking.reference;
+                let (start, _) = r.window(plan.index);
+                match r.changes().get(plan.index) {
+                    Some(change) => (start, change.t, false),
+                    None => (start, f64::INFINITY, true),
+                }
+            }
+        }
     }
 
     /// The touch-down: the coordinates re-rooted at the landing foot, the next step begun.
@@ -314,7 +334,10 @@ impl<'s> ContactSimulation<'s> {
         // the gait keeps its clock: a foot that lands early (on a compliant floor the landing
         // foot touches the surface before the stance ankle's level) begins the next step at
         // the planned end, a late one when it lands
-        let start = t.max(self.controller.plan().end);
+        let start = match self.scenario.tracking {
+            None => t.max(self.controller.plan().end),
+            Some(_) => t,
+        };
         self.controller.begin_step(start);
     }
 
@@ -342,6 +365,7 @@ impl<'s> ContactSimulation<'s> {
             .contact
             .centre_of_pressure()
             .map_or(f64::NAN, |x| x - s.x[0]);
+        let task = super::record::task_sample(v.terms, w, &tick.task_acceleration);
         Record {
             t,
             step: self.controller.plan().index,
@@ -356,14 +380,10 @@ impl<'s> ContactSimulation<'s> {
             fy,
             fy_min: v.window.fy_min,
             cm: [com.position[0], com.position[1], com.velocity[0]],
-            pelvis: [
-                v.terms.task[0],
-                v.terms.task[1],
-                dot(&v.terms.jacobian[0], w),
-            ],
-            trunk_angle: v.terms.task[2],
-            foot: [v.terms.task[3], v.terms.task[4]],
-            foot_velocity: [dot(&v.terms.jacobian[3], w), dot(&v.terms.jacobian[4], w)],
+            pelvis: [task.position[0], task.position[1], task.velocity[0]],
+            trunk_angle: task.position[2],
+            foot: [task.position[3], task.position[4]],
+            foot_velocity: [task.velocity[3], task.velocity[4]],
             swing_sole: v.feet.lowest()[1],
             projection: tick.zmp.active.map_or(0, controller::Projection::code),
             ik_damped: tick.ik_damped,
@@ -375,6 +395,10 @@ impl<'s> ContactSimulation<'s> {
             requested: tick.requested,
             knee_offset: knee_offsets(p, v.trig),
             feet: v.feet,
+            task,
+            reference: None,
+            requested_zmp: Some(tick.zmp.zmp_requested).filter(|x| x.is_finite()),
+            deviation: super::record::deviation(v.terms, tick),
         }
     }
 

@@ -19,7 +19,7 @@ pub use push::{Push, PushPoint};
 pub use record::{FeetRecord, Observer, Record, Recorded};
 pub use sensor::{MAX_DELAY, Sensor, SensorSettings};
 
-use controller::{BipedModel, Controller, DOF, Tick, TickTerms, Trig, dot, sigma_min};
+use controller::{BipedModel, Controller, DOF, TaskSample, Tick, TickTerms, Trig, dot, sigma_min};
 
 use crate::robot::ldlt::Ldlt;
 use crate::robot::plant::{JointState, StanceReaction, rkn_step, rkn_step_from, stance_moment};
@@ -188,7 +188,7 @@ impl<'s> Simulation<'s> {
             ),
             state: JointState {
                 q: scenario.initial,
-                w: [0.0; DOF],
+                w: scenario.initial_rates,
             },
             stance: 0,
             stance_x: 0.0,
@@ -206,14 +206,24 @@ impl<'s> Simulation<'s> {
     /// fall checks, and (unless `last`) the plant integrated to the next tick.
     fn tick(&mut self, t: f64, last: bool, observer: &mut impl Observer) -> Result<(), Fall> {
         self.controller.set_task(self.scenario.task_at(t));
-        if self.controller.step_due(t)
-            && landing(
-                self.scenario.plant,
-                &self.state,
-                t - self.controller.plan().end,
-                &self.scenario.touch_down,
-            )
-        {
+        let due = match &self.scenario.tracking {
+            // along a reference the stance changes when the reference's does
+            Some(tracking) => tracking.reference.change_due(
+                self.controller.plan().index,
+                t,
+                0.5 / self.scenario.rate,
+            ),
+            None => {
+                self.controller.step_due(t)
+                    && landing(
+                        self.scenario.plant,
+                        &self.state,
+                        t - self.controller.plan().end,
+                        &self.scenario.touch_down,
+                    )
+            }
+        };
+        if due {
             self.exchange_legs(t)?;
         }
         // built in place (a returned struct of the terms and the factor was a 1 kB copy)
@@ -227,17 +237,18 @@ impl<'s> Simulation<'s> {
             terms: &terms,
             mass: mass.as_ref(),
         };
-        let mut tick = if let Some(sensor) = &mut self.sensor {
+        let (mut tick, reference) = if let Some(sensor) = &mut self.sensor {
             let (angle, rate) = (with_foot(&self.state.q), with_foot(&self.state.w));
             let (q, w) = sensor.measure(self.stance, &angle, &rate);
-            self.controller.tick(t, &q, &w)
+            let model = self.scenario.model.tick_terms(&Trig::new(&q), &w);
+            control(self.scenario, &self.controller, t, (&q, &w), &model)
         } else if self.same_model {
-            self.controller
-                .tick_with_terms(t, &self.state.q, &terms, &self.state.w)
+            let state = (&self.state.q, &self.state.w);
+            control(self.scenario, &self.controller, t, state, &terms)
         } else {
-            let terms = self.scenario.model.tick_terms(&trig, &self.state.w);
-            self.controller
-                .tick_with_terms(t, &self.state.q, &terms, &self.state.w)
+            let model = self.scenario.model.tick_terms(&trig, &self.state.w);
+            let state = (&self.state.q, &self.state.w);
+            control(self.scenario, &self.controller, t, state, &model)
         };
         if !tick.torques.iter().all(|x| x.is_finite()) {
             return Err(Fall::NonFiniteTorques);
@@ -267,7 +278,9 @@ impl<'s> Simulation<'s> {
         let ground = Ground::new(&between, response.zmp);
         self.ticks += 1;
         if observer.wants_records() {
-            observer.record(&self.record(t, &plant, &response, &tick, &ground));
+            let mut record = self.record(t, &plant, &response, &tick, &ground);
+            record.reference = reference;
+            observer.record(&record);
         }
         self.check_fall(&ground, terms.task[1])?;
         self.state = next;
@@ -376,10 +389,7 @@ impl<'s> Simulation<'s> {
         let w = &self.state.w;
         let com = p.centre_of_mass(plant.trig, w);
         // the plant's geometry, not the controller's (they differ under model error)
-        let foot_velocity = [
-            dot(&plant.terms.jacobian[3], w),
-            dot(&plant.terms.jacobian[4], w),
-        ];
+        let task = record::task_sample(plant.terms, w, &tick.task_acceleration);
         // ½ ωᵀ M ω + g m y_cm: the generated `energy`, from terms already at hand (the identity
         // is tested in tests/walk.rs)
         let energy = 0.5 * quadratic_form(&plant.terms.mass, w)
@@ -398,14 +408,10 @@ impl<'s> Simulation<'s> {
             fy: response.fy,
             fy_min: ground.fy_min,
             cm: [com.position[0], com.position[1], com.velocity[0]],
-            pelvis: [
-                plant.terms.task[0],
-                plant.terms.task[1],
-                dot(&plant.terms.jacobian[0], w),
-            ],
-            trunk_angle: plant.terms.task[2],
-            foot: [plant.terms.task[3], plant.terms.task[4]],
-            foot_velocity,
+            pelvis: [task.position[0], task.position[1], task.velocity[0]],
+            trunk_angle: task.position[2],
+            foot: [task.position[3], task.position[4]],
+            foot_velocity: [task.velocity[3], task.velocity[4]],
             swing_sole: swing_sole(p, plant.trig),
             fx: plant.terms.zmp.horizontal_at(&response.dw) - response.external[0],
             active_rows: tick.constraints.active,
@@ -426,6 +432,10 @@ impl<'s> Simulation<'s> {
                 &p.body_points(plant.trig),
                 self.stance_x,
             ),
+            task,
+            reference: None,
+            requested_zmp: Some(tick.zmp.zmp_requested).filter(|x| x.is_finite()),
+            deviation: record::deviation(plant.terms, tick),
         }
     }
 
@@ -460,6 +470,26 @@ impl<'s> Simulation<'s> {
             });
         }
         Ok(())
+    }
+}
+
+/// The controller's tick at `t` on the measured state (q, ω) with the controller's model
+/// terms there: the walk's, or along the scenario's reference (then also the reference
+/// followed).
+fn control(
+    scenario: &Scenario,
+    controller: &Controller<'static, dyn BipedModel>,
+    t: f64,
+    (q, w): (&[f64; DOF], &[f64; DOF]),
+    terms: &TickTerms,
+) -> (Tick, Option<TaskSample>) {
+    match &scenario.tracking {
+        None => (controller.tick_with_terms(t, q, terms, w), None),
+        Some(tracking) => {
+            let r = tracking.reference.sample(controller.plan().index, t);
+            let tick = controller.track_with_terms(q, terms, w, &r, tracking.horizon);
+            (tick, Some(r))
+        }
     }
 }
 

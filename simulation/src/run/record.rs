@@ -1,6 +1,6 @@
 //! One row of a run's trajectory, and the observers that receive the rows as they are made.
 
-use controller::DOF;
+use controller::{DOF, TaskSample, TickTerms, dot};
 
 /// One row of the trajectory: the state at a controller tick and what the controller did.
 /// Positions are relative to the current stance ankle unless named absolute.
@@ -67,6 +67,43 @@ pub struct Record {
     pub knee_offset: [f64; 2],
     /// The feet on the floor.
     pub feet: FeetRecord,
+    /// The task coordinates and rates (the plant's kinematics at the measured state) and the
+    /// task accelerations the controller commanded at this tick (its eq. (5), before the ZMP
+    /// block; a reference with these accelerations makes the tracker command what this run's
+    /// controller did, so it takes the same ZMP and constraint decisions).
+    pub task: TaskSample,
+    /// What the controller followed at this tick, on a run along a reference (`biped track`).
+    pub reference: Option<TaskSample>,
+    /// The ZMP x the controller's request would have had before its ZMP block, m (`None` when
+    /// the request would lift the foot): outside the footprint where the block had to act.
+    pub requested_zmp: Option<f64>,
+    /// How much the ZMP (or constraint) block changed the commanded motion: the largest
+    /// |J (ω̇* − ω̇_requested)| over the task coordinates, m/s² or rad/s² (0: unchanged).
+    pub deviation: f64,
+}
+
+/// The largest |J (ω̇* − ω̇_requested)| of `tick` with the task Jacobian of `terms`.
+pub(crate) fn deviation(terms: &TickTerms, tick: &controller::Tick) -> f64 {
+    let change: [f64; DOF] = core::array::from_fn(|j| tick.zmp.dw[j] - tick.requested[j]);
+    terms
+        .jacobian
+        .iter()
+        .map(|row| dot(row, &change).abs())
+        .fold(0.0, f64::max)
+}
+
+/// The task state of `terms` (kinematics at the state with rates `w`, rad/s) with the task
+/// accelerations `acceleration` (m/s², rad/s²).
+pub(crate) fn task_sample(
+    terms: &TickTerms,
+    w: &[f64; DOF],
+    acceleration: &[f64; DOF],
+) -> TaskSample {
+    TaskSample {
+        position: terms.task,
+        velocity: core::array::from_fn(|i| dot(&terms.jacobian[i], w)),
+        acceleration: *acceleration,
+    }
 }
 
 /// The feet on the floor at a tick. Points in the order stance heel, stance toe, swing heel,

@@ -15,6 +15,7 @@ pub(crate) struct ScenarioFile {
     pub zmp_margin: Option<f64>,
     pub ik_epsilon: Option<f64>,
     pub trunk: Option<toml::Value>,
+    pub task_ramp: Option<f64>,
     pub assume_no_tipping: Option<bool>,
     pub touch_down_speed: Option<f64>,
     pub touch_down_max_delay: Option<f64>,

@@ -150,8 +150,12 @@ pub struct Scenario {
     /// Whether the plant's actuators clip the torques to the model's T_max (default: on the
     /// contact plant, not on the rigid-foot plant).
     pub saturate_torques: bool,
-    /// Initial joint angles (velocities are zero), rad.
+    /// Initial joint angles, rad.
     pub initial: [f64; DOF],
+    /// Initial joint rates, rad/s (zero but along a reference, [`Scenario::tracking`]).
+    pub initial_rates: [f64; DOF],
+    /// The reference the controller follows instead of the gait rules (`None`: the walk).
+    pub tracking: Option<crate::reference::Tracking>,
     /// The phases, in order of start time; the first starts at 0.
     pub phases: Vec<Phase>,
     /// The file it was read from (for messages).
@@ -261,6 +265,8 @@ impl Scenario {
                 .saturate_torques
                 .unwrap_or(matches!(plant_type, PlantType::Contact(_))),
             initial: check.initial(&raw.initial, model)?,
+            initial_rates: [0.0; DOF],
+            tracking: None,
             phases,
             source: file.to_path_buf(),
         })

@@ -4,8 +4,8 @@
 use std::path::Path;
 
 use controller::{
-    BipedModel, ConstraintConfig, ControllerConfig, DOF, Projection, TaskParameters, TrunkRule,
-    Weighting, models, standing_pose,
+    BipedModel, ConstraintConfig, ControllerConfig, DOF, Projection, TaskChange, TaskParameters,
+    TrunkRule, Weighting, models, standing_pose,
 };
 
 use super::file::{
@@ -152,6 +152,20 @@ impl Check<'_> {
             )?,
             trunk: self.trunk(raw.trunk.as_ref())?,
             constraints: self.constraints(raw.constraints.as_ref(), rate)?,
+            task_change: match raw.task_ramp {
+                None => TaskChange::Immediate,
+                Some(0.0) => TaskChange::Immediate,
+                Some(v) => TaskChange::Ramp {
+                    speed_per_step: self.number(
+                        "task_ramp",
+                        v,
+                        1e-3,
+                        2.0,
+                        "must be a speed change per step in m/s between 0.001 and 2 (0: the \
+                         paper's rule, the new task parameters whole at the next step)",
+                    )?,
+                },
+            },
         };
         let mp = model.parameters();
         if (mp.footprint_max - mp.footprint_min) <= 2.0 * config.zmp_margin {

@@ -7,10 +7,12 @@ use serde::Serialize;
 mod feet;
 mod limits;
 mod statistics;
+mod tracking;
 
 pub use feet::FeetSummary;
 pub use limits::{LimitSummary, LimitTicks};
 pub use statistics::{Last, PhaseStatistics, Statistics};
+pub use tracking::{DEVIATION, MAX_DEVIATIONS, TrackingStatistics, TrackingSummary};
 
 use controller::{DOF, equilibrium_trunk_angle};
 
@@ -158,6 +160,8 @@ pub struct Summary {
     /// Largest floor force on a landing foot in the 0.1 s after it landed, N (the contact
     /// plant; null on the rigid-foot plant, whose impacts are impulses).
     pub max_touch_down_force: Option<f64>,
+    /// How closely the run followed its reference (`biped track`; null for a walk).
+    pub tracking: Option<TrackingSummary>,
 }
 
 impl Summary {
@@ -210,6 +214,7 @@ impl Summary {
             .into(),
             feet: *stats.feet(),
             max_touch_down_force: tds.iter().filter_map(|t| t.peak_force).reduce(f64::max),
+            tracking: stats.tracking(),
         }
     }
 
@@ -241,13 +246,15 @@ impl Summary {
         };
         for p in &self.phases {
             let f = |v: Option<f64>| v.map_or("  —  ".into(), |v| format!("{v:.3}"));
+            let label = match self.tracking {
+                // along a reference the gait's task parameters are not used
+                Some(_) => "along the reference".to_string(),
+                None => format!("phase {}: step {} m at {} m/s", p.phase, p.step, p.speed),
+            };
             s += &format!(
-                "phase {}: step {} m at {} m/s, {} steps: mean vx pelvis {} CM {} m/s; \
+                "{label}, {} steps: mean vx pelvis {} CM {} m/s; \
                  {zmp} [{:.4}, {:.4}] m ([{:.4}, {:.4}] between {between}); projection active \
                  {:.1} %; max |T| {:.0} N m\n",
-                p.phase,
-                p.step,
-                p.speed,
                 p.steps,
                 f(p.mean_pelvis_vx),
                 f(p.mean_cm_vx),
@@ -301,6 +308,9 @@ impl Summary {
                 1e3 * f.lowest_point,
                 f.max_floor_force,
             );
+        }
+        if let Some(t) = &self.tracking {
+            s += &t.text();
         }
         match &self.fell.reason {
             Some(r) => {

@@ -5,6 +5,7 @@ use controller::DOF;
 
 use super::feet::FeetSummary;
 use super::limits::LimitSummary;
+use super::tracking::{TrackingStatistics, TrackingSummary};
 use crate::run::{Observer, Record};
 use crate::scenario::Scenario;
 
@@ -96,6 +97,7 @@ pub struct Statistics {
     dt: f64,
     limits: LimitSummary,
     feet: FeetSummary,
+    tracking: Option<TrackingStatistics>,
     plant: &'static controller::ModelParameters,
 }
 
@@ -114,6 +116,10 @@ impl Statistics {
             dt,
             limits: LimitSummary::new(scenario.plant.parameters()),
             feet: FeetSummary::default(),
+            tracking: scenario.tracking.as_ref().map(|t| {
+                let p = scenario.plant.parameters();
+                TrackingStatistics::new(t, [p.footprint_min, p.footprint_max])
+            }),
             plant: scenario.plant.parameters(),
         }
     }
@@ -123,6 +129,9 @@ impl Statistics {
         self.ik_damped += usize::from(r.ik_damped);
         self.limits.observe(r, self.plant);
         self.feet.observe(r);
+        if let Some(t) = &mut self.tracking {
+            t.observe(r);
+        }
         self.track_step(r);
         let p = self.phase_mut(r.phase);
         p.records += 1;
@@ -211,6 +220,11 @@ impl Statistics {
     /// The feet's extremes.
     pub fn feet(&self) -> &FeetSummary {
         &self.feet
+    }
+
+    /// The tracking errors, on a run along a reference.
+    pub fn tracking(&self) -> Option<TrackingSummary> {
+        self.tracking.as_ref().map(TrackingStatistics::summary)
     }
 
     /// The last record's time, ZMP, CM and rates.

@@ -17,6 +17,10 @@ pub const MAX_AXIS_VALUES: usize = 200;
 /// The most runs one sweep may have.
 pub const MAX_RUNS: usize = 10_000;
 
+/// The largest relative error of the mean walking speed for a run to count as walking at its
+/// speed (the experiment's 3 %, sec. 6).
+pub const SPEED_TOLERANCE: f64 = 0.03;
+
 /// Arguments of `biped sweep`.
 #[derive(Args, Debug)]
 pub struct SweepArgs {
@@ -36,6 +40,10 @@ pub struct SweepArgs {
     /// Duration of the stop phase, s.
     #[arg(long, default_value_t = 3.0)]
     stop: f64,
+    /// Set the task ramp of every run: the largest change of the walking speed from one step
+    /// to the next, m/s (0: the paper's rule; default: the base scenario's).
+    #[arg(long)]
+    task_ramp: Option<f64>,
     /// Output folder, created if missing.
     #[arg(long, default_value = "out/sweep")]
     out: PathBuf,
@@ -97,8 +105,9 @@ pub enum SweepOutcome {
 }
 
 impl SweepRun {
-    /// The map's category: "walks", "walks, knee past straight", "refused", or for a fall
-    /// "falls: " and the fall's kind ("tipping", "collapse", "lift-off", …).
+    /// The map's category: "walks", "walks, off speed", "walks, knee past straight",
+    /// "refused", or for a fall "falls: " and the fall's kind ("tipping", "collapse",
+    /// "lift-off", …).
     pub fn category(&self) -> String {
         match &self.outcome {
             SweepOutcome::Ran(s) if s.fell.fell => {
@@ -108,7 +117,9 @@ impl SweepRun {
         }
     }
 
-    /// "walks", "walks, knee past straight", "falls" or "refused".
+    /// "walks", "walks, off speed" (it did not fall, but its walking phase's mean speed over
+    /// the steps planned for it is more than [`SPEED_TOLERANCE`] off, or no step reached it),
+    /// "walks, knee past straight", "falls" or "refused".
     pub fn class(&self) -> &'static str {
         match &self.outcome {
             SweepOutcome::Refused { .. } => "refused",
@@ -116,7 +127,18 @@ impl SweepRun {
             SweepOutcome::Ran(s) if s.limits.min_knee_offset.iter().any(|k| *k < 0.0) => {
                 "walks, knee past straight"
             }
-            SweepOutcome::Ran(_) => "walks",
+            SweepOutcome::Ran(s) => {
+                let at_speed = s
+                    .phases
+                    .first()
+                    .and_then(|p| p.mean_pelvis_vx)
+                    .is_some_and(|v| (v - self.speed).abs() <= SPEED_TOLERANCE * self.speed);
+                if at_speed {
+                    "walks"
+                } else {
+                    "walks, off speed"
+                }
+            }
         }
     }
 }
@@ -203,8 +225,28 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
         }
     }
     let (text, file) = base_scenario(args.scenario.as_ref())?;
-    // the base itself must be valid: its errors name its file and field
-    Scenario::from_toml(&text, &file)?;
+    // the base itself must be valid: its errors name its file and field (or the flag)
+    let overrides = simulation::Overrides {
+        task_ramp: args.task_ramp,
+        ..simulation::Overrides::default()
+    };
+    Scenario::from_toml_with(&text, &file, &overrides)?;
+    let text = match args.task_ramp {
+        None => text,
+        Some(ramp) => {
+            let mut doc: toml::Table = text.parse().map_err(|e| CliError::Flag {
+                flag: "--scenario",
+                value: file.display().to_string(),
+                reason: format!("{e}"),
+            })?;
+            doc.insert("task_ramp".into(), ramp.into());
+            toml::to_string(&doc).map_err(|e| CliError::Flag {
+                flag: "--task-ramp",
+                value: ramp.to_string(),
+                reason: e.to_string(),
+            })?
+        }
+    };
     crate::create_folder(&args.out)?;
     let grid: Vec<(f64, f64)> = steps
         .iter()
@@ -243,10 +285,11 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
     let files = output::map::write(&runs, &steps, &speeds, &args.out)?;
     let count = |class: &str| runs.iter().filter(|r| r.class() == class).count();
     crate::say(&format!(
-        "{} runs: {} walk, {} walk with a knee past straight, {} fall, {} refused by the \
-         scenario check\nwrote {} and {}\n",
+        "{} runs: {} walk, {} walk off the commanded speed, {} walk with a knee past straight, \
+         {} fall, {} refused by the scenario check\nwrote {} and {}\n",
         runs.len(),
         count("walks"),
+        count("walks, off speed"),
         count("walks, knee past straight"),
         count("falls"),
         count("refused"),

@@ -41,6 +41,10 @@ pub struct WalkArgs {
     /// the paper's assumption) or contact (the free biped on a compliant floor).
     #[arg(long)]
     plant: Option<String>,
+    /// Override the scenario's task ramp: the largest change of the walking speed from one
+    /// step to the next, m/s (0: the paper's rule, a new speed whole at the next step).
+    #[arg(long)]
+    task_ramp: Option<f64>,
     /// Write one row of trajectory.csv every N ticks (the summary still sees every tick).
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..))]
     record_every: u64,
@@ -56,6 +60,7 @@ pub fn run(args: &WalkArgs) -> Result<(), CliError> {
         rate: args.rate,
         substeps: args.substeps,
         plant_type: args.plant.clone(),
+        task_ramp: args.task_ramp,
     };
     let scenario = match &args.scenario {
         Some(path) => Scenario::from_path_with(path, &overrides)?,

@@ -337,6 +337,22 @@ fn oversized_runs_and_bad_overrides_are_refused_before_the_run() {
             vec!["--projection", "sideways"],
             vec!["--projection", "sideways", "perpendicular"],
         ),
+        (
+            "task-ramp",
+            simulation::PAPER.to_string(),
+            vec!["--task-ramp=-0.1"],
+            vec![
+                "--task-ramp -0.1",
+                "field `task_ramp`",
+                "between 0.001 and 2",
+            ],
+        ),
+        (
+            "task-ramp-file",
+            simulation::PAPER.replace("task_ramp = 0.0 ", "task_ramp = 5.0 "),
+            vec![],
+            vec!["field `task_ramp` = 5", "speed change per step"],
+        ),
     ];
     for (name, text, extra, expect) in cases {
         let path = dir.join(format!("{name}.toml"));

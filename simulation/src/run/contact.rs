@@ -370,6 +370,7 @@ impl<'s> ContactSimulation<'s> {
             t,
             step: self.controller.plan().index,
             phase: self.phase,
+            planned_speed: self.controller.plan().task.speed,
             stance: self.stance,
             stance_x: s.x[0],
             q: measured(s).0,

@@ -398,6 +398,7 @@ impl<'s> Simulation<'s> {
             t,
             step: self.controller.plan().index,
             phase: self.phase,
+            planned_speed: self.controller.plan().task.speed,
             stance: self.stance,
             stance_x: self.stance_x,
             q: self.state.q,

@@ -12,6 +12,9 @@ pub struct Record {
     pub step: usize,
     /// Index of the phase whose task parameters this step uses.
     pub phase: usize,
+    /// The walking speed this step was planned for, m/s: its phase's, or one on the way there
+    /// under a task ramp ([`controller::TaskChange::Ramp`]); 0 for a stop.
+    pub planned_speed: f64,
     /// Which foot stands: 0 the foot that stood first, 1 the other.
     pub stance: u8,
     /// Absolute floor x of the stance ankle, m.

@@ -29,6 +29,8 @@ pub struct Overrides {
     pub substeps: Option<u32>,
     /// `--plant`: the plant type's name (`"rigid-foot"` or `"contact"`).
     pub plant_type: Option<String>,
+    /// `--task-ramp`: the largest speed change per step, m/s (0: the paper's rule).
+    pub task_ramp: Option<f64>,
 }
 
 impl Overrides {
@@ -46,6 +48,9 @@ impl Overrides {
         if let Some(p) = &self.plant_type {
             raw.plant_type = Some(p.clone());
         }
+        if let Some(r) = self.task_ramp {
+            raw.task_ramp = Some(r);
+        }
     }
 
     /// The command-line flag that overrides `field`, if it was given.
@@ -55,6 +60,7 @@ impl Overrides {
             "rate" if self.rate.is_some() => Some("--rate"),
             "substeps" if self.substeps.is_some() => Some("--substeps"),
             "plant_type" if self.plant_type.is_some() => Some("--plant"),
+            "task_ramp" if self.task_ramp.is_some() => Some("--task-ramp"),
             _ => None,
         }
     }

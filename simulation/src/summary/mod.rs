@@ -30,7 +30,8 @@ pub struct PhaseSummary {
     pub speed: f64,
     /// Steps walked with this phase's parameters.
     pub steps: usize,
-    /// Mean pelvis vx over the whole steps after the first (settling) step, m/s (null if none).
+    /// Mean pelvis vx over the whole steps after the first (settling) step that were planned
+    /// for the phase's speed (not on a task ramp toward it), m/s (null if none).
     pub mean_pelvis_vx: Option<f64>,
     /// Mean CM vx over the same steps, m/s.
     pub mean_cm_vx: Option<f64>,

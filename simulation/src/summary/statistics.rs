@@ -44,7 +44,8 @@ impl PhaseStatistics {
         }
     }
 
-    /// Mean pelvis vx over the whole steps after the first (settling) step, m/s.
+    /// Mean pelvis vx over the whole steps after the first (settling) step planned for the
+    /// phase's speed, m/s.
     pub fn mean_pelvis_vx(&self) -> Option<f64> {
         (self.settled > 0).then(|| self.settled_pelvis_vx / self.settled as f64)
     }
@@ -62,6 +63,8 @@ struct OpenStep {
     step: usize,
     phase: usize,
     first_of_phase: bool,
+    /// Whether the step was planned for its phase's speed (not one on a task ramp).
+    at_speed: bool,
     pelvis_vx: f64,
     cm_vx: f64,
     records: usize,
@@ -99,6 +102,8 @@ pub struct Statistics {
     feet: FeetSummary,
     tracking: Option<TrackingStatistics>,
     plant: &'static controller::ModelParameters,
+    /// The phases' commanded speeds, m/s.
+    speeds: Vec<f64>,
 }
 
 impl Statistics {
@@ -121,6 +126,7 @@ impl Statistics {
                 TrackingStatistics::new(t, [p.footprint_min, p.footprint_max])
             }),
             plant: scenario.plant.parameters(),
+            speeds: scenario.phases.iter().map(|p| p.task.speed).collect(),
         }
     }
 
@@ -168,12 +174,14 @@ impl Statistics {
             if let Some(done) = self.open.take() {
                 self.close(done);
             }
+            let commanded = self.speeds[r.phase.min(self.speeds.len() - 1)];
             let p = self.phase_mut(r.phase);
             p.steps += 1;
             self.open = Some(OpenStep {
                 step: r.step,
                 phase: r.phase,
                 first_of_phase: p.steps == 1,
+                at_speed: (r.planned_speed - commanded).abs() <= 1e-9,
                 ..OpenStep::default()
             });
         }
@@ -185,9 +193,9 @@ impl Statistics {
     }
 
     /// A step that ended in a touch-down: its records count toward the phase's means unless it
-    /// was the phase's first (settling) step.
+    /// was the phase's first (settling) step or planned for another speed (on a task ramp).
     fn close(&mut self, done: OpenStep) {
-        if done.first_of_phase {
+        if done.first_of_phase || !done.at_speed {
             return;
         }
         let p = self.phase_mut(done.phase);

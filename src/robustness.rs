@@ -58,7 +58,17 @@ pub struct Robustness {
     pub delay_ticks: Option<usize>,
     /// Largest angle noise survived, rad (of 0, 0.1, 0.2, 0.5, 1, 2 mrad).
     pub angle_noise: Option<f64>,
+    /// The plant's trunk mass (and inertia) factors tried against the controller's model
+    /// (`[plant_error]`), and whether each walked.
+    pub trunk_mass: Vec<(f64, bool)>,
+    /// The widest range of trunk mass factors around 1 in which every one tried walks.
+    pub trunk_mass_range: [f64; 2],
 }
+
+/// The trunk mass factors `biped robustness` tries.
+const TRUNK_MASS: [f64; 14] = [
+    0.5, 0.6, 0.7, 0.8, 0.85, 0.9, 0.95, 1.05, 1.1, 1.15, 1.2, 1.3, 1.5, 2.0,
+];
 
 /// The base scenario's text with `edit` applied to its TOML table, validated.
 fn derived(
@@ -165,6 +175,15 @@ pub fn run(args: &RobustnessArgs) -> Result<(), CliError> {
         .into_par_iter()
         .map(|d| sensed("delay", (d as f64 / base.rate).into()))
         .collect();
+    let trunk_mass: Vec<(f64, bool)> = TRUNK_MASS
+        .par_iter()
+        .map(|&f| {
+            let s = derived(&text, &file, |doc| {
+                doc.insert("plant_error".into(), table(&[("trunk_mass", f.into())]));
+            });
+            (f, s.is_some_and(|s| walks(&s)))
+        })
+        .collect();
     let noises = [0.0, 1e-4, 2e-4, 5e-4, 1e-3, 2e-3];
     let noisy: Vec<bool> = noises
         .par_iter()
@@ -185,6 +204,8 @@ pub fn run(args: &RobustnessArgs) -> Result<(), CliError> {
             .take_while(|(_, ok)| **ok)
             .last()
             .map(|(n, _)| *n),
+        trunk_mass_range: contiguous(&trunk_mass),
+        trunk_mass,
     };
     let path = args.out.join("robustness.json");
     let json = serde_json::to_string_pretty(&r).expect("serialisable");
@@ -195,6 +216,26 @@ pub fn run(args: &RobustnessArgs) -> Result<(), CliError> {
     crate::say(&text_of(&r));
     crate::say(&format!("wrote {}\n", path.display()));
     Ok(())
+}
+
+/// The widest [lo, hi] around 1 such that every factor of `tried` inside it walked (1 itself
+/// is the scenario, taken to walk).
+fn contiguous(tried: &[(f64, bool)]) -> [f64; 2] {
+    let mut lo = 1.0;
+    for &(f, ok) in tried.iter().filter(|(f, _)| *f < 1.0).rev() {
+        if !ok {
+            break;
+        }
+        lo = f;
+    }
+    let mut hi = 1.0;
+    for &(f, ok) in tried.iter().filter(|(f, _)| *f > 1.0) {
+        if !ok {
+            break;
+        }
+        hi = f;
+    }
+    [lo, hi]
 }
 
 /// The largest impulse (N s, to 0.1) for which `survives` holds, scanning 1 N s steps up to
@@ -269,7 +310,8 @@ fn text_of(r: &Robustness) -> String {
         "scenario {}\nlargest push at the trunk survived: forwards {}, backwards {}\n\
          controller rates that walk: {} (lowest {} Hz)\n\
          random standing starts with the CM inside the footprint: {} of {} drawn, {} complete\n\
-         largest sensor delay survived: {} ticks; largest angle noise survived: {} rad\n",
+         largest sensor delay survived: {} ticks; largest angle noise survived: {} rad\n\
+         plant trunk mass × {}: every factor from {} to {} walks\n",
         r.scenario,
         n(r.push_forwards, "N s"),
         n(r.push_backwards, "N s"),
@@ -284,5 +326,12 @@ fn text_of(r: &Robustness) -> String {
         r.starts_completed,
         r.delay_ticks.map_or("none".into(), |d| d.to_string()),
         r.angle_noise.map_or("none".into(), |v| format!("{v}")),
+        r.trunk_mass
+            .iter()
+            .map(|(f, ok)| format!("{f} {}", if *ok { "yes" } else { "no" }))
+            .collect::<Vec<_>>()
+            .join(", "),
+        r.trunk_mass_range[0],
+        r.trunk_mass_range[1],
     )
 }

@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{Rng, bodies, kinetic, models, potential, task};
+use common::{Rng, all_models, bodies, kinetic, potential, task};
 use controller::{DOF, Trig};
 use simulation::{JointState, rkn_step};
 
@@ -19,7 +19,7 @@ fn random_state(rng: &mut Rng) -> ([f64; DOF], [f64; DOF]) {
 #[test]
 fn mass_matrix_is_positive_definite() {
     let mut rng = Rng(7);
-    for model in models() {
+    for model in all_models() {
         for _ in 0..200 {
             let (q, _) = random_state(&mut rng);
             let m = model.mass_matrix(&Trig::new(&q));
@@ -40,7 +40,7 @@ fn mass_matrix_is_positive_definite() {
 #[test]
 fn absolute_rate_equations_transform_to_the_joint_equations() {
     let mut rng = Rng(11);
-    for model in models() {
+    for model in all_models() {
         for _ in 0..200 {
             let (q, w) = random_state(&mut rng);
             let trig = Trig::new(&q);
@@ -73,7 +73,7 @@ fn absolute_rate_equations_transform_to_the_joint_equations() {
 #[test]
 fn mass_matrix_is_the_hessian_of_kinetic_energy() {
     let mut rng = Rng(11);
-    for model in models() {
+    for model in all_models() {
         let p = model.parameters();
         for _ in 0..20 {
             let (q, _) = random_state(&mut rng);
@@ -103,7 +103,7 @@ fn mass_matrix_is_the_hessian_of_kinetic_energy() {
 #[test]
 fn kinetic_energy_matches_body_by_body_sum() {
     let mut rng = Rng(5);
-    for model in models() {
+    for model in all_models() {
         let p = model.parameters();
         for _ in 0..100 {
             let (q, w) = random_state(&mut rng);
@@ -136,7 +136,7 @@ fn kinetic_energy_matches_body_by_body_sum() {
 #[test]
 fn forces_match_the_lagrangian_by_finite_differences() {
     let mut rng = Rng(3);
-    for model in models() {
+    for model in all_models() {
         let p = model.parameters();
         for _ in 0..20 {
             let (q, w) = random_state(&mut rng);
@@ -183,7 +183,7 @@ fn kinetic_exact(model: &dyn controller::BipedModel, q: &[f64; DOF], w: &[f64; D
 #[test]
 fn jacobian_and_bias_match_finite_differences() {
     let mut rng = Rng(13);
-    for model in models() {
+    for model in all_models() {
         let p = model.parameters();
         for _ in 0..50 {
             let (q, w) = random_state(&mut rng);
@@ -228,7 +228,7 @@ fn jacobian_and_bias_match_finite_differences() {
 /// With T = 0 the chain is conservative: total energy is constant over 2 s of the plant's integrator (h = 0.1 ms).
 #[test]
 fn energy_is_conserved_without_torques() {
-    for model in models() {
+    for model in all_models() {
         let mut s = JointState {
             q: [0.1, 0.3, -0.4, 0.5, -0.6, 0.2],
             w: [0.5, -0.3, 0.2, 0.0, 0.4, -0.1],
@@ -256,7 +256,7 @@ fn energy_is_conserved_without_torques() {
 /// method at h = 1/64 ms, so this checks the order, not the method against itself at one h.
 #[test]
 fn plant_integrator_is_fourth_order() {
-    for model in models() {
+    for model in all_models() {
         let s0 = JointState {
             q: [0.1, 0.3, -0.4, 0.5, -0.6, 0.2],
             w: [0.8, -0.5, 0.4, -0.3, 0.6, -0.2],
@@ -296,7 +296,7 @@ fn plant_integrator_is_fourth_order() {
 #[test]
 fn zmp_of_a_motionless_biped_is_under_the_centre_of_mass() {
     let mut rng = Rng(17);
-    for model in models() {
+    for model in all_models() {
         for _ in 0..50 {
             let (q, _) = random_state(&mut rng);
             let trig = Trig::new(&q);
@@ -393,7 +393,7 @@ fn newton_euler(
 #[test]
 fn ground_reaction_and_torques_match_newton_euler_body_by_body() {
     let mut rng = Rng(19);
-    for model in models() {
+    for model in all_models() {
         let p = model.parameters();
         for _ in 0..20 {
             let (q, w) = random_state(&mut rng);

@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::{Rng, floating_bodies, models, velocities};
+use common::{Rng, all_models, floating_bodies, velocities};
 use controller::{BipedModel, DOF, FLOATING_DOF, ModelParameters, Trig, relative, sin_cos_n};
 
 const N: usize = FLOATING_DOF;
@@ -42,7 +42,7 @@ fn random_state(rng: &mut Rng) -> ([f64; N], [f64; N]) {
 #[test]
 fn the_floating_mass_matrix_is_the_bodies_kinetic_energy() {
     let mut rng = Rng(0x5eed_f10a);
-    for model in models() {
+    for model in all_models() {
         let p = model.parameters();
         for _ in 0..300 {
             let (x, u) = random_state(&mut rng);
@@ -74,7 +74,7 @@ fn the_floating_mass_matrix_is_the_bodies_kinetic_energy() {
 #[test]
 fn holding_the_stance_foot_gives_the_fixed_stance_equations() {
     let mut rng = Rng(17);
-    for model in models() {
+    for model in all_models() {
         for _ in 0..300 {
             let (mut x, mut u) = random_state(&mut rng);
             (x[0], x[1], x[2], u[0], u[1], u[2]) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
@@ -153,7 +153,7 @@ fn invariants(p: &ModelParameters, x: &[f64; N], u: &[f64; N]) -> (f64, [f64; 2]
 #[test]
 fn the_free_floating_biped_conserves_energy_and_momentum() {
     let mut rng = Rng(99);
-    for model in models() {
+    for model in all_models() {
         let p = model.parameters();
         for _ in 0..3 {
             let (mut x, mut u) = random_state(&mut rng);

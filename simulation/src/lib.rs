@@ -33,6 +33,7 @@ pub use reference::{
 pub use robot::contact::ContactModel;
 pub use robot::floating::{CONTACT_POINTS, Contact, FloatingPlant, FloatingState};
 pub use robot::ldlt::Ldlt;
+pub use robot::perturbed::{BodyFactors, MAX_PERTURBED_MODELS, MassError, PerturbedModel};
 pub use robot::plant::{
     JointState, StanceReaction, forward_dynamics, forward_dynamics_at, rkn_step, rkn_step_from,
     stance_moment,

@@ -156,3 +156,34 @@ impl Rng {
 pub fn models() -> Vec<&'static dyn BipedModel> {
     controller::models::ALL.to_vec()
 }
+
+/// Both generated models with mass errors on every body kind (simulation::PerturbedModel):
+/// the simulated robots of `[plant_error]`.
+pub fn perturbed_models() -> Vec<&'static dyn BipedModel> {
+    use simulation::{BodyFactors, MassError, PerturbedModel};
+    let f = |mass, inertia| BodyFactors { mass, inertia };
+    let errors = [
+        MassError {
+            foot: f(1.5, 1.0),
+            shank: f(0.9, 1.1),
+            thigh: f(0.8, 0.7),
+            trunk: f(1.2, 1.3),
+        },
+        MassError {
+            trunk: f(0.8, 0.8),
+            ..MassError::default()
+        },
+    ];
+    models()
+        .into_iter()
+        .zip(errors)
+        .map(|(m, e)| PerturbedModel::get(m, &e).unwrap() as &'static dyn BipedModel)
+        .collect()
+}
+
+/// The generated models and the perturbed ones.
+pub fn all_models() -> Vec<&'static dyn BipedModel> {
+    let mut all = models();
+    all.extend(perturbed_models());
+    all
+}

@@ -4,5 +4,6 @@
 pub(crate) mod contact;
 pub(crate) mod floating;
 pub(crate) mod ldlt;
+pub(crate) mod perturbed;
 pub(crate) mod plant;
 pub(crate) mod touch_down;

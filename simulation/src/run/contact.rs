@@ -160,8 +160,8 @@ impl<'s> ContactSimulation<'s> {
             touch_downs: Vec::new(),
             stance_positions: vec![state.x[0]],
             ticks: 0,
-            same_model: scenario.model.parameters().source_sha256
-                == scenario.plant.parameters().source_sha256,
+            // one generated model (a perturbed plant's masses differ from its file's)
+            same_model: scenario.model.parameters() == scenario.plant.parameters(),
             sensor: (!scenario.sensor.is_perfect()).then(|| super::Sensor::new(scenario.sensor)),
         }
     }

@@ -196,8 +196,8 @@ impl<'s> Simulation<'s> {
             touch_downs: Vec::new(),
             stance_positions: vec![0.0],
             ticks: 0,
-            same_model: scenario.model.parameters().source_sha256
-                == scenario.plant.parameters().source_sha256,
+            // one generated model (a perturbed plant's masses differ from its file's)
+            same_model: scenario.model.parameters() == scenario.plant.parameters(),
             sensor: (!scenario.sensor.is_perfect()).then(|| Sensor::new(scenario.sensor)),
         }
     }

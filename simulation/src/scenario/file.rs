@@ -25,6 +25,7 @@ pub(crate) struct ScenarioFile {
     pub constraints: Option<ConstraintsFile>,
     pub contact: Option<ContactFile>,
     pub sensor: Option<SensorFile>,
+    pub plant_error: Option<PlantErrorFile>,
     #[serde(default)]
     pub push: Vec<PushFile>,
     pub saturate_torques: Option<bool>,
@@ -38,6 +39,20 @@ pub(crate) struct PushFile {
     pub duration: f64,
     pub force: [f64; 2],
     pub body: Option<String>,
+}
+
+/// The simulated robot's mass error against its model file: factors per body kind.
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct PlantErrorFile {
+    pub foot_mass: Option<f64>,
+    pub foot_inertia: Option<f64>,
+    pub shank_mass: Option<f64>,
+    pub shank_inertia: Option<f64>,
+    pub thigh_mass: Option<f64>,
+    pub thigh_inertia: Option<f64>,
+    pub trunk_mass: Option<f64>,
+    pub trunk_inertia: Option<f64>,
 }
 
 /// The sensors' imperfections.

@@ -235,6 +235,7 @@ impl Scenario {
         let check = Check { file };
         let model = check.model("model", &raw.model)?;
         let plant = check.model("plant", raw.plant.as_deref().unwrap_or(&raw.model))?;
+        let plant = check.plant_error(raw.plant_error.as_ref(), plant)?;
         let (duration, rate, substeps) = check.integrator(raw)?;
         let controller = check.controller(raw, model, rate)?;
         let touch_down = check.touch_down(raw)?;

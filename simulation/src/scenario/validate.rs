@@ -9,11 +9,13 @@ use controller::{
 };
 
 use super::file::{
-    ConstraintsFile, ContactFile, InitialFile, PhaseFile, PushFile, ScenarioFile, SensorFile,
+    ConstraintsFile, ContactFile, InitialFile, PhaseFile, PlantErrorFile, PushFile, ScenarioFile,
+    SensorFile,
 };
 use super::{ContactPlant, PlantType, TouchDownRule};
 use crate::error::ScenarioError;
 use crate::robot::contact::ContactModel;
+use crate::robot::perturbed::{BodyFactors, MAX_PERTURBED_MODELS, MassError, PerturbedModel};
 use crate::run::{MAX_DELAY, Push, PushPoint, SensorSettings};
 
 /// The most integrator steps (duration × rate × substeps) one run may take: about a minute of
@@ -459,6 +461,54 @@ impl Check<'_> {
 
     /// The `[sensor]` section: noise (standard deviations) and delay (s, a whole number of
     /// ticks at `rate` Hz, at most [`MAX_DELAY`] ticks); none by default.
+    /// The `[plant_error]` section: the plant's mass and inertia factors per body kind
+    /// (an inertia factor defaults to its body's mass factor: a uniformly denser body).
+    pub fn plant_error(
+        &self,
+        raw: Option<&PlantErrorFile>,
+        plant: &'static dyn BipedModel,
+    ) -> Result<&'static dyn BipedModel, ScenarioError> {
+        let Some(e) = raw else {
+            return Ok(plant);
+        };
+        let factor = |field: &str, v: Option<f64>, default: f64| {
+            self.number(
+                &format!("plant_error.{field}"),
+                v.unwrap_or(default),
+                0.5,
+                2.0,
+                "must be a factor on the model file's value between 0.5 and 2",
+            )
+        };
+        let body = |name: &str, mass: Option<f64>, inertia: Option<f64>| {
+            let m = factor(&format!("{name}_mass"), mass, 1.0)?;
+            Ok::<_, ScenarioError>(BodyFactors {
+                mass: m,
+                inertia: factor(&format!("{name}_inertia"), inertia, m)?,
+            })
+        };
+        let error = MassError {
+            foot: body("foot", e.foot_mass, e.foot_inertia)?,
+            shank: body("shank", e.shank_mass, e.shank_inertia)?,
+            thigh: body("thigh", e.thigh_mass, e.thigh_inertia)?,
+            trunk: body("trunk", e.trunk_mass, e.trunk_inertia)?,
+        };
+        if error.is_none() {
+            return Ok(plant);
+        }
+        match PerturbedModel::get(plant, &error) {
+            Some(m) => Ok(m),
+            None => Err(self.invalid(
+                "plant_error",
+                format!("{error:?}"),
+                format!(
+                    "this process has made {MAX_PERTURBED_MODELS} distinct perturbed plants, the \
+                     most it keeps"
+                ),
+            )),
+        }
+    }
+
     pub fn sensor(
         &self,
         raw: Option<&SensorFile>,

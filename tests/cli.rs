@@ -137,6 +137,61 @@ fn sweep_writes_a_row_per_run_and_the_stability_map() {
     }
 }
 
+/// `biped sweep --x NAME=… --y NAME=…`: the map over other quantities — controller rate ×
+/// push at the trunk here, each run the base scenario's experiment — with their columns and
+/// labels; unknown and repeated axes are refused naming the flag.
+#[test]
+fn sweep_over_rate_and_push_writes_their_map() {
+    let dir = std::env::temp_dir().join(format!("biped-sweep-axes-{}", std::process::id()));
+    let (ok, out, err) = biped(&[
+        "sweep",
+        "--x",
+        "rate=500:1000:500",
+        "--y",
+        "push=-10:50:30",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(ok, "{err}");
+    assert!(out.contains("6 runs"), "{out}");
+    let csv = std::fs::read_to_string(dir.join("sweep.csv")).unwrap();
+    let rows: Vec<&str> = csv.lines().collect();
+    assert_eq!(rows.len(), 7, "{csv}");
+    assert!(
+        rows[0].starts_with("push_ns,rate_hz,outcome,"),
+        "{}",
+        rows[0]
+    );
+    let row = |push: &str, rate: &str| {
+        rows.iter()
+            .find(|r| r.starts_with(&format!("{push},{rate},")))
+            .unwrap_or_else(|| panic!("no row {push}, {rate}: {csv}"))
+            .to_string()
+    };
+    // the experiment itself walks at both rates; 50 N s forwards tips it over
+    assert!(row("20", "1000").contains(",falls,"), "{csv}");
+    assert!(row("50", "1000").contains(",falls,tipping,"), "{csv}");
+    assert!(row("-10", "1000").contains(",walks,"), "{csv}");
+    assert!(row("-10", "500").contains(",walks,"), "{csv}");
+    let svg = std::fs::read_to_string(dir.join("stability_map.svg")).unwrap();
+    assert!(svg.contains("controller rate (Hz)") && svg.contains("push at the trunk"));
+    assert!(
+        !svg.contains("operating points"),
+        "only the step × speed map has them"
+    );
+    for (args, want) in [
+        (vec!["--x", "bogus=1:2:1"], "no axis \"bogus\""),
+        (vec!["--x", "rate"], "NAME=LO:HI:STEP"),
+        (vec!["--x", "step=0.1:0.2:0.1"], "the two axes must differ"),
+    ] {
+        let mut all = vec!["sweep", "--out", dir.to_str().unwrap()];
+        all.extend(args.iter().copied());
+        let (ok, _, err) = biped(&all);
+        assert!(!ok && err.contains(want), "{args:?}: {err}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 #[test]
 fn the_default_scenario_printed_is_a_valid_scenario() {
     let (ok, out, _) = biped(&["scenario", "--print-default"]);

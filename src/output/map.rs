@@ -9,7 +9,7 @@ use plotters::prelude::*;
 
 use super::figures::{both, err, register_font};
 use crate::error::CliError;
-use crate::sweep::SweepRun;
+use crate::sweep::{Axis, AxisValues, SweepRun};
 
 /// The categories of [`SweepRun::category`] in the legend's order, with their colours.
 /// The contact plant's physical falls (foot tipped or slipped, toppled, a body on the floor,
@@ -41,13 +41,13 @@ fn entry(category: &str) -> usize {
 /// Writes stability_map.svg and stability_map.png into `dir`.
 pub fn write(
     runs: &[SweepRun],
-    steps: &[f64],
-    speeds: &[f64],
+    x: &AxisValues,
+    y: &AxisValues,
     dir: &Path,
 ) -> Result<Vec<PathBuf>, CliError> {
     register_font();
     Ok(both!(dir, "stability_map", (1300, 800), |root| draw(
-        &root, runs, steps, speeds
+        &root, runs, x, y
     )))
 }
 
@@ -63,19 +63,23 @@ fn half(values: &[f64]) -> f64 {
 fn draw<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     runs: &[SweepRun],
-    steps: &[f64],
-    speeds: &[f64],
+    xs: &AxisValues,
+    ys: &AxisValues,
 ) -> Result<(), String> {
     root.fill(&WHITE).map_err(err)?;
     let (area, legend) = root.split_horizontally(1000);
+    let (steps, speeds) = (&ys.values, &xs.values);
     let (hs, hv) = (half(steps), half(speeds));
     let x = (speeds[0] - hv)..(speeds[speeds.len() - 1] + hv);
     let y = (steps[0] - hs)..(steps[steps.len() - 1] + hs);
+    let caption = if xs.axis.is_gait() || ys.axis.is_gait() {
+        "Stability map: one walking phase from standing, then a stop".to_string()
+    } else {
+        "Stability map: the base scenario's experiment".to_string()
+    };
+    let paper = xs.axis == Axis::Speed && ys.axis == Axis::Step;
     let mut chart = ChartBuilder::on(&area)
-        .caption(
-            "Stability map: one walking phase from standing, then a stop",
-            ("sans-serif", 26),
-        )
+        .caption(caption, ("sans-serif", 26))
         .margin(20)
         .x_label_area_size(50)
         .y_label_area_size(70)
@@ -84,8 +88,8 @@ fn draw<DB: DrawingBackend>(
     chart
         .configure_mesh()
         .disable_mesh()
-        .x_desc("commanded speed (m/s)")
-        .y_desc("step size (m)")
+        .x_desc(xs.axis.label())
+        .y_desc(ys.axis.label())
         .label_style(("sans-serif", 18))
         .draw()
         .map_err(err)?;
@@ -97,22 +101,24 @@ fn draw<DB: DrawingBackend>(
             counts[k] += 1;
             Rectangle::new(
                 [
-                    (r.speed - 0.96 * hv, r.step - 0.96 * hs),
-                    (r.speed + 0.96 * hv, r.step + 0.96 * hs),
+                    (r.x - 0.96 * hv, r.y - 0.96 * hs),
+                    (r.x + 0.96 * hv, r.y + 0.96 * hs),
                 ],
                 CATEGORIES[k].1.filled(),
             )
         })
         .collect();
     chart.draw_series(cells).map_err(err)?;
-    // the paper's operating points
-    chart
-        .draw_series(
-            [(0.4, 0.4), (0.8, 0.8)]
-                .into_iter()
-                .map(|(v, s)| Circle::new((v, s), 9, BLACK.stroke_width(3))),
-        )
-        .map_err(err)?;
+    // the paper's operating points, on the step × speed map
+    if paper {
+        chart
+            .draw_series(
+                [(0.4, 0.4), (0.8, 0.8)]
+                    .into_iter()
+                    .map(|(v, s)| Circle::new((v, s), 9, BLACK.stroke_width(3))),
+            )
+            .map_err(err)?;
+    }
     // the legend, beside the map
     let font = ("sans-serif", 18).into_font();
     let mut y = 90;
@@ -129,15 +135,17 @@ fn draw<DB: DrawingBackend>(
             .map_err(err)?;
         y += 32;
     }
-    legend
-        .draw(&Circle::new((19, y), 8, BLACK.stroke_width(3)))
-        .map_err(err)?;
-    legend
-        .draw(&Text::new(
-            "the paper's operating points",
-            (38, y - 9),
-            font,
-        ))
-        .map_err(err)?;
+    if paper {
+        legend
+            .draw(&Circle::new((19, y), 8, BLACK.stroke_width(3)))
+            .map_err(err)?;
+        legend
+            .draw(&Text::new(
+                "the paper's operating points",
+                (38, y - 9),
+                font,
+            ))
+            .map_err(err)?;
+    }
     Ok(())
 }

@@ -1,6 +1,12 @@
-//! `biped sweep`: a grid of step size × speed derived from a base scenario — one walking phase
-//! from its standing start, then a stop — simulated on all cores, written as sweep.csv (one row
-//! per run) and the stability map (stability_map.svg, .png).
+//! `biped sweep`: a grid of two quantities derived from a base scenario — by default step size
+//! × speed, one walking phase from its standing start, then a stop; or any two of
+//! the other axes (controller rate, a push at the trunk, the plant's trunk mass, the task
+//! ramp) — simulated on all cores, written as sweep.csv (one row per run) and the stability map
+//! (stability_map.svg, .png).
+
+mod axis;
+
+pub use axis::{Axis, AxisValues};
 
 use std::path::{Path, PathBuf};
 
@@ -34,6 +40,18 @@ pub struct SweepArgs {
     /// Speeds, m/s: LO:HI:STEP.
     #[arg(long, default_value = "0.1:1.2:0.1")]
     speed: String,
+    /// The map's x axis instead of the speeds: NAME=LO:HI:STEP with NAME one of step, speed,
+    /// rate (Hz), push (N s at the trunk for 0.1 s from --push-at, + forwards), trunk_mass
+    /// (the plant's factor), task_ramp (m/s per step). Without step or speed on an axis the
+    /// runs are the base scenario's experiment.
+    #[arg(long)]
+    x: Option<String>,
+    /// The map's y axis instead of the step sizes (as --x).
+    #[arg(long)]
+    y: Option<String>,
+    /// When a push of the push axis starts, s.
+    #[arg(long, default_value_t = 3.5)]
+    push_at: f64,
     /// Duration of the walking phase, s; then the stop phase.
     #[arg(long, default_value_t = 5.0)]
     walk: f64,
@@ -84,9 +102,12 @@ pub fn axis(flag: &'static str, text: &str) -> Result<Vec<f64>, CliError> {
 /// What one run of the sweep gave.
 #[derive(Debug, Clone)]
 pub struct SweepRun {
-    /// Step size, m.
-    pub step: f64,
-    /// Speed, m/s.
+    /// The x axis' value.
+    pub x: f64,
+    /// The y axis' value.
+    pub y: f64,
+    /// The walking phase's commanded speed, m/s (the base scenario's first phase's unless an
+    /// axis sets it).
     pub speed: f64,
     /// The outcome.
     pub outcome: SweepOutcome,
@@ -143,47 +164,64 @@ impl SweepRun {
     }
 }
 
-/// The scenario of one run: `base` (TOML text of a scenario file) with its phases replaced by
-/// one walking phase of `step` and `speed` for `walk` s, then a stop for `stop` s, validated as
-/// any scenario file.
+/// The scenario of one run: `base` (TOML text of a scenario file) with `values` of the axes
+/// written in. When step or speed is among them, the phases are replaced by one walking phase
+/// (step and speed from `values`, else the base's first phase's) for `walk` s and a stop for
+/// `stop` s; otherwise the base's phases and duration stay. Validated as any scenario file.
 pub fn derived(
     base: &str,
     file: &Path,
-    step: f64,
-    speed: f64,
-    walk: f64,
-    stop: f64,
+    values: &[(Axis, f64)],
+    (walk, stop, push_at): (f64, f64, f64),
 ) -> Result<Scenario, String> {
     let mut doc: toml::Table = base.parse().map_err(|e| format!("{e}"))?;
-    let first = doc
-        .get("phase")
-        .and_then(|p| p.as_array())
-        .and_then(|p| p.first())
-        .and_then(|p| p.as_table())
-        .cloned()
-        .ok_or("the base scenario has no [[phase]]")?;
-    let keep = |key: &str| first.get(key).cloned();
-    let phase = |start: f64, step: f64, speed: f64, swing: Option<toml::Value>| {
-        let mut t = toml::Table::new();
-        t.insert("start".into(), start.into());
-        t.insert("step".into(), step.into());
-        t.insert("speed".into(), speed.into());
-        if let Some(h) = keep("pelvis_height") {
-            t.insert("pelvis_height".into(), h);
-        }
-        if let Some(h) = swing {
-            t.insert("swing_height".into(), h);
-        }
-        toml::Value::Table(t)
-    };
-    doc.insert(
-        "phase".into(),
-        toml::Value::Array(vec![
-            phase(0.0, step, speed, keep("swing_height")),
-            phase(walk, 0.0, 0.0, Some(0.0.into())),
-        ]),
-    );
-    doc.insert("duration".into(), (walk + stop).into());
+    if values.iter().any(|(a, _)| a.is_gait()) {
+        let first = doc
+            .get("phase")
+            .and_then(|p| p.as_array())
+            .and_then(|p| p.first())
+            .and_then(|p| p.as_table())
+            .cloned()
+            .ok_or("the base scenario has no [[phase]]")?;
+        let keep = |key: &str| first.get(key).cloned();
+        let value = |axis: Axis, key: &str| {
+            values
+                .iter()
+                .find(|(a, _)| *a == axis)
+                .map(|(_, v)| toml::Value::from(*v))
+                .or_else(|| keep(key))
+                .unwrap_or(toml::Value::from(0.0))
+        };
+        let phase = |start: f64, step, speed, swing: Option<toml::Value>| {
+            let mut t = toml::Table::new();
+            t.insert("start".into(), start.into());
+            t.insert("step".into(), step);
+            t.insert("speed".into(), speed);
+            if let Some(h) = keep("pelvis_height") {
+                t.insert("pelvis_height".into(), h);
+            }
+            if let Some(h) = swing {
+                t.insert("swing_height".into(), h);
+            }
+            toml::Value::Table(t)
+        };
+        doc.insert(
+            "phase".into(),
+            toml::Value::Array(vec![
+                phase(
+                    0.0,
+                    value(Axis::Step, "step"),
+                    value(Axis::Speed, "speed"),
+                    keep("swing_height"),
+                ),
+                phase(walk, 0.0.into(), 0.0.into(), Some(0.0.into())),
+            ]),
+        );
+        doc.insert("duration".into(), (walk + stop).into());
+    }
+    for &(axis, v) in values {
+        axis.apply(&mut doc, v, push_at);
+    }
     let text = toml::to_string(&doc).map_err(|e| e.to_string())?;
     Scenario::from_toml(&text, file).map_err(|e| e.to_string())
 }
@@ -207,15 +245,42 @@ pub fn base_scenario(path: Option<&PathBuf>) -> Result<(String, PathBuf), CliErr
 
 /// Runs `biped sweep`.
 pub fn run(args: &SweepArgs) -> Result<(), CliError> {
-    let (steps, speeds) = (axis("--step", &args.step)?, axis("--speed", &args.speed)?);
-    if steps.len() * speeds.len() > MAX_RUNS {
+    let x = match &args.x {
+        Some(text) => axis::parse("--x", text)?,
+        None => AxisValues {
+            axis: Axis::Speed,
+            values: axis("--speed", &args.speed)?,
+        },
+    };
+    let y = match &args.y {
+        Some(text) => axis::parse("--y", text)?,
+        None => AxisValues {
+            axis: Axis::Step,
+            values: axis("--step", &args.step)?,
+        },
+    };
+    if x.axis == y.axis {
         return Err(CliError::Flag {
-            flag: "--step/--speed",
-            value: format!("{} × {}", args.step, args.speed),
-            reason: format!("{} runs; at most {MAX_RUNS}", steps.len() * speeds.len()),
+            flag: "--x/--y",
+            value: x.axis.name().into(),
+            reason: "the two axes must differ".into(),
         });
     }
-    for (flag, v) in [("--walk", args.walk), ("--stop", args.stop)] {
+    if x.values.len() * y.values.len() > MAX_RUNS {
+        return Err(CliError::Flag {
+            flag: "--x/--y",
+            value: format!("{} × {} values", x.values.len(), y.values.len()),
+            reason: format!(
+                "{} runs; at most {MAX_RUNS}",
+                x.values.len() * y.values.len()
+            ),
+        });
+    }
+    for (flag, v) in [
+        ("--walk", args.walk),
+        ("--stop", args.stop),
+        ("--push-at", args.push_at),
+    ] {
         if !(v.is_finite() && v > 0.0 && v <= 600.0) {
             return Err(CliError::Flag {
                 flag,
@@ -248,15 +313,23 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
         }
     };
     crate::create_folder(&args.out)?;
-    let grid: Vec<(f64, f64)> = steps
+    let grid: Vec<(f64, f64)> = y
+        .values
         .iter()
-        .flat_map(|&s| speeds.iter().map(move |&v| (s, v)))
+        .flat_map(|&b| x.values.iter().map(move |&a| (a, b)))
         .collect();
+    let base_speed = Scenario::from_toml(&text, &file)?.phases[0].task.speed;
     let bar = crate::walk::progress_bar_of(grid.len() as u64);
+    let timing = (args.walk, args.stop, args.push_at);
     let runs: Vec<SweepRun> = grid
         .par_iter()
-        .map(|&(step, speed)| {
-            let outcome = match derived(&text, &file, step, speed, args.walk, args.stop) {
+        .map(|&(xv, yv)| {
+            let values = [(x.axis, xv), (y.axis, yv)];
+            let speed = values
+                .iter()
+                .find(|(a, _)| *a == Axis::Speed)
+                .map_or(base_speed, |(_, v)| *v);
+            let outcome = match derived(&text, &file, &values, timing) {
                 Err(reason) => SweepOutcome::Refused { reason },
                 Ok(scenario) => {
                     let mut stats = Statistics::new(&scenario);
@@ -268,7 +341,8 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
                 b.inc(1);
             }
             SweepRun {
-                step,
+                x: xv,
+                y: yv,
                 speed,
                 outcome,
             }
@@ -278,11 +352,11 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
         b.finish_and_clear();
     }
     let csv = args.out.join("sweep.csv");
-    std::fs::write(&csv, table(&runs)).map_err(|e| CliError::Write {
+    std::fs::write(&csv, table(&runs, [x.axis, y.axis])).map_err(|e| CliError::Write {
         path: csv.clone(),
         message: e.to_string(),
     })?;
-    let files = output::map::write(&runs, &steps, &speeds, &args.out)?;
+    let files = output::map::write(&runs, &x, &y, &args.out)?;
     let count = |class: &str| runs.iter().filter(|r| r.class() == class).count();
     crate::say(&format!(
         "{} runs: {} walk, {} walk off the commanded speed, {} walk with a knee past straight, \
@@ -303,22 +377,19 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
     Ok(())
 }
 
-/// sweep.csv: one row per run.
-fn table(runs: &[SweepRun]) -> String {
-    let mut s = String::from(
-        "step_m,speed_mps,outcome,fall,fall_t_s,mean_pelvis_vx_mps,speed_error_mps,zmp_min_m,\
+/// sweep.csv: one row per run, the y and the x axis' values first.
+fn table(runs: &[SweepRun], [x, y]: [Axis; 2]) -> String {
+    let mut s = format!(
+        "{},{},outcome,fall,fall_t_s,mean_pelvis_vx_mps,speed_error_mps,zmp_min_m,\
          zmp_max_m,max_abs_torque_Nm,min_knee_offset_m,max_touch_down_speed_mps,reason\n",
+        y.column(),
+        x.column()
     );
     let num = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v}"));
     for r in runs {
         match &r.outcome {
             SweepOutcome::Refused { reason } => {
-                s += &format!(
-                    "{},{},refused,,,,,,,,,,{}\n",
-                    r.step,
-                    r.speed,
-                    quoted(reason)
-                );
+                s += &format!("{},{},refused,,,,,,,,,,{}\n", r.y, r.x, quoted(reason));
             }
             SweepOutcome::Ran(sum) => {
                 let walk = sum.phases.first();
@@ -337,8 +408,8 @@ fn table(runs: &[SweepRun]) -> String {
                 let knee = sum.limits.min_knee_offset[0].min(sum.limits.min_knee_offset[1]);
                 s += &format!(
                     "{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
-                    r.step,
-                    r.speed,
+                    r.y,
+                    r.x,
                     quoted(r.class()),
                     sum.fell.kind.unwrap_or(""),
                     num(sum.fell.t),

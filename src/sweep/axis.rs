@@ -1,0 +1,163 @@
+//! The quantities `biped sweep` can put on the map's axes, and how each changes the base
+//! scenario.
+
+use crate::error::CliError;
+
+/// A quantity a sweep varies.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Axis {
+    /// Step size of the walking phase, m.
+    Step,
+    /// Speed of the walking phase, m/s.
+    Speed,
+    /// Controller rate, Hz (the plant's substeps keep h ≤ 2 ms, the barrier rate ≤ rate / 2).
+    Rate,
+    /// Impulse of a 0.1 s push at the trunk's centre of mass, N s (+: forwards).
+    Push,
+    /// The plant's trunk mass (and inertia) factor against the model file.
+    TrunkMass,
+    /// The task ramp, m/s per step.
+    TaskRamp,
+}
+
+/// Every axis, in the order of [`Axis::name`]s listed in messages.
+pub const AXES: [Axis; 6] = [
+    Axis::Step,
+    Axis::Speed,
+    Axis::Rate,
+    Axis::Push,
+    Axis::TrunkMass,
+    Axis::TaskRamp,
+];
+
+impl Axis {
+    /// The name on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            Axis::Step => "step",
+            Axis::Speed => "speed",
+            Axis::Rate => "rate",
+            Axis::Push => "push",
+            Axis::TrunkMass => "trunk_mass",
+            Axis::TaskRamp => "task_ramp",
+        }
+    }
+
+    /// The column of sweep.csv.
+    pub fn column(self) -> &'static str {
+        match self {
+            Axis::Step => "step_m",
+            Axis::Speed => "speed_mps",
+            Axis::Rate => "rate_hz",
+            Axis::Push => "push_ns",
+            Axis::TrunkMass => "trunk_mass_factor",
+            Axis::TaskRamp => "task_ramp_mps",
+        }
+    }
+
+    /// The map's axis label.
+    pub fn label(self) -> &'static str {
+        match self {
+            Axis::Step => "step size (m)",
+            Axis::Speed => "commanded speed (m/s)",
+            Axis::Rate => "controller rate (Hz)",
+            Axis::Push => "push at the trunk, 0.1 s (N s, + forwards)",
+            Axis::TrunkMass => "plant's trunk mass / model's",
+            Axis::TaskRamp => "task ramp (m/s per step)",
+        }
+    }
+
+    /// Whether the axis shapes the walking phase (the run is then one walking phase from
+    /// standing and a stop, not the base scenario's phases).
+    pub fn is_gait(self) -> bool {
+        matches!(self, Axis::Step | Axis::Speed)
+    }
+
+    /// Writes `value` of this axis into the scenario document `doc` (the walking phase's
+    /// step and speed excepted: [`super::derived`] builds that phase); `push_at` is the push's
+    /// start, s.
+    pub fn apply(self, doc: &mut toml::Table, value: f64, push_at: f64) {
+        let table = |pairs: Vec<(&str, toml::Value)>| {
+            toml::Value::Table(pairs.into_iter().map(|(k, v)| (k.to_string(), v)).collect())
+        };
+        match self {
+            Axis::Step | Axis::Speed => {}
+            Axis::Rate => {
+                doc.insert("rate".into(), value.into());
+                if value > 0.0 && value.is_finite() {
+                    doc.insert("substeps".into(), ((500.0 / value).ceil() as i64).into());
+                }
+                let constraints = doc
+                    .entry("constraints")
+                    .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+                if let Some(t) = constraints.as_table_mut() {
+                    let barrier = t
+                        .get("barrier_rate")
+                        .and_then(toml::Value::as_float)
+                        .unwrap_or(200.0);
+                    t.insert("barrier_rate".into(), barrier.min(0.5 * value).into());
+                }
+            }
+            Axis::Push => {
+                let duration = 0.1;
+                let push = table(vec![
+                    ("start", push_at.into()),
+                    ("duration", duration.into()),
+                    (
+                        "force",
+                        toml::Value::Array(vec![(value / duration).into(), 0.0.into()]),
+                    ),
+                    ("body", "trunk".into()),
+                ]);
+                doc.insert("push".into(), toml::Value::Array(vec![push]));
+            }
+            Axis::TrunkMass => {
+                let error = doc
+                    .entry("plant_error")
+                    .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+                if let Some(t) = error.as_table_mut() {
+                    t.insert("trunk_mass".into(), value.into());
+                }
+            }
+            Axis::TaskRamp => {
+                doc.insert("task_ramp".into(), value.into());
+            }
+        }
+    }
+}
+
+/// An axis and its values.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AxisValues {
+    /// The quantity.
+    pub axis: Axis,
+    /// Its values, increasing.
+    pub values: Vec<f64>,
+}
+
+/// `NAME=LO:HI:STEP` of `flag` (NAME one of [`AXES`]).
+pub fn parse(flag: &'static str, text: &str) -> Result<AxisValues, CliError> {
+    let Some((name, range)) = text.split_once('=') else {
+        return Err(CliError::Flag {
+            flag,
+            value: text.into(),
+            reason: format!("must be NAME=LO:HI:STEP with NAME one of {}", names()),
+        });
+    };
+    let axis = AXES
+        .into_iter()
+        .find(|a| a.name() == name.trim())
+        .ok_or_else(|| CliError::Flag {
+            flag,
+            value: text.into(),
+            reason: format!("no axis {name:?}; the axes are {}", names()),
+        })?;
+    Ok(AxisValues {
+        axis,
+        values: super::axis(flag, range)?,
+    })
+}
+
+fn names() -> String {
+    AXES.iter().map(|a| a.name()).collect::<Vec<_>>().join(", ")
+}

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use clap::Args;
-use simulation::{Overrides, Reference, Scenario};
+use simulation::{Overrides, Reference};
 
 use crate::error::CliError;
 
@@ -54,14 +54,7 @@ pub fn run(args: &TrackArgs) -> Result<(), CliError> {
         plant_type: args.plant.clone(),
         ..Overrides::default()
     };
-    let base = match &args.scenario {
-        Some(path) => Scenario::from_path_with(path, &overrides)?,
-        None => Scenario::from_toml_with(
-            simulation::PAPER,
-            Path::new("scenarios/paper.toml"),
-            &overrides,
-        )?,
-    };
+    let base = crate::walk::scenario_or_paper(args.scenario.as_deref(), &overrides)?;
     let output = args.out.join("trajectory.csv");
     if same_file(&output, &args.reference) {
         return Err(CliError::Flag {

@@ -62,15 +62,20 @@ pub fn run(args: &WalkArgs) -> Result<(), CliError> {
         plant_type: args.plant.clone(),
         task_ramp: args.task_ramp,
     };
-    let scenario = match &args.scenario {
-        Some(path) => Scenario::from_path_with(path, &overrides)?,
+    let scenario = scenario_or_paper(args.scenario.as_deref(), &overrides)?;
+    write_run(&scenario, &args.out, args.record_every, args.no_figures)
+}
+
+/// The scenario file `path` (default: the bundled scenarios/paper.toml) with `overrides`.
+pub fn scenario_or_paper(path: Option<&Path>, overrides: &Overrides) -> Result<Scenario, CliError> {
+    Ok(match path {
+        Some(path) => Scenario::from_path_with(path, overrides)?,
         None => Scenario::from_toml_with(
             simulation::PAPER,
             Path::new("scenarios/paper.toml"),
-            &overrides,
+            overrides,
         )?,
-    };
-    write_run(&scenario, &args.out, args.record_every, args.no_figures)
+    })
 }
 
 /// Simulates `scenario` and writes a run's outputs into `out`: trajectory.csv (one row in

@@ -1,18 +1,8 @@
 //! The `biped` command line: outputs and error messages.
 
-use std::process::Command;
+mod common;
 
-fn biped(args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_biped"))
-        .args(args)
-        .output()
-        .expect("run biped");
-    (
-        out.status.success(),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+use common::biped;
 
 #[test]
 fn eval_prints_the_model_terms_of_both_models() {

@@ -6,9 +6,9 @@
 mod common;
 
 use std::path::Path;
-use std::process::Command;
 use std::sync::Arc;
 
+use common::biped;
 use controller::DOF;
 use simulation::{
     Outcome, Record, Recorded, Reference, ReferenceError, Scenario, Statistics, Summary, simulate,
@@ -16,18 +16,6 @@ use simulation::{
 
 /// The footprint [-0.05, 0.2] m of both models.
 const FOOTPRINT: [f64; 2] = [-0.05, 0.2];
-
-fn biped(args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_biped"))
-        .args(args)
-        .output()
-        .expect("run biped");
-    (
-        out.status.success(),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
 
 /// The columns of a CSV file by name.
 fn columns(text: &str) -> (Vec<String>, Vec<Vec<String>>) {
@@ -86,6 +74,24 @@ fn reference_csv(
         s += "\n";
     }
     s
+}
+
+/// The plant's ZMP inside the footprint at every tick of `records` and between ticks.
+fn assert_balanced(name: &str, records: &[Record]) {
+    for r in records {
+        assert!(
+            r.zmp_x >= FOOTPRINT[0] && r.zmp_x <= FOOTPRINT[1],
+            "{name}: ZMP {} at t = {}",
+            r.zmp_x,
+            r.t
+        );
+        assert!(
+            r.zmp_range[0] >= FOOTPRINT[0] - 1e-6 && r.zmp_range[1] <= FOOTPRINT[1] + 1e-6,
+            "{name}: ZMP between ticks {:?} at t = {}",
+            r.zmp_range,
+            r.t
+        );
+    }
 }
 
 /// The run along the reference `csv` (horizon: the default), its records and summary.
@@ -203,20 +209,7 @@ fn noisy_and_time_scaled_references_are_followed_in_balance() {
     for (name, csv, bound) in [("noisy.csv", noisy, 0.02), ("slow.csv", slow, 0.03)] {
         let (outcome, records, summary) = track(&scenario, &csv, name);
         assert_eq!(outcome, Outcome::Completed, "{name}: {outcome:?}");
-        for r in &records {
-            assert!(
-                r.zmp_x >= FOOTPRINT[0] && r.zmp_x <= FOOTPRINT[1],
-                "{name}: ZMP {} at t = {}",
-                r.zmp_x,
-                r.t
-            );
-            assert!(
-                r.zmp_range[0] >= FOOTPRINT[0] - 1e-6 && r.zmp_range[1] <= FOOTPRINT[1] + 1e-6,
-                "{name}: ZMP between ticks {:?} at t = {}",
-                r.zmp_range,
-                r.t
-            );
-        }
+        assert_balanced(name, &records);
         let t = summary.tracking.expect("a tracking summary");
         eprintln!("{name}: largest errors {:?}, RMS {:?}", t.max, t.rms);
         let worst = t.max.iter().fold(0.0f64, |m, e| m.max(*e));
@@ -271,20 +264,7 @@ fn an_infeasible_reference_is_followed_as_the_projection_allows() {
     }
     let (outcome, records, summary) = track(&scenario, &csv, "sway.csv");
     assert_eq!(outcome, Outcome::Completed, "{outcome:?}");
-    for r in &records {
-        assert!(
-            r.zmp_x >= FOOTPRINT[0] && r.zmp_x <= FOOTPRINT[1],
-            "ZMP {} at t = {}",
-            r.zmp_x,
-            r.t
-        );
-        assert!(
-            r.zmp_range[0] >= FOOTPRINT[0] - 1e-6 && r.zmp_range[1] <= FOOTPRINT[1] + 1e-6,
-            "ZMP between ticks {:?} at t = {}",
-            r.zmp_range,
-            r.t
-        );
-    }
+    assert_balanced("sway.csv", &records);
     let outside: Vec<&Record> = records
         .iter()
         .filter(|r| {

@@ -187,3 +187,16 @@ pub fn all_models() -> Vec<&'static dyn BipedModel> {
     all.extend(perturbed_models());
     all
 }
+
+/// Runs the `biped` command of this build with `args`: (success, stdout, stderr).
+pub fn biped(args: &[&str]) -> (bool, String, String) {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_biped"))
+        .args(args)
+        .output()
+        .expect("run biped");
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}

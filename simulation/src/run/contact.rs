@@ -46,10 +46,8 @@ impl super::ClosedLoop for ContactSimulation<'_> {
     }
     fn into_run(self, outcome: Outcome) -> Run {
         Run {
-            touch_downs: self.touch_downs,
             outcome,
-            stance_positions: self.stance_positions,
-            ticks: self.ticks,
+            ..self.run
         }
     }
 }
@@ -126,9 +124,8 @@ struct ContactSimulation<'s> {
     flight: f64,
     /// Until when the landing foot's force counts as the last touch-down's, s.
     impact_until: f64,
-    touch_downs: Vec<TouchDownEvent>,
-    stance_positions: Vec<f64>,
-    ticks: usize,
+    /// What the run gives back, filled as it goes (its outcome set at the end).
+    run: Run,
     same_model: bool,
     /// The sensors, unless the controller sees the state as it is.
     sensor: Option<super::Sensor>,
@@ -157,9 +154,7 @@ impl<'s> ContactSimulation<'s> {
             swing_lifted: false,
             flight: 0.0,
             impact_until: f64::NEG_INFINITY,
-            touch_downs: Vec::new(),
-            stance_positions: vec![state.x[0]],
-            ticks: 0,
+            run: Run::new(vec![state.x[0]]),
             // one generated model (a perturbed plant's masses differ from its file's)
             same_model: scenario.model.parameters() == scenario.plant.parameters(),
             sensor: (!scenario.sensor.is_perfect()).then(|| super::Sensor::new(scenario.sensor)),
@@ -209,12 +204,12 @@ impl<'s> ContactSimulation<'s> {
             0.0
         };
         if t <= self.impact_until
-            && let Some(td) = self.touch_downs.last_mut()
+            && let Some(td) = self.run.touch_downs.last_mut()
         {
             td.peak_force = td.peak_force.map(|f| f.max(window.stance_max));
         }
         let feet = self.feet(&contact);
-        self.ticks += 1;
+        self.run.ticks += 1;
         if observer.wants_records() {
             let view = View {
                 trig: &trig,
@@ -310,7 +305,7 @@ impl<'s> ContactSimulation<'s> {
         self.state = old.rerooted(self.scenario.plant);
         let s = &self.state;
         let (q, w) = measured(s);
-        self.touch_downs.push(TouchDownEvent {
+        self.run.touch_downs.push(TouchDownEvent {
             t,
             step: self.controller.plan().index,
             sole_height: c.position[2][1].min(c.position[3][1]),
@@ -326,7 +321,7 @@ impl<'s> ContactSimulation<'s> {
         });
         self.impact_until = t + IMPACT_WINDOW;
         self.stance ^= 1;
-        self.stance_positions.push(s.x[0]);
+        self.run.stance_positions.push(s.x[0]);
         let now = self.plant.contact(s);
         self.landed_at = [now.position[0][0], now.position[1][0]];
         self.swing_lifted = false;

@@ -56,6 +56,18 @@ pub struct Run {
     pub ticks: usize,
 }
 
+impl Run {
+    /// A run begun with the stance ankle at floor x positions `stance` (the first step's).
+    fn new(stance: Vec<f64>) -> Run {
+        Run {
+            touch_downs: Vec::new(),
+            outcome: Outcome::Completed,
+            stance_positions: stance,
+            ticks: 0,
+        }
+    }
+}
+
 /// The plant's model terms at a tick's state: sin/cos of q, the terms and the factor of M
 /// (`None`: not positive definite).
 #[derive(Clone, Copy)]
@@ -151,10 +163,8 @@ impl ClosedLoop for Simulation<'_> {
     }
     fn into_run(self, outcome: Outcome) -> Run {
         Run {
-            touch_downs: self.touch_downs,
             outcome,
-            stance_positions: self.stance_positions,
-            ticks: self.ticks,
+            ..self.run
         }
     }
 }
@@ -167,9 +177,8 @@ struct Simulation<'s> {
     stance: u8,
     stance_x: f64,
     phase: usize,
-    touch_downs: Vec<TouchDownEvent>,
-    stance_positions: Vec<f64>,
-    ticks: usize,
+    /// What the run gives back, filled as it goes (its outcome set at the end).
+    run: Run,
     /// Models generated from the same file have the same functions: one evaluation serves both.
     same_model: bool,
     /// The sensors, unless the controller sees the state as it is.
@@ -193,9 +202,7 @@ impl<'s> Simulation<'s> {
             stance: 0,
             stance_x: 0.0,
             phase: 0,
-            touch_downs: Vec::new(),
-            stance_positions: vec![0.0],
-            ticks: 0,
+            run: Run::new(vec![0.0]),
             // one generated model (a perturbed plant's masses differ from its file's)
             same_model: scenario.model.parameters() == scenario.plant.parameters(),
             sensor: (!scenario.sensor.is_perfect()).then(|| Sensor::new(scenario.sensor)),
@@ -276,7 +283,7 @@ impl<'s> Simulation<'s> {
             self.integrate(&plant, &response, &applied, &mut between)?
         };
         let ground = Ground::new(&between, response.zmp);
-        self.ticks += 1;
+        self.run.ticks += 1;
         if observer.wants_records() {
             let mut record = self.record(t, &plant, &response, &tick, &ground);
             record.reference = reference;
@@ -360,7 +367,7 @@ impl<'s> Simulation<'s> {
         let plant = self.scenario.plant;
         let sole_height = swing_sole(plant, &Trig::new(&self.state.q));
         let td = touch_down(plant, &self.state).ok_or(Fall::SingularContact)?;
-        self.touch_downs.push(TouchDownEvent {
+        self.run.touch_downs.push(TouchDownEvent {
             t,
             step: self.controller.plan().index,
             sole_height,
@@ -370,7 +377,7 @@ impl<'s> Simulation<'s> {
         self.state = td.state;
         self.stance ^= 1;
         self.stance_x += td.ankle[0];
-        self.stance_positions.push(self.stance_x);
+        self.run.stance_positions.push(self.stance_x);
         self.phase = self.scenario.phase_at(t);
         self.controller.begin_step(t);
         Ok(())

@@ -268,13 +268,20 @@ impl<'s> ContactSimulation<'s> {
 
     /// Whether the swing foot has landed: its floor force is above the threshold, and either
     /// it was lifted and half the step has passed (a scuff just after lift-off is no landing)
-    /// or the step's planned end has come (a foot that slid along the floor lands there).
+    /// or the step's planned end has come (a foot that slid along the floor lands there);
+    /// along a reference, also any floor force once the reference's stance has changed.
     fn landing(&mut self, t: f64, c: &Contact) -> bool {
         let load = c.force[2][1] + c.force[3][1];
         if load == 0.0 {
             self.swing_lifted = true;
         }
         let (start, end, standing) = self.step_window();
+        // along a reference, a foot that touches the floor once the reference's stance has
+        // changed lands however lightly (it follows the reference onto the floor, it is not
+        // driven into it as the gait's foot is)
+        if self.scenario.tracking.is_some() && !standing && load > 0.0 && t >= end - 1e-9 {
+            return true;
+        }
         if standing || load <= self.settings.touch_down_force {
             return false;
         }

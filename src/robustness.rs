@@ -54,6 +54,9 @@ pub struct Robustness {
     pub starts_completed: usize,
     /// Starts drawn.
     pub starts_drawn: usize,
+    /// The starts that did not complete: [pelvis x, pelvis y, trunk, swing ankle x] (m, rad)
+    /// and how the run ended.
+    pub starts_failed: Vec<([f64; 4], String)>,
     /// Largest sensor delay survived, ticks (of 0..=10).
     pub delay_ticks: Option<usize>,
     /// Largest angle noise survived, rad (of 0, 0.1, 0.2, 0.5, 1, 2 mrad).
@@ -85,6 +88,14 @@ fn derived(
 /// Whether `s` completes.
 fn walks(s: &Scenario) -> bool {
     simulate(s, &mut ()).outcome == Outcome::Completed
+}
+
+/// How `s` ends: `None` when it completes, else the fall.
+fn ending(s: &Scenario) -> Option<String> {
+    match simulate(s, &mut ()).outcome {
+        Outcome::Completed => None,
+        Outcome::Fell { t, fall, .. } => Some(format!("at {t:.3} s: {fall}")),
+    }
 }
 
 fn table(pairs: &[(&str, toml::Value)]) -> toml::Value {
@@ -150,7 +161,7 @@ pub fn run(args: &RobustnessArgs) -> Result<(), CliError> {
         })
         .collect();
     let starts = random_starts(&base, args.samples as usize, args.seed);
-    let finished: Vec<bool> = starts
+    let endings: Vec<Option<String>> = starts
         .par_iter()
         .map(|&[px, py, trunk, swing]| {
             derived(&text, &file, |doc| {
@@ -162,7 +173,7 @@ pub fn run(args: &RobustnessArgs) -> Result<(), CliError> {
                 ]);
                 doc.insert("initial".into(), initial);
             })
-            .is_some_and(|s| walks(&s))
+            .map_or(Some("refused by the scenario check".into()), |s| ending(&s))
         })
         .collect();
     let sensed = |key: &str, v: toml::Value| {
@@ -195,8 +206,13 @@ pub fn run(args: &RobustnessArgs) -> Result<(), CliError> {
         push_backwards,
         rates,
         starts_inside: starts.len(),
-        starts_completed: finished.iter().filter(|&&ok| ok).count(),
+        starts_completed: endings.iter().filter(|e| e.is_none()).count(),
         starts_drawn: args.samples as usize,
+        starts_failed: starts
+            .iter()
+            .zip(&endings)
+            .filter_map(|(s, e)| e.clone().map(|e| (*s, e)))
+            .collect(),
         delay_ticks: delays.iter().take_while(|&&ok| ok).count().checked_sub(1),
         angle_noise: noises
             .iter()

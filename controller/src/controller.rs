@@ -44,6 +44,11 @@ pub struct ControllerConfig {
     pub constraints: ConstraintConfig,
     /// How commanded task parameters reach the steps (the paper: [`TaskChange::Immediate`]).
     pub task_change: TaskChange,
+    /// Shrink the footprint of the ZMP check further by the ZMP's drift over the last tick
+    /// (the ZMP the last tick's ω̇* has at the present state, less the one it had then), so
+    /// that the drift while this tick's torque is held stays inside (off: the fixed margin
+    /// only, the paper's check).
+    pub drift_guard: bool,
 }
 
 impl Default for ControllerConfig {
@@ -56,6 +61,7 @@ impl Default for ControllerConfig {
             trunk: TrunkRule::Equilibrium,
             constraints: ConstraintConfig::default(),
             task_change: TaskChange::Immediate,
+            drift_guard: false,
         }
     }
 }
@@ -113,6 +119,8 @@ pub struct Controller<'m, M: BipedModel + ?Sized> {
     constraints: ConstraintSet,
     /// The constraint block's active rows at the last tick (its warm start).
     last_active: core::cell::Cell<u32>,
+    /// The last tick's ω̇* and its ZMP x (m), for the drift guard; none after a leg exchange.
+    last_zmp: core::cell::Cell<Option<([f64; DOF], f64)>>,
 }
 
 impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
@@ -137,6 +145,7 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
             next_task: task,
             constraints: ConstraintSet::new(&config.constraints, model.parameters()),
             last_active: core::cell::Cell::new(0),
+            last_zmp: core::cell::Cell::new(None),
         };
         c.plan_step(t, 0, false);
         c
@@ -174,6 +183,8 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
 
     /// Begins the next step at time `t`, after the legs have been swapped.
     pub fn begin_step(&mut self, t: f64) {
+        // the legs were relabelled: the last tick's accelerations mean other joints now
+        self.last_zmp.set(None);
         let stopped = self.plan.task.step_size == 0.0;
         self.plan_step(t, self.plan.index + 1, stopped);
     }
@@ -291,9 +302,10 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
     ) -> Tick {
         let ik = joint_accelerations(&terms.jacobian, rhs, self.config.ik_epsilon);
         let p = self.model.parameters();
+        let drift = self.drift(terms);
         let footprint = [
-            p.footprint_min + self.config.zmp_margin,
-            p.footprint_max - self.config.zmp_margin,
+            p.footprint_min + self.config.zmp_margin + (-drift).max(0.0),
+            p.footprint_max - self.config.zmp_margin - drift.max(0.0),
         ];
         let (zmp, constraints) = if self.config.projection == Projection::Constrained {
             self.constrained(q, w, terms, task, footprint, &ik.dw)
@@ -308,6 +320,10 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
             );
             (zmp, ConstrainedControl::default())
         };
+        if self.config.drift_guard {
+            self.last_zmp
+                .set(zmp.zmp.is_finite().then_some((zmp.dw, zmp.zmp)));
+        }
         // the constraint block computed T = M ω̇* − f and F_x already
         let (torques, horizontal) = if self.config.projection == Projection::Constrained {
             (constraints.loads.torques, constraints.loads.horizontal)
@@ -328,6 +344,20 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
             ik_damped: ik.damped,
             leg_blocks: ik.blocks,
         }
+    }
+
+    /// The drift guard's ZMP drift over the last tick, m (0 when off or unknown), at most 2 cm
+    /// either way: the ZMP the last ω̇* has under `terms`, less the one it had.
+    #[inline]
+    fn drift(&self, terms: &TickTerms) -> f64 {
+        if !self.config.drift_guard {
+            return 0.0;
+        }
+        let Some((dw, then)) = self.last_zmp.get() else {
+            return 0.0;
+        };
+        zmp(terms.zmp.moment_at(&dw), terms.zmp.vertical_at(&dw))
+            .map_or(0.0, |now| (now - then).clamp(-0.02, 0.02))
     }
 
     /// The constraint block on the requested ω̇ `dw`, reported as the ZMP block's result too.

@@ -16,6 +16,7 @@ pub(crate) struct ScenarioFile {
     pub ik_epsilon: Option<f64>,
     pub trunk: Option<toml::Value>,
     pub task_ramp: Option<f64>,
+    pub zmp_drift_guard: Option<bool>,
     pub assume_no_tipping: Option<bool>,
     pub touch_down_speed: Option<f64>,
     pub touch_down_max_delay: Option<f64>,

@@ -154,6 +154,7 @@ impl Check<'_> {
             )?,
             trunk: self.trunk(raw.trunk.as_ref())?,
             constraints: self.constraints(raw.constraints.as_ref(), rate)?,
+            drift_guard: raw.zmp_drift_guard.unwrap_or(false),
             task_change: match raw.task_ramp {
                 None => TaskChange::Immediate,
                 Some(0.0) => TaskChange::Immediate,

@@ -289,8 +289,9 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
 
     /// The blocks after eq. (5): the task accelerations `task_acceleration` at the actual
     /// `task` state (`rhs`: less the task bias J̇ω) through the acceleration inverse
-    /// kinematics, the ZMP (or constraint) block and the inverse dynamics.
-    #[inline(always)]
+    /// kinematics, the ZMP (or constraint) block and the inverse dynamics. Not inlined: one
+    /// copy for both callers measured 17 instructions a tick fewer than two inlined ones.
+    #[inline(never)]
     fn command(
         &self,
         q: &[f64; DOF],

@@ -360,6 +360,20 @@ fn bad_references_name_the_file_line_and_column() {
         assert!(message.starts_with("ref.csv: "), "{message}");
         assert!(message.contains(want), "{message}\n  wanted: {want}");
     }
+    // a stance that begins before the row before, or after its own row, is refused
+    for since in ["-0.5", "0.2"] {
+        let text = format!(
+            "t,step,stance_x,stance_since,{}\n0,0,0,0,{}\n0.1,1,0.4,{since},{}\n",
+            header.strip_prefix("t,step,stance_x,").unwrap(),
+            "0,0.88,0.05,0,0,0,0,0,0,0,0,0",
+            "0,0.88,0.05,0,0,0,0,0,0,0,0,0"
+        );
+        let e = Reference::from_csv(&text, Path::new("ref.csv")).unwrap_err();
+        assert!(
+            e.to_string().contains("line 3, column `stance_since`: `"),
+            "{e}"
+        );
+    }
     // a stance change in a file without stance_x names the column and the line
     let text = "t,step,pelvis_x,pelvis_y,trunk_angle,foot_x,foot_y,swing_angle,pelvis_vx,\
                 pelvis_vy,trunk_rate,foot_vx,foot_vy,swing_rate\n\
@@ -404,6 +418,54 @@ fn bad_references_name_the_file_line_and_column() {
         "{err}"
     );
     let _ = std::fs::remove_file(&path);
+}
+
+/// A reference sampled at 100 Hz (`walk --record-every 10`: the stance changes between its
+/// rows, at their `stance_since`) is followed to the end: every stance change taken, the
+/// errors of the quintic between samples a few millimetres.
+#[test]
+fn a_reference_sampled_at_100_hz_is_followed() {
+    let dir = std::env::temp_dir().join(format!("biped-track-100hz-{}", std::process::id()));
+    let (walk, tracked) = (dir.join("walk"), dir.join("track"));
+    let (ok, _, err) = biped(&[
+        "walk",
+        "--record-every",
+        "10",
+        "--out",
+        walk.to_str().unwrap(),
+        "--no-figures",
+    ]);
+    assert!(ok, "{err}");
+    let (ok, out, err) = biped(&[
+        "track",
+        "--reference",
+        walk.join("trajectory.csv").to_str().unwrap(),
+        "--out",
+        tracked.to_str().unwrap(),
+        "--no-figures",
+    ]);
+    assert!(ok, "{err}");
+    assert!(out.contains("did not fall"), "{out}");
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(tracked.join("summary.json")).unwrap())
+            .unwrap();
+    let t = &summary["tracking"];
+    assert_eq!(t["samples"], 1301);
+    assert_eq!(t["stance_changes"], serde_json::json!([11, 11]));
+    for (k, (max, rms)) in t["max"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .zip(t["rms"].as_array().unwrap())
+        .enumerate()
+    {
+        let (max, rms) = (max.as_f64().unwrap(), rms.as_f64().unwrap());
+        assert!(
+            max < 0.02 && rms < 0.002,
+            "coordinate {k}: max {max}, RMS {rms}"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// `biped track` writes walk's figures and fig10_tracking (SVG, PNG) with the reference in

@@ -12,7 +12,7 @@ pub const BYTES_PER_ROW: u64 = 1200;
 
 /// The column names, in order (`tracking`: a run along a reference, with its columns).
 pub fn header(tracking: bool) -> String {
-    let mut h = vec!["t", "step", "stance", "stance_x"]
+    let mut h = vec!["t", "step", "stance", "stance_x", "stance_since"]
         .into_iter()
         .map(String::from)
         .collect::<Vec<_>>();
@@ -88,7 +88,11 @@ pub fn header(tracking: bool) -> String {
 
 /// Writes one row of `r`.
 fn row(out: &mut impl Write, r: &Record) -> std::io::Result<()> {
-    write!(out, "{:.9},{},{},{:.9}", r.t, r.step, r.stance, r.stance_x)?;
+    write!(
+        out,
+        "{:.9},{},{},{:.9},{:.9}",
+        r.t, r.step, r.stance, r.stance_x, r.stance_since
+    )?;
     for v in r.q.iter().chain(&r.w) {
         write!(out, ",{v:.9}")?;
     }

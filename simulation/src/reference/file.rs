@@ -9,7 +9,9 @@
 //! - optional, all six or none, their accelerations: `pelvis_ax`, `pelvis_ay`, `trunk_acc`,
 //!   `foot_ax`, `foot_ay`, `swing_acc` (without them: central differences of the rates);
 //! - optional stance changes: `step` (an integer that grows by one at the first row of each new
-//!   stance) and `stance_x` (m, the new stance ankle's floor x, needed on those rows).
+//!   stance) and `stance_x` (m, the new stance ankle's floor x, needed on those rows), and
+//!   `stance_since` (s, when that stance began: after the row before, at most the row's `t`;
+//!   without it, the row's `t`) for references sampled slower than the stance changes.
 
 use std::io::BufRead;
 use std::path::{Path, PathBuf};
@@ -67,8 +69,9 @@ pub struct Rows {
     pub samples: Vec<TaskSample>,
     /// Whether the file gave the accelerations.
     pub accelerations: bool,
-    /// Stance changes: (row index of the first row of the new stance, its line, stance_x).
-    pub changes: Vec<(usize, usize, f64)>,
+    /// Stance changes: (row index of the first row of the new stance, its line, stance_x,
+    /// the time it began, s).
+    pub changes: Vec<(usize, usize, f64, f64)>,
     /// The first row's stance_x (0 without the column), m.
     pub stance_x: f64,
 }
@@ -82,6 +85,7 @@ struct Columns {
     acceleration: Option<[usize; DOF]>,
     step: Option<usize>,
     stance_x: Option<usize>,
+    stance_since: Option<usize>,
 }
 
 /// Reads and checks the reference file `path`.
@@ -206,7 +210,24 @@ pub fn parse(text: impl BufRead, file: &Path) -> Result<Rows, ReferenceError> {
                         },
                         other => other,
                     })?;
-                    rows.changes.push((rows.t.len(), line_no, x));
+                    let since = match columns.stance_since {
+                        None => t,
+                        Some(c) => {
+                            let since = cell.number(c)?;
+                            let previous = rows.t.last().copied().unwrap_or(f64::NEG_INFINITY);
+                            if !(since > previous && since <= t) {
+                                return Err(cell.invalid(
+                                    c,
+                                    format!(
+                                        "the new stance must begin after the row before (t = \
+                                         {previous}) and at most at this row's t = {t}"
+                                    ),
+                                ));
+                            }
+                            since
+                        }
+                    };
+                    rows.changes.push((rows.t.len(), line_no, x, since));
                 }
                 Some(previous) => {
                     return Err(cell.invalid(
@@ -281,6 +302,7 @@ impl Columns {
             acceleration,
             step: find("step"),
             stance_x: find("stance_x"),
+            stance_since: find("stance_since"),
         })
     }
 }

@@ -35,7 +35,8 @@ pub const EXTRAPOLATION_REACH: f64 = 0.05;
 /// A stance change of the reference.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StanceChange {
-    /// Time of the first sample of the new stance, s from the reference's start.
+    /// When the new stance begins, s from the reference's start (the file's `stance_since`,
+    /// else the time of its first sample).
     pub t: f64,
     /// The new stance ankle's floor x, m, relative to the first stance ankle's.
     pub stance_x: f64,
@@ -76,8 +77,8 @@ impl Reference {
             changes: rows
                 .changes
                 .iter()
-                .map(|&(row, line, x)| StanceChange {
-                    t: rows.t[row] - t0,
+                .map(|&(row, line, x, since)| StanceChange {
+                    t: since - t0,
                     stance_x: x - rows.stance_x,
                     line,
                     row,

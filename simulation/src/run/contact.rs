@@ -375,6 +375,7 @@ impl<'s> ContactSimulation<'s> {
             planned_speed: self.controller.plan().task.speed,
             stance: self.stance,
             stance_x: s.x[0],
+            stance_since: self.run.touch_downs.last().map_or(0.0, |d| d.t),
             q: measured(s).0,
             w: *w,
             torques: tick.torques,

@@ -408,6 +408,7 @@ impl<'s> Simulation<'s> {
             planned_speed: self.controller.plan().task.speed,
             stance: self.stance,
             stance_x: self.stance_x,
+            stance_since: self.run.touch_downs.last().map_or(0.0, |d| d.t),
             q: self.state.q,
             w: *w,
             torques: tick.torques,

@@ -19,6 +19,8 @@ pub struct Record {
     pub stance: u8,
     /// Absolute floor x of the stance ankle, m.
     pub stance_x: f64,
+    /// When this stance began (the last touch-down; 0 for the first), s.
+    pub stance_since: f64,
     /// Joint angles, rad.
     pub q: [f64; DOF],
     /// Joint rates, rad/s.

@@ -5,7 +5,8 @@
 //!            [--record-every N] [--no-figures]
 //! biped track --reference FILE [--scenario FILE] [--horizon S] [--out DIR] [--plant NAME]
 //! biped eval --model NAME (--state FILE.json | --q .. --w .. [--dw ..])
-//! biped sweep [--step R] [--speed R] [--x NAME=R] [--y NAME=R] [--task-ramp V] [--out DIR]
+//! biped sweep [--step R] [--speed R] [--x NAME=R] [--y NAME=R] [--starts N --seed S]
+//!             [--task-ramp V] [--out DIR]
 //! biped robustness [--scenario FILE] [--samples N] [--seed S] [--out DIR]
 //! biped export --model NAME --format urdf|mjcf [--base fixed|floating] --out FILE
 //! biped scenario --print-default
@@ -51,8 +52,8 @@ enum Command {
     Eval(eval::EvalArgs),
     /// Simulate a grid on all cores — step size × speed (one walking phase from the base
     /// scenario's standing start, then a stop), or any two of step, speed, rate, push,
-    /// trunk_mass, task_ramp (--x, --y) — and write sweep.csv and the stability map
-    /// (stability_map.svg, .png).
+    /// trunk_mass, task_ramp (--x, --y), or random standing starts (--starts) — and write
+    /// sweep.csv and the stability map (stability_map.svg, .png).
     Sweep(sweep::SweepArgs),
     /// Measure a scenario's robustness: the largest push at the trunk survived forwards and
     /// backwards, the controller rates that walk, the share of random standing starts that

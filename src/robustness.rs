@@ -285,7 +285,7 @@ fn largest_survived(survives: impl Fn(f64) -> bool) -> Option<f64> {
 /// `samples` standing starts drawn uniformly (pelvis x −0.1…0.2 m, height 0.80…0.95 of the leg,
 /// trunk −0.3…0.3 rad, swing ankle x −0.3…0.3 m; splitmix64 of `seed`), kept when the legs can
 /// reach and the centre of mass lies inside the footprint.
-fn random_starts(base: &Scenario, samples: usize, seed: u64) -> Vec<[f64; 4]> {
+pub(crate) fn random_starts(base: &Scenario, samples: usize, seed: u64) -> Vec<[f64; 4]> {
     let model = base.model;
     let p = model.parameters();
     let mut state = seed ^ 0x9E37_79B9_7F4A_7C15;

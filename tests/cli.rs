@@ -182,6 +182,48 @@ fn sweep_over_rate_and_push_writes_their_map() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// `biped sweep --starts N --seed S`: the base experiment from random standing starts, one row
+/// each with its four values, the same rows for the same seed, the scatter map written.
+#[test]
+fn sweep_over_random_starts_writes_a_row_per_start() {
+    let dir = std::env::temp_dir().join(format!("biped-sweep-starts-{}", std::process::id()));
+    let run = |seed: &str| {
+        let (ok, out, err) = biped(&[
+            "sweep",
+            "--starts",
+            "6",
+            "--seed",
+            seed,
+            "--out",
+            dir.to_str().unwrap(),
+        ]);
+        assert!(ok, "{err}");
+        (out, std::fs::read_to_string(dir.join("sweep.csv")).unwrap())
+    };
+    let (out, csv) = run("3");
+    let rows: Vec<&str> = csv.lines().collect();
+    assert!(
+        rows[0].starts_with("pelvis_x_m,pelvis_y_m,trunk_rad,swing_x_m,outcome,"),
+        "{}",
+        rows[0]
+    );
+    // the starts with the centre of mass in the footprint, at most the six drawn
+    assert!(rows.len() >= 2 && rows.len() <= 7, "{csv}");
+    assert!(out.contains(&format!("{} runs", rows.len() - 1)), "{out}");
+    for r in &rows[1..] {
+        let v: Vec<f64> = r.split(',').take(4).map(|x| x.parse().unwrap()).collect();
+        assert!(
+            (-0.1..=0.2).contains(&v[0]) && (-0.3..=0.3).contains(&v[3]),
+            "{r}"
+        );
+    }
+    assert_eq!(run("3").1, csv, "a seed repeats");
+    assert_ne!(run("4").1, csv, "another seed draws other starts");
+    let svg = std::fs::read_to_string(dir.join("stability_map.svg")).unwrap();
+    assert!(svg.contains("Random standing starts") && svg.contains("swing ankle x"));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 #[test]
 fn the_default_scenario_printed_is_a_valid_scenario() {
     let (ok, out, _) = biped(&["scenario", "--print-default"]);

@@ -119,7 +119,15 @@ fn draw<DB: DrawingBackend>(
             )
             .map_err(err)?;
     }
-    // the legend, beside the map
+    draw_legend(&legend, &counts, paper)
+}
+
+/// The legend of `counts` (per [`CATEGORIES`]) in `legend`, and the paper's points if `paper`.
+fn draw_legend<DB: DrawingBackend>(
+    legend: &DrawingArea<DB, Shift>,
+    counts: &[usize; CATEGORIES.len()],
+    paper: bool,
+) -> Result<(), String> {
     let font = ("sans-serif", 18).into_font();
     let mut y = 90;
     for (k, (name, colour)) in CATEGORIES.iter().enumerate() {
@@ -148,4 +156,62 @@ fn draw<DB: DrawingBackend>(
             .map_err(err)?;
     }
     Ok(())
+}
+
+/// Writes stability_map.svg and stability_map.png of runs placed at their own (x, y) — the
+/// random standing starts of `biped sweep --starts`, swing ankle x × pelvis x — titled `title`.
+pub fn write_scatter(runs: &[SweepRun], title: &str, dir: &Path) -> Result<Vec<PathBuf>, CliError> {
+    register_font();
+    Ok(both!(dir, "stability_map", (1300, 800), |root| {
+        draw_scatter(&root, runs, title)
+    }))
+}
+
+fn draw_scatter<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    runs: &[SweepRun],
+    title: &str,
+) -> Result<(), String> {
+    root.fill(&WHITE).map_err(err)?;
+    let (area, legend) = root.split_horizontally(1000);
+    let range = |f: fn(&SweepRun) -> f64| {
+        let (lo, hi) = runs
+            .iter()
+            .map(f)
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+                (a.min(v), b.max(v))
+            });
+        if lo.is_finite() {
+            let pad = 0.05 * (hi - lo) + 0.01;
+            (lo - pad)..(hi + pad)
+        } else {
+            -1.0..1.0
+        }
+    };
+    let mut chart = ChartBuilder::on(&area)
+        .caption(title, ("sans-serif", 24))
+        .margin(20)
+        .x_label_area_size(50)
+        .y_label_area_size(70)
+        .build_cartesian_2d(range(|r| r.x), range(|r| r.y))
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .x_desc("swing ankle x at the start (m, relative to the stance ankle)")
+        .y_desc("pelvis x at the start (m)")
+        .label_style(("sans-serif", 18))
+        .light_line_style(RGBColor(240, 240, 240))
+        .draw()
+        .map_err(err)?;
+    let mut counts = [0usize; CATEGORIES.len()];
+    let dots: Vec<_> = runs
+        .iter()
+        .map(|r| {
+            let k = entry(&r.category());
+            counts[k] += 1;
+            Circle::new((r.x, r.y), 7, CATEGORIES[k].1.filled())
+        })
+        .collect();
+    chart.draw_series(dots).map_err(err)?;
+    draw_legend(&legend, &counts, false)
 }

@@ -52,6 +52,14 @@ pub struct SweepArgs {
     /// When a push of the push axis starts, s.
     #[arg(long, default_value_t = 3.5)]
     push_at: f64,
+    /// Instead of a grid: N random standing starts of the base experiment (pelvis x −0.1…0.2 m,
+    /// height 0.80…0.95 of the leg, trunk −0.3…0.3 rad, swing ankle x −0.3…0.3 m; those with the
+    /// centre of mass in the footprint are run), mapped as swing ankle x × pelvis x.
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=10_000))]
+    starts: Option<u32>,
+    /// Seed of the random starts.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
     /// Duration of the walking phase, s; then the stop phase.
     #[arg(long, default_value_t = 5.0)]
     walk: f64,
@@ -109,6 +117,9 @@ pub struct SweepRun {
     /// The walking phase's commanded speed, m/s (the base scenario's first phase's unless an
     /// axis sets it).
     pub speed: f64,
+    /// The values that define the run, sweep.csv's first columns (the y and the x axis', or a
+    /// random start's four).
+    pub values: Vec<f64>,
     /// The outcome.
     pub outcome: SweepOutcome,
 }
@@ -126,6 +137,15 @@ pub enum SweepOutcome {
 }
 
 impl SweepRun {
+    /// The defining values as CSV fields.
+    fn leading(&self) -> String {
+        self.values
+            .iter()
+            .map(|v| v.to_string())
+            .collect::<Vec<_>>()
+            .join(",")
+    }
+
     /// The map's category: "walks", "walks, off speed", "walks, knee past straight",
     /// "refused", or for a fall "falls: " and the fall's kind ("tipping", "collapse",
     /// "lift-off", …).
@@ -289,8 +309,53 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
             });
         }
     }
+    let (text, file) = prepared_base(args)?;
+    if let Some(n) = args.starts {
+        return run_starts(args, &text, &file, n);
+    }
+    crate::create_folder(&args.out)?;
+    let grid: Vec<(f64, f64)> = y
+        .values
+        .iter()
+        .flat_map(|&b| x.values.iter().map(move |&a| (a, b)))
+        .collect();
+    let base_speed = Scenario::from_toml(&text, &file)?.phases[0].task.speed;
+    let bar = crate::walk::progress_bar_of(grid.len() as u64);
+    let timing = (args.walk, args.stop, args.push_at);
+    let runs: Vec<SweepRun> = grid
+        .par_iter()
+        .map(|&(xv, yv)| {
+            let values = [(x.axis, xv), (y.axis, yv)];
+            let speed = values
+                .iter()
+                .find(|(a, _)| *a == Axis::Speed)
+                .map_or(base_speed, |(_, v)| *v);
+            let outcome = outcome(derived(&text, &file, &values, timing));
+            if let Some(b) = &bar {
+                b.inc(1);
+            }
+            SweepRun {
+                x: xv,
+                y: yv,
+                speed,
+                values: vec![yv, xv],
+                outcome,
+            }
+        })
+        .collect();
+    if let Some(b) = &bar {
+        b.finish_and_clear();
+    }
+    let csv = write_table(&args.out, &runs, &[y.axis.column(), x.axis.column()])?;
+    let files = output::map::write(&runs, &x, &y, &args.out)?;
+    report(&runs, &csv, &files);
+    Ok(())
+}
+
+/// The base scenario's text (the file, or the bundled paper.toml) with `--task-ramp` written
+/// in, checked as a scenario (its errors name its file and field, or the flag).
+fn prepared_base(args: &SweepArgs) -> Result<(String, PathBuf), CliError> {
     let (text, file) = base_scenario(args.scenario.as_ref())?;
-    // the base itself must be valid: its errors name its file and field (or the flag)
     let overrides = simulation::Overrides {
         task_ramp: args.task_ramp,
         ..simulation::Overrides::default()
@@ -312,51 +377,88 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
             })?
         }
     };
+    Ok((text, file))
+}
+
+/// `--starts N`: the base experiment from N random standing starts (those with the centre of
+/// mass in the footprint), on all cores; sweep.csv with each start's four values first and the
+/// map as swing ankle x × pelvis x.
+fn run_starts(args: &SweepArgs, text: &str, file: &Path, n: u32) -> Result<(), CliError> {
+    let base = Scenario::from_toml(text, file)?;
+    let starts = crate::robustness::random_starts(&base, n as usize, args.seed);
     crate::create_folder(&args.out)?;
-    let grid: Vec<(f64, f64)> = y
-        .values
-        .iter()
-        .flat_map(|&b| x.values.iter().map(move |&a| (a, b)))
-        .collect();
-    let base_speed = Scenario::from_toml(&text, &file)?.phases[0].task.speed;
-    let bar = crate::walk::progress_bar_of(grid.len() as u64);
-    let timing = (args.walk, args.stop, args.push_at);
-    let runs: Vec<SweepRun> = grid
+    let bar = crate::walk::progress_bar_of(starts.len() as u64);
+    let runs: Vec<SweepRun> = starts
         .par_iter()
-        .map(|&(xv, yv)| {
-            let values = [(x.axis, xv), (y.axis, yv)];
-            let speed = values
-                .iter()
-                .find(|(a, _)| *a == Axis::Speed)
-                .map_or(base_speed, |(_, v)| *v);
-            let outcome = match derived(&text, &file, &values, timing) {
-                Err(reason) => SweepOutcome::Refused { reason },
-                Ok(scenario) => {
-                    let mut stats = Statistics::new(&scenario);
-                    let run = simulate(&scenario, &mut stats);
-                    SweepOutcome::Ran(Box::new(Summary::new(&scenario, &run, &stats)))
-                }
-            };
+        .map(|start| {
+            let scenario = starting(text, file, start);
             if let Some(b) = &bar {
                 b.inc(1);
             }
             SweepRun {
-                x: xv,
-                y: yv,
-                speed,
-                outcome,
+                x: start[3],
+                y: start[0],
+                speed: base.phases[0].task.speed,
+                values: start.to_vec(),
+                outcome: outcome(scenario),
             }
         })
         .collect();
     if let Some(b) = &bar {
         b.finish_and_clear();
     }
-    let csv = args.out.join("sweep.csv");
-    std::fs::write(&csv, table(&runs, [x.axis, y.axis])).map_err(|e| CliError::Write {
+    let csv = write_table(
+        &args.out,
+        &runs,
+        &["pelvis_x_m", "pelvis_y_m", "trunk_rad", "swing_x_m"],
+    )?;
+    let title = format!(
+        "Random standing starts ({} of {n} with the CM in the footprint, seed {})",
+        starts.len(),
+        args.seed
+    );
+    let files = output::map::write_scatter(&runs, &title, &args.out)?;
+    report(&runs, &csv, &files);
+    Ok(())
+}
+
+/// The base scenario `text` starting from `start` = [pelvis x, pelvis y, trunk, swing ankle x].
+fn starting(text: &str, file: &Path, start: &[f64; 4]) -> Result<Scenario, String> {
+    let mut doc: toml::Table = text.parse().map_err(|e| format!("{e}"))?;
+    let initial: toml::Table = ["pelvis_x", "pelvis_y", "trunk", "swing_x"]
+        .iter()
+        .zip(start)
+        .map(|(k, v)| (k.to_string(), toml::Value::from(*v)))
+        .collect();
+    doc.insert("initial".into(), toml::Value::Table(initial));
+    let text = toml::to_string(&doc).map_err(|e| e.to_string())?;
+    Scenario::from_toml(&text, file).map_err(|e| e.to_string())
+}
+
+/// The run of one scenario (or the check's refusal).
+fn outcome(scenario: Result<Scenario, String>) -> SweepOutcome {
+    match scenario {
+        Err(reason) => SweepOutcome::Refused { reason },
+        Ok(scenario) => {
+            let mut stats = Statistics::new(&scenario);
+            let run = simulate(&scenario, &mut stats);
+            SweepOutcome::Ran(Box::new(Summary::new(&scenario, &run, &stats)))
+        }
+    }
+}
+
+/// Writes sweep.csv (first columns `leading`) into `out`; its path.
+fn write_table(out: &Path, runs: &[SweepRun], leading: &[&str]) -> Result<PathBuf, CliError> {
+    let csv = out.join("sweep.csv");
+    std::fs::write(&csv, table(runs, leading)).map_err(|e| CliError::Write {
         path: csv.clone(),
         message: e.to_string(),
     })?;
-    let files = output::map::write(&runs, &x, &y, &args.out)?;
+    Ok(csv)
+}
+
+/// The counts of the outcomes and the files written, to stdout.
+fn report(runs: &[SweepRun], csv: &Path, files: &[PathBuf]) {
     let count = |class: &str| runs.iter().filter(|r| r.class() == class).count();
     crate::say(&format!(
         "{} runs: {} walk, {} walk off the commanded speed, {} walk with a knee past straight, \
@@ -374,22 +476,20 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
             .collect::<Vec<_>>()
             .join(", ")
     ));
-    Ok(())
 }
 
-/// sweep.csv: one row per run, the y and the x axis' values first.
-fn table(runs: &[SweepRun], [x, y]: [Axis; 2]) -> String {
+/// sweep.csv: one row per run, its defining values (columns `leading`) first.
+fn table(runs: &[SweepRun], leading: &[&str]) -> String {
     let mut s = format!(
-        "{},{},outcome,fall,fall_t_s,mean_pelvis_vx_mps,speed_error_mps,zmp_min_m,\
+        "{},outcome,fall,fall_t_s,mean_pelvis_vx_mps,speed_error_mps,zmp_min_m,\
          zmp_max_m,max_abs_torque_Nm,min_knee_offset_m,max_touch_down_speed_mps,reason\n",
-        y.column(),
-        x.column()
+        leading.join(",")
     );
     let num = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v}"));
     for r in runs {
         match &r.outcome {
             SweepOutcome::Refused { reason } => {
-                s += &format!("{},{},refused,,,,,,,,,,{}\n", r.y, r.x, quoted(reason));
+                s += &format!("{},refused,,,,,,,,,,{}\n", r.leading(), quoted(reason));
             }
             SweepOutcome::Ran(sum) => {
                 let walk = sum.phases.first();
@@ -407,9 +507,8 @@ fn table(runs: &[SweepRun], [x, y]: [Axis; 2]) -> String {
                     });
                 let knee = sum.limits.min_knee_offset[0].min(sum.limits.min_knee_offset[1]);
                 s += &format!(
-                    "{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
-                    r.y,
-                    r.x,
+                    "{},{},{},{},{},{},{},{},{},{},{},{}\n",
+                    r.leading(),
                     quoted(r.class()),
                     sum.fell.kind.unwrap_or(""),
                     num(sum.fell.t),

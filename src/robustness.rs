@@ -146,16 +146,9 @@ pub fn run(args: &RobustnessArgs) -> Result<(), CliError> {
     let rates: Vec<(f64, bool)> = [1000.0, 500.0, 250.0, 200.0, 100.0, 50.0]
         .par_iter()
         .map(|&rate| {
-            let barrier = base.controller.constraints.barrier_rate.min(0.5 * rate);
+            // substeps and barrier rate as validation asks, as `biped sweep --x rate=…` does
             let s = derived(&text, &file, |doc| {
-                doc.insert("rate".into(), rate.into());
-                doc.insert("substeps".into(), ((500.0 / rate).ceil() as i64).into());
-                let c = doc
-                    .entry("constraints")
-                    .or_insert_with(|| toml::Value::Table(toml::Table::new()));
-                if let Some(t) = c.as_table_mut() {
-                    t.insert("barrier_rate".into(), barrier.into());
-                }
+                crate::sweep::Axis::Rate.apply(doc, rate, args.push_at)
             });
             (rate, s.is_some_and(|s| walks(&s)))
         })
@@ -163,17 +156,9 @@ pub fn run(args: &RobustnessArgs) -> Result<(), CliError> {
     let starts = random_starts(&base, args.samples as usize, args.seed);
     let endings: Vec<Option<String>> = starts
         .par_iter()
-        .map(|&[px, py, trunk, swing]| {
-            derived(&text, &file, |doc| {
-                let initial = table(&[
-                    ("pelvis_x", px.into()),
-                    ("pelvis_y", py.into()),
-                    ("trunk", trunk.into()),
-                    ("swing_x", swing.into()),
-                ]);
-                doc.insert("initial".into(), initial);
-            })
-            .map_or(Some("refused by the scenario check".into()), |s| ending(&s))
+        .map(|start| {
+            crate::sweep::starting(&text, &file, start)
+                .map_or(Some("refused by the scenario check".into()), |s| ending(&s))
         })
         .collect();
     let sensed = |key: &str, v: toml::Value| {

@@ -423,7 +423,7 @@ fn run_starts(args: &SweepArgs, text: &str, file: &Path, n: u32) -> Result<(), C
 }
 
 /// The base scenario `text` starting from `start` = [pelvis x, pelvis y, trunk, swing ankle x].
-fn starting(text: &str, file: &Path, start: &[f64; 4]) -> Result<Scenario, String> {
+pub(crate) fn starting(text: &str, file: &Path, start: &[f64; 4]) -> Result<Scenario, String> {
     let mut doc: toml::Table = text.parse().map_err(|e| format!("{e}"))?;
     let initial: toml::Table = ["pelvis_x", "pelvis_y", "trunk", "swing_x"]
         .iter()

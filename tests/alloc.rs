@@ -28,6 +28,53 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static GLOBAL: Counting = Counting;
 
+/// The capture rule between ticks allocates nothing either: the walk pushed 20 N s forwards
+/// (capture steps taken) replayed through a fresh controller, the rule and the tick counted,
+/// reproduces the recorded torques.
+#[test]
+fn the_capture_rule_allocates_nothing() {
+    use controller::Controller;
+    use simulation::{Recorded, Scenario, simulate};
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/paper.toml");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let push = "[[push]]\nstart = 3.5\nduration = 0.1\nforce = [200.0, 0.0]";
+    let scenario = Scenario::from_toml(&format!("{text}\n{push}\n"), &path).unwrap();
+    let mut run = Recorded::all();
+    simulate(&scenario, &mut run);
+    assert!(
+        run.records.iter().any(|r| r.capture_step),
+        "no capture step"
+    );
+    let mut controller = Controller::new(
+        scenario.model,
+        scenario.controller,
+        scenario.task_at(0.0),
+        0.0,
+    );
+    let mut step = 0;
+    for r in &run.records {
+        while step < r.step {
+            controller.set_task(scenario.task_at(r.t));
+            controller.begin_step(r.t);
+            step += 1;
+        }
+        controller.set_task(scenario.task_at(r.t));
+        let before = ALLOCATIONS.with(Cell::get);
+        controller.replan_capture(r.t, &r.q, &r.w);
+        let tick = controller.tick(r.t, &r.q, &r.w);
+        let after = ALLOCATIONS.with(Cell::get);
+        assert_eq!(
+            after, before,
+            "the rule or the tick at t = {} allocated",
+            r.t
+        );
+        assert_eq!(controller.plan().capture, r.capture_step, "t = {}", r.t);
+        for j in 0..6 {
+            assert!((tick.torques[j] - r.torques[j]).abs() < 1e-9 * (1.0 + r.torques[j].abs()));
+        }
+    }
+}
+
 #[test]
 fn the_control_tick_allocates_nothing() {
     use controller::Controller;

@@ -158,8 +158,12 @@ fn sweep_over_rate_and_push_writes_their_map() {
             .unwrap_or_else(|| panic!("no row {push}, {rate}: {csv}"))
             .to_string()
     };
-    // the experiment itself walks at both rates; 50 N s forwards tips it over
-    assert!(row("20", "1000").contains(",falls,"), "{csv}");
+    // the experiment itself walks at both rates; 20 N s forwards it walks on after a capture
+    // step (its mean speed then more than 3 % off), 50 N s tips it over
+    assert!(
+        row("20", "1000").contains(",\"walks, off speed\","),
+        "{csv}"
+    );
     assert!(row("50", "1000").contains(",falls,tipping,"), "{csv}");
     assert!(row("-10", "1000").contains(",walks,"), "{csv}");
     assert!(row("-10", "500").contains(",walks,"), "{csv}");

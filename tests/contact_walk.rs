@@ -57,7 +57,7 @@ fn settled_steps(rec: &[Record], phase: usize) -> impl Iterator<Item = &Record> 
 /// and 2 mm (measured 9.9 mrad, 1.6 mm). Not the "≤ 0.5° and ≤ 1 mm in every step":
 /// the fast steps exceed it, the landing foot settles onto the floor for a few ms after a
 /// touch-down (up to 21 mrad, measured) and the stop step slides 2.0 mm — bounded here at 25
-/// mrad and 3 mm over the whole run (README, "Two plants").
+/// mrad and 3 mm over the whole run (README, "Two plants"). After the stop it stands at rest.
 #[test]
 fn the_experiment_walks_on_the_contact_plant() {
     let s = contact_scenario(&[]);
@@ -115,6 +115,17 @@ fn the_experiment_walks_on_the_contact_plant() {
         assert!(r.feet.foot_angle.abs() < 0.025, "t = {}", r.t);
         assert!(r.feet.slip < 3e-3, "t = {}: slid {} m", r.t, r.feet.slip);
     }
+    // at rest after the stop (sec. 6): the centre of pressure of the floor forces under the
+    // centre of mass, ω = 0 — measured 4.6e-10 m and 1.3e-7 rad/s (a capture step at the stop,
+    // then standing, eq. (5) aimed 0.1 s ahead; without the capture step the biped topples
+    // forwards over its toe from 12 s)
+    let last = rec.last().unwrap();
+    let rate = last.w.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    assert!(
+        (last.zmp_x - last.cm[0]).abs() < 1e-6 && rate < 1e-5,
+        "at the end CoP − CM {} m, max |ω| {rate} rad/s",
+        last.zmp_x - last.cm[0]
+    );
 }
 
 /// While it swings — in a walking step, from the first tick it leaves the floor to its
@@ -145,8 +156,9 @@ fn the_swinging_foot_stays_on_top_of_the_floor() {
 }
 
 /// The paper's scenario (4 mm ZMP margin) on the contact plant ends in a physical fall, not in
-/// numbers: the foot rolls over its heel at about 6.9 s, and the run says so with the variant
-/// and its angle.
+/// numbers: the stance foot gives way — it slides 2 cm at 5.9 s in the first 0.8 m steps
+/// (measured; before the contact plant planned each step with its start's task it rolled over
+/// its heel at 6.9 s) — and the run says so with the variant and its size.
 #[test]
 fn the_papers_margin_tips_the_foot_on_the_compliant_floor() {
     let s = contact_scenario(&[("zmp_margin = 0.03", "zmp_margin = 0.004")]);
@@ -155,7 +167,8 @@ fn the_papers_margin_tips_the_foot_on_the_compliant_floor() {
         panic!("walked: {:?}", run.outcome)
     };
     assert!(
-        matches!(fall, Fall::FootTipped { angle, .. } if angle.abs() > 0.1),
+        matches!(fall, Fall::FootTipped { angle, .. } if angle.abs() > 0.1)
+            || matches!(fall, Fall::FootSlipped { slip } if slip > 0.02),
         "{fall}"
     );
     assert!((4.0..10.0).contains(&t), "fell at {t}");

@@ -1,6 +1,6 @@
-//! Property tests: the control tick (walking, and along a reference) on random finite states
-//! and task parameters never panics, and on physically meaningful states it always returns
-//! finite torques.
+//! Property tests: the control tick (walking, and along a reference) and the capture rule on
+//! random finite states and task parameters never panic, and on physically meaningful states
+//! the torques are always finite.
 
 use controller::Projection;
 use controller::TaskParameters;
@@ -52,6 +52,43 @@ proptest! {
         let config = ControllerConfig { projection: op, ..ControllerConfig::default() };
         let c = Controller::new(models::ALL[0], config, task, 0.0);
         let _ = c.tick(t, &q, &w);
+    }
+
+    /// The capture rule (controller::CaptureStep) on any finite state, at any time, in a stop
+    /// or a walking step, ticks on: no panic, and on meaningful states the plan stays finite
+    /// and the tick's torques too.
+    #[test]
+    fn the_capture_rule_never_panics_and_keeps_the_plan_finite(
+        q in prop::array::uniform6(-1e6f64..1e6),
+        w in prop::array::uniform6(-1e100f64..1e100),
+        near in prop::array::uniform6(-3.2f64..3.2),
+        rates in prop::array::uniform6(-30.0f64..30.0),
+        t in 0.0f64..3.0,
+        step in prop_oneof![Just(0.0), 0.1f64..0.9],
+    ) {
+        let config = ControllerConfig {
+            projection: Projection::Constrained,
+            capture: Some(controller::CaptureStep::default()),
+            ..ControllerConfig::default()
+        };
+        let task = TaskParameters { step_size: step, speed: 0.4, pelvis_height: 0.9, swing_height: 0.02 };
+        let mut c = Controller::new(models::ALL[0], config, task, 0.0);
+        c.replan_capture(t, &q, &w);
+        let _ = c.tick(t, &q, &w);
+        let mut c = Controller::new(models::ALL[0], config, task, 0.0);
+        // a few ticks through the step and into the next, the memory filled
+        for k in 0..40 {
+            let tk = t + 0.05 * k as f64;
+            if c.step_due(tk) {
+                c.begin_step(tk);
+            }
+            c.replan_capture(tk, &near, &rates);
+            let plan = c.plan();
+            prop_assert!(plan.targets.position.iter().all(|x| x.is_finite()), "{plan:?}");
+            prop_assert!(plan.end.is_finite() && plan.end >= plan.start, "{plan:?}");
+            let tick = c.tick(tk, &near, &rates);
+            prop_assert!(tick.torques.iter().all(|x| x.is_finite()), "{:?}", tick.torques);
+        }
     }
 
     /// The tick along a reference: finite torques on meaningful states and references

@@ -79,14 +79,24 @@ fn a_push_changes_the_momentum_by_its_impulse() {
     }
 }
 
-/// The walk at 0.4 m/s pushed at the trunk for 0.1 s in mid-step (t = 3.5 s) survives 10 N s
-/// forwards and 20 N s backwards on both plants (measured limits: forwards 14.8 N s on the
-/// rigid foot, 10.6 on the contact plant; backwards 33.5 and 24.8 N s; `biped robustness`), and 20 N s forwards
-/// ends in a physical fall.
+/// The walk at 0.4 m/s pushed at the trunk for 0.1 s in mid-step (t = 3.5 s) survives 20 N s
+/// both ways on both plants (a capture step lengthens or shortens the step) and ends in a
+/// physical fall beyond (measured limits, `biped robustness`: forwards 31.0 N s on the rigid
+/// foot, 21.1 on the contact plant; backwards 68.8 and 33.9 N s): 40 and 30 N s forwards.
 #[test]
 fn the_walk_survives_a_measured_push_and_falls_physically_beyond() {
-    for file in ["scenarios/paper.toml", "scenarios/contact.toml"] {
-        for (force, survives) in [(100.0, true), (-200.0, true), (200.0, false)] {
+    let cases: [(&str, &[(f64, bool)]); 2] = [
+        (
+            "scenarios/paper.toml",
+            &[(100.0, true), (-200.0, true), (200.0, true), (400.0, false)],
+        ),
+        (
+            "scenarios/contact.toml",
+            &[(100.0, true), (-200.0, true), (200.0, true), (300.0, false)],
+        ),
+    ];
+    for (file, pushes) in cases {
+        for &(force, survives) in pushes {
             let push = format!("start = 3.5\nduration = 0.1\nforce = [{force:.1}, 0.0]");
             let (outcome, _) = run(&with_push(file, &push).unwrap());
             match (survives, outcome) {

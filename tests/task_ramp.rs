@@ -19,7 +19,12 @@ fn scenario(ramp: f64) -> Scenario {
         &text[rest..]
     )
     .replace("duration = 13.0", "duration = 18.0")
-    .replace("task_ramp = 0.0 ", &format!("task_ramp = {ramp} "));
+    .replace("task_ramp = 0.0 ", &format!("task_ramp = {ramp} "))
+    // the paper's rules: without the ramp, no capture step either
+    .replace(
+        "capture_step = true ",
+        &format!("capture_step = {} ", ramp > 0.0),
+    );
     Scenario::from_toml(&text, std::path::Path::new("ramp.toml")).unwrap()
 }
 

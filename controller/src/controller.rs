@@ -11,6 +11,7 @@
 //! [`Controller::set_task`] — so task parameters may change at any moment and take effect at the
 //! next step.
 
+use crate::blocks::capture_step::{CaptureState, CaptureStep, GaitMemory};
 use crate::blocks::constraints::{
     ConstrainedControl, ConstraintConfig, ConstraintInputs, ConstraintSet, constrained_ctrl,
 };
@@ -25,6 +26,9 @@ use crate::blocks::nonlinear_ctrl::{Projection, ZmpControl, nonlinear_ctrl};
 use crate::blocks::task_change::TaskChange;
 use crate::blocks::tracking::{TaskSample, tracking_law};
 use crate::model::{BipedModel, DOF, TickTerms, Trig, zmp};
+
+/// The capture rule waits this long after a step begins, s ([`Controller::replan_capture`]).
+pub const CAPTURE_SETTLE: f64 = 0.05;
 
 /// Settings of the controller.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -49,6 +53,15 @@ pub struct ControllerConfig {
     /// that the drift while this tick's torque is held stays inside (off: the fixed margin
     /// only, the paper's check).
     pub drift_guard: bool,
+    /// Step instead of stopping when the centre of mass cannot come to rest over the stance
+    /// foot ([`CaptureStep`], applied by [`Controller::replan_capture`]; `None`: the paper's
+    /// stop).
+    pub capture: Option<CaptureStep>,
+    /// The time to go of eq. (5) while the biped stands, s (the paper: 0, the time to the
+    /// planned end of the last step, floored at `dt_min`, so that the targets are held with
+    /// eq. (5)'s stiffest law, 6/dt_min² = 60 000 /s²; such gains turn a floor's compliance into
+    /// chatter).
+    pub standing_horizon: f64,
 }
 
 impl Default for ControllerConfig {
@@ -62,6 +75,8 @@ impl Default for ControllerConfig {
             constraints: ConstraintConfig::default(),
             task_change: TaskChange::Immediate,
             drift_guard: false,
+            capture: None,
+            standing_horizon: 0.0,
         }
     }
 }
@@ -82,6 +97,12 @@ pub struct StepPlan {
     /// Whether the biped stands: the step size was 0 twice in a row; the targets are held and
     /// no more steps begin.
     pub standing: bool,
+    /// Whether this is a capture step ([`CaptureStep`]): its swing-foot target follows the
+    /// measured capture point.
+    pub capture: bool,
+    /// Whether the capture step replaced a stop (or standing); else it moves a walking step's
+    /// foot.
+    pub start_stopped: bool,
 }
 
 /// What one tick computed.
@@ -121,6 +142,8 @@ pub struct Controller<'m, M: BipedModel + ?Sized> {
     last_active: core::cell::Cell<u32>,
     /// The last tick's ω̇* and its ZMP x (m), for the drift guard; none after a leg exchange.
     last_zmp: core::cell::Cell<Option<([f64; DOF], f64)>>,
+    /// The capture point over the last step and this one ([`CaptureStep`] while walking).
+    gait: GaitMemory,
 }
 
 impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
@@ -141,11 +164,14 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
                 },
                 targets: geometric_parameters(&task, 0.0, 1.0),
                 standing: false,
+                capture: false,
+                start_stopped: false,
             },
             next_task: task,
             constraints: ConstraintSet::new(&config.constraints, model.parameters()),
             last_active: core::cell::Cell::new(0),
             last_zmp: core::cell::Cell::new(None),
+            gait: GaitMemory::default(),
         };
         c.plan_step(t, 0, false);
         c
@@ -186,7 +212,93 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
         // the legs were relabelled: the last tick's accelerations mean other joints now
         self.last_zmp.set(None);
         let stopped = self.plan.task.step_size == 0.0;
+        let whole = !self.plan.capture;
         self.plan_step(t, self.plan.index + 1, stopped);
+        let p = &self.plan;
+        self.gait.begin(p.task.step_size, p.end - p.start, whole);
+    }
+
+    /// The capture rule of [`ControllerConfig::capture`] ([`CaptureStep`]), applied to the
+    /// measured joint angles `q` (rad) and rates `w` (rad/s) at `t` (s): a step of size 0 (a
+    /// stop, or standing) whose centre of mass cannot come to rest over the stance foot (its
+    /// capture point outside the footprint's safe interval) becomes a capture step from `t`;
+    /// a walking step whose capture point has left the last like step's by more than the ZMP
+    /// can take back has its foot moved. Not in a step's first [`CAPTURE_SETTLE`] s (a
+    /// landing foot's impact makes the measured rates of the new stance frame meaningless for
+    /// a few ms), nor in its last (the foot lands where it is aimed); during a capture step
+    /// its aim follows the state. Call it every tick before [`Self::tick`]; it evaluates the
+    /// centre of mass when the rule is on. Allocation-free.
+    pub fn replan_capture(&mut self, t: f64, q: &[f64; DOF], w: &[f64; DOF]) {
+        let Some(rule) = self.config.capture else {
+            return;
+        };
+        let plan = self.plan;
+        let left = plan.end - t;
+        let stop = plan.task.step_size == 0.0 || plan.capture && plan.start_stopped;
+        if t < plan.start + CAPTURE_SETTLE && !plan.capture
+            || !plan.standing && left < CAPTURE_SETTLE
+            || !stop && !rule.while_walking
+        {
+            return; // just landed, about to land (where it is aimed), or the paper's walk
+        }
+        let state = self.capture_state(q, w);
+        let margin = self.config.zmp_margin;
+        let p = self.model.parameters();
+        let safe = [p.footprint_min + margin, p.footprint_max - margin];
+        if !stop {
+            let xi = state.capture_point().unwrap_or(f64::NAN);
+            let fraction = (t - plan.start) / (plan.end - plan.start);
+            let Some(deviation) = self.gait.deviation(fraction, xi) else {
+                return;
+            };
+            let planned = plan.task.step_size;
+            if let Some(step) = rule.walking(planned, deviation, &state, safe, left, plan.capture) {
+                self.plan.capture = true;
+                self.plan.targets.position[3] = step;
+                self.plan.targets.swing_height = rule.swing_height.max(plan.targets.swing_height);
+            }
+            return;
+        }
+        let outside = !state
+            .capture_point()
+            .is_some_and(|xi| safe[0] <= xi && xi <= safe[1]);
+        if !(plan.capture || outside) {
+            return;
+        }
+        let duration = if plan.capture {
+            left
+        } else if plan.standing {
+            rule.duration
+        } else {
+            left.max(0.5 * rule.duration)
+        };
+        let Some(mut targets) = rule.targets(&plan.targets, &state, safe, duration) else {
+            return;
+        };
+        if !self.plan.capture {
+            self.plan.start = t;
+            self.plan.end = t + duration;
+            self.plan.capture = true;
+            self.plan.start_stopped = true;
+            self.plan.standing = false;
+        }
+        // the step's whole duration (the next step's, if it stops, too)
+        targets.duration = self.plan.end - self.plan.start;
+        self.plan.targets = targets;
+        // a step of size ≠ 0: the next step is the stop again, not standing
+        self.plan.task.step_size = targets.position[3];
+    }
+
+    /// The centre of mass and pelvis of the measured state (q rad, ω rad/s), relative to O.
+    fn capture_state(&self, q: &[f64; DOF], w: &[f64; DOF]) -> CaptureState {
+        let trig = Trig::new(q);
+        let cm = self.model.centre_of_mass(&trig, w);
+        CaptureState {
+            cm: cm.position,
+            cm_velocity: cm.velocity,
+            pelvis: self.model.body_points(&trig)[1][0],
+            gravity: self.model.parameters().gravity,
+        }
     }
 
     fn plan_step(&mut self, t: f64, index: usize, previous_was_stop: bool) {
@@ -208,6 +320,8 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
             task,
             targets,
             standing,
+            capture: false,
+            start_stopped: false,
         };
     }
 
@@ -233,13 +347,18 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
         let task = forward_kinematics(terms, w);
         let mut task_acceleration = [0.0; DOF];
         let mut rhs = [0.0; DOF];
-        let end = Horizon::new(self.plan.end - t, self.config.dt_min);
+        let left = if self.plan.standing && self.config.standing_horizon > 0.0 {
+            self.config.standing_horizon
+        } else {
+            self.plan.end - t
+        };
+        let end = Horizon::new(left, self.config.dt_min);
         for i in 0..DOF {
             let (x1, v1, dt) = self
                 .plan
                 .targets
                 .target(i, t, self.plan.start, self.plan.end);
-            let horizon = if dt == self.plan.end - t {
+            let horizon = if dt == self.plan.end - t || self.plan.standing {
                 end
             } else {
                 Horizon::new(dt, self.config.dt_min)

@@ -74,7 +74,11 @@ pub fn header(tracking: bool) -> String {
             .iter()
             .map(|c| c.to_string()),
     );
-    h.extend(["zmp_requested", "deviation"].into_iter().map(String::from));
+    h.extend(
+        ["zmp_requested", "deviation", "capture_step"]
+            .into_iter()
+            .map(String::from),
+    );
     if tracking {
         for c in simulation::POSITION_COLUMNS
             .iter()
@@ -162,6 +166,7 @@ fn row(out: &mut impl Write, r: &Record) -> std::io::Result<()> {
     {
         write!(out, ",{v:.9}")?;
     }
+    write!(out, ",{}", r.capture_step as u8)?;
     if let Some(reference) = &r.reference {
         for v in reference.position.iter().chain(&reference.velocity) {
             write!(out, ",{v:.9}")?;

@@ -4,6 +4,7 @@
 //! [`inverse_dynamics`] (eq. 1) → robot; [`forward_kinematics`] closes the loop. Along an
 //! existing trajectory [`tracking`] takes the place of the geometric parameters and ctrl.
 
+pub(crate) mod capture_step;
 pub(crate) mod constraints;
 pub(crate) mod ctrl;
 pub(crate) mod forward_kinematics;

@@ -166,6 +166,8 @@ impl<'s> ContactSimulation<'s> {
     fn tick(&mut self, t: f64, last: bool, observer: &mut impl Observer) -> Result<(), Fall> {
         self.controller.set_task(self.scenario.task_at(t));
         let mut contact = self.plant.contact(&self.state);
+        let (q, w) = measured(&self.state);
+        self.controller.replan_capture(t, &q, &w);
         if self.landing(t, &contact) {
             self.exchange_legs(t, &contact);
             contact = self.plant.contact(&self.state);
@@ -332,7 +334,6 @@ impl<'s> ContactSimulation<'s> {
         let now = self.plant.contact(s);
         self.landed_at = [now.position[0][0], now.position[1][0]];
         self.swing_lifted = false;
-        self.phase = self.scenario.phase_at(t);
         // the gait keeps its clock: a foot that lands early (on a compliant floor the landing
         // foot touches the surface before the stance ankle's level) begins the next step at
         // the planned end, a late one when it lands
@@ -340,6 +341,10 @@ impl<'s> ContactSimulation<'s> {
             None => t.max(self.controller.plan().end),
             Some(_) => t,
         };
+        // the step is planned with the task (and phase) of its start, not of the landing's
+        // instant
+        self.phase = self.scenario.phase_at(start);
+        self.controller.set_task(self.scenario.task_at(start));
         self.controller.begin_step(start);
     }
 
@@ -373,6 +378,7 @@ impl<'s> ContactSimulation<'s> {
             step: self.controller.plan().index,
             phase: self.phase,
             planned_speed: self.controller.plan().task.speed,
+            capture_step: self.controller.plan().capture,
             stance: self.stance,
             stance_x: s.x[0],
             stance_since: self.run.touch_downs.last().map_or(0.0, |d| d.t),

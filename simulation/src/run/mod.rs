@@ -213,6 +213,8 @@ impl<'s> Simulation<'s> {
     /// fall checks, and (unless `last`) the plant integrated to the next tick.
     fn tick(&mut self, t: f64, last: bool, observer: &mut impl Observer) -> Result<(), Fall> {
         self.controller.set_task(self.scenario.task_at(t));
+        self.controller
+            .replan_capture(t, &self.state.q, &self.state.w);
         let due = match &self.scenario.tracking {
             // along a reference the stance changes when the reference's does
             Some(tracking) => tracking.reference.change_due(
@@ -406,6 +408,7 @@ impl<'s> Simulation<'s> {
             step: self.controller.plan().index,
             phase: self.phase,
             planned_speed: self.controller.plan().task.speed,
+            capture_step: self.controller.plan().capture,
             stance: self.stance,
             stance_x: self.stance_x,
             stance_since: self.run.touch_downs.last().map_or(0.0, |d| d.t),

@@ -15,6 +15,9 @@ pub struct Record {
     /// The walking speed this step was planned for, m/s: its phase's, or one on the way there
     /// under a task ramp ([`controller::TaskChange::Ramp`]); 0 for a stop.
     pub planned_speed: f64,
+    /// Whether this step is a capture step ([`controller::CaptureStep`]): its foot aimed at
+    /// the measured capture point, not the paper's rule.
+    pub capture_step: bool,
     /// Which foot stands: 0 the foot that stood first, 1 the other.
     pub stance: u8,
     /// Absolute floor x of the stance ankle, m.

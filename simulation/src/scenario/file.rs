@@ -17,6 +17,8 @@ pub(crate) struct ScenarioFile {
     pub trunk: Option<toml::Value>,
     pub task_ramp: Option<f64>,
     pub zmp_drift_guard: Option<bool>,
+    pub capture_step: Option<toml::Value>,
+    pub standing_horizon: Option<f64>,
     pub assume_no_tipping: Option<bool>,
     pub touch_down_speed: Option<f64>,
     pub touch_down_max_delay: Option<f64>,

@@ -4,8 +4,8 @@
 use std::path::Path;
 
 use controller::{
-    BipedModel, ConstraintConfig, ControllerConfig, DOF, Projection, TaskChange, TaskParameters,
-    TrunkRule, Weighting, models, standing_pose,
+    BipedModel, CaptureStep, ConstraintConfig, ControllerConfig, DOF, Projection, TaskChange,
+    TaskParameters, TrunkRule, Weighting, models, standing_pose,
 };
 
 use super::file::{
@@ -155,6 +155,14 @@ impl Check<'_> {
             trunk: self.trunk(raw.trunk.as_ref())?,
             constraints: self.constraints(raw.constraints.as_ref(), rate)?,
             drift_guard: raw.zmp_drift_guard.unwrap_or(false),
+            capture: self.capture_step(raw.capture_step.as_ref())?,
+            standing_horizon: self.number(
+                "standing_horizon",
+                raw.standing_horizon.unwrap_or(defaults.standing_horizon),
+                0.0,
+                10.0,
+                "must be a time in s between 0 (the paper's rule) and 10",
+            )?,
             task_change: match raw.task_ramp {
                 None => TaskChange::Immediate,
                 Some(0.0) => TaskChange::Immediate,
@@ -284,6 +292,67 @@ impl Check<'_> {
             floor_clearance: raw.floor_clearance.unwrap_or(d.floor_clearance),
             weighting,
         })
+    }
+
+    /// `capture_step`: `false` (the paper's stop), `true` (the defaults of [`CaptureStep`]) or
+    /// a table of `duration` (s), `max_step` (m), `swing_height` (m), `while_walking`, each
+    /// optional.
+    fn capture_step(
+        &self,
+        value: Option<&toml::Value>,
+    ) -> Result<Option<CaptureStep>, ScenarioError> {
+        let what = "must be false (the paper's stop), true, or a table of duration (s), max_step \
+                    (m), swing_height (m) and while_walking (true or false)";
+        let table = match value {
+            None | Some(toml::Value::Boolean(false)) => return Ok(None),
+            Some(toml::Value::Boolean(true)) => return Ok(Some(CaptureStep::default())),
+            Some(toml::Value::Table(t)) => t,
+            Some(other) => {
+                return Err(self.invalid("capture_step", other.to_string(), what.into()));
+            }
+        };
+        let mut rule = CaptureStep::default();
+        for (key, v) in table {
+            let field = format!("capture_step.{key}");
+            if key == "while_walking" {
+                rule.while_walking = v.as_bool().ok_or_else(|| {
+                    self.invalid(&field, v.to_string(), "must be true or false".into())
+                })?;
+                continue;
+            }
+            let (slot, lo, hi, unit) = match key.as_str() {
+                "duration" => (
+                    &mut rule.duration,
+                    0.05,
+                    2.0,
+                    "a time in s between 0.05 and 2",
+                ),
+                "max_step" => (
+                    &mut rule.max_step,
+                    0.01,
+                    1.5,
+                    "a length in m between 0.01 and 1.5",
+                ),
+                "swing_height" => (
+                    &mut rule.swing_height,
+                    0.0,
+                    0.2,
+                    "a height in m between 0 and 0.2",
+                ),
+                _ => {
+                    return Err(self.invalid(
+                        &field,
+                        v.to_string(),
+                        format!("unknown key; {what}"),
+                    ));
+                }
+            };
+            let Some(x) = v.as_float().or_else(|| v.as_integer().map(|i| i as f64)) else {
+                return Err(self.invalid(&field, v.to_string(), format!("must be {unit}")));
+            };
+            *slot = self.number(&field, x, lo, hi, &format!("must be {unit}"))?;
+        }
+        Ok(Some(rule))
     }
 
     fn trunk(&self, value: Option<&toml::Value>) -> Result<TrunkRule, ScenarioError> {

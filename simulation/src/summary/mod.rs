@@ -31,7 +31,8 @@ pub struct PhaseSummary {
     /// Steps walked with this phase's parameters.
     pub steps: usize,
     /// Mean pelvis vx over the whole steps after the first (settling) step that were planned
-    /// for the phase's speed (not on a task ramp toward it), m/s (null if none).
+    /// for the phase's speed (not on a task ramp toward it) and not capture steps, m/s (null
+    /// if none).
     pub mean_pelvis_vx: Option<f64>,
     /// Mean CM vx over the same steps, m/s.
     pub mean_cm_vx: Option<f64>,
@@ -45,6 +46,8 @@ pub struct PhaseSummary {
     pub vertical_min: f64,
     /// Fraction of ticks in which the projection acted.
     pub projection_active: f64,
+    /// Steps that became capture steps (the foot aimed at the capture point).
+    pub capture_steps: usize,
     /// Largest |T| per joint, N m.
     pub max_abs_torque: [f64; DOF],
 }
@@ -63,6 +66,7 @@ impl PhaseSummary {
             zmp_between: s.zmp_between,
             vertical_min: s.fy_min,
             projection_active: s.projected as f64 / s.records.max(1) as f64,
+            capture_steps: s.capture_steps,
             max_abs_torque: s.max_abs_torque,
         }
     }
@@ -253,10 +257,14 @@ impl Summary {
                 None => format!("phase {}: step {} m at {} m/s", p.phase, p.step, p.speed),
             };
             s += &format!(
-                "{label}, {} steps: mean vx pelvis {} CM {} m/s; \
+                "{label}, {} steps{}: mean vx pelvis {} CM {} m/s; \
                  {zmp} [{:.4}, {:.4}] m ([{:.4}, {:.4}] between {between}); projection active \
                  {:.1} %; max |T| {:.0} N m\n",
                 p.steps,
+                match p.capture_steps {
+                    0 => String::new(),
+                    n => format!(" ({n} capture steps)"),
+                },
                 f(p.mean_pelvis_vx),
                 f(p.mean_cm_vx),
                 p.zmp_min,

@@ -30,6 +30,8 @@ pub struct PhaseStatistics {
     pub records: usize,
     /// Records in which the projection acted.
     pub projected: usize,
+    /// Steps that became capture steps ([`controller::CaptureStep`]).
+    pub capture_steps: usize,
     /// Largest |T| per joint, N m.
     pub max_abs_torque: [f64; DOF],
 }
@@ -65,6 +67,8 @@ struct OpenStep {
     first_of_phase: bool,
     /// Whether the step was planned for its phase's speed (not one on a task ramp).
     at_speed: bool,
+    /// Whether the step became a capture step.
+    capture: bool,
     pelvis_vx: f64,
     cm_vx: f64,
     records: usize,
@@ -185,6 +189,13 @@ impl Statistics {
                 ..OpenStep::default()
             });
         }
+        let newly_captured = self
+            .open
+            .as_mut()
+            .is_some_and(|o| r.capture_step && !std::mem::replace(&mut o.capture, true));
+        if newly_captured {
+            self.phase_mut(r.phase).capture_steps += 1;
+        }
         if let Some(o) = &mut self.open {
             o.pelvis_vx += r.pelvis[2];
             o.cm_vx += r.cm[2];
@@ -193,9 +204,10 @@ impl Statistics {
     }
 
     /// A step that ended in a touch-down: its records count toward the phase's means unless it
-    /// was the phase's first (settling) step or planned for another speed (on a task ramp).
+    /// was the phase's first (settling) step, planned for another speed (on a task ramp) or a
+    /// capture step (a recovery, not the commanded gait).
     fn close(&mut self, done: OpenStep) {
-        if done.first_of_phase || !done.at_speed {
+        if done.first_of_phase || !done.at_speed || done.capture {
             return;
         }
         let p = self.phase_mut(done.phase);

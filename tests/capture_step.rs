@@ -1,0 +1,333 @@
+//! The capture step (`capture_step` in a scenario, controller::CaptureStep): the closed-form
+//! aim against an integrated pendulum, and the rule on the plants — judged by the plant's
+//! physics (its ZMP between ticks, the contact forces), not by the controller's plan.
+
+use std::path::Path;
+
+use controller::{CaptureState, CaptureStep, GAIT_SAMPLES, GaitMemory, GaitTargets};
+use simulation::{Outcome, Record, Recorded, Scenario, ScenarioError, simulate};
+
+mod common;
+
+/// `file` with its text edited by (find, replace) pairs and `extra` appended.
+fn scenario(file: &str, edits: &[(&str, &str)], extra: &str) -> Result<Scenario, ScenarioError> {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(file);
+    let mut text = std::fs::read_to_string(&path).unwrap();
+    for (find, replace) in edits {
+        assert!(text.contains(find), "{find:?} not in {file}");
+        text = text.replacen(find, replace, 1);
+    }
+    Scenario::from_toml(&format!("{text}\n{extra}\n"), &path)
+}
+
+fn run(s: &Scenario) -> (Outcome, Vec<Record>) {
+    let mut rec = Recorded::all();
+    let r = simulate(s, &mut rec);
+    (r.outcome, rec.records)
+}
+
+/// A push at the trunk from `start` for 0.1 s of `impulse` N s (+ forwards).
+fn push(start: f64, impulse: f64) -> String {
+    format!(
+        "[[push]]\nstart = {start}\nduration = 0.1\nforce = [{:.1}, 0.0]",
+        impulse / 0.1
+    )
+}
+
+/// The run's end is at rest in the paper's sense (sec. 6): the plant's ZMP (on the contact
+/// plant the centre of pressure of the floor forces) under the centre of mass and ω = 0.
+fn at_rest(rec: &[Record], what: &str) {
+    let last = rec.last().expect("records");
+    let rate = last.w.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    assert!(
+        (last.zmp_x - last.cm[0]).abs() < 1e-6 && rate < 1e-5,
+        "{what}: at {} s ZMP − CM {} m, max |ω| {rate} rad/s",
+        last.t,
+        last.zmp_x - last.cm[0]
+    );
+}
+
+fn capture_steps(rec: &[Record]) -> usize {
+    let mut steps: Vec<usize> = rec
+        .iter()
+        .filter(|r| r.capture_step)
+        .map(|r| r.step)
+        .collect();
+    steps.dedup();
+    steps.len()
+}
+
+/// The linear inverted pendulum ẍ = ω² (x − p), integrated by classical Runge–Kutta in
+/// 10 000 steps over `time` s, from (x, ẋ); returns ξ = x + ẋ/ω at the end.
+fn integrated_capture_point(x: f64, v: f64, omega: f64, p: f64, time: f64) -> f64 {
+    let n = 10_000;
+    let h = time / n as f64;
+    let f = |s: [f64; 2]| [s[1], omega * omega * (s[0] - p)];
+    let mut s = [x, v];
+    for _ in 0..n {
+        let k1 = f(s);
+        let k2 = f([s[0] + 0.5 * h * k1[0], s[1] + 0.5 * h * k1[1]]);
+        let k3 = f([s[0] + 0.5 * h * k2[0], s[1] + 0.5 * h * k2[1]]);
+        let k4 = f([s[0] + h * k3[0], s[1] + h * k3[1]]);
+        for i in 0..2 {
+            s[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+        }
+    }
+    s[0] + s[1] / omega
+}
+
+fn stop_targets() -> GaitTargets {
+    GaitTargets {
+        position: [0.0, 0.9, 0.1, 0.0, 0.0, 0.0],
+        velocity: [0.0; 6],
+        duration: 1.0,
+        swing_height: 0.0,
+    }
+}
+
+/// The aim of a capture step: the swing foot is placed so that the pendulum's ξ, with the
+/// ZMP held at the safe point nearest ξ for the time left, ends at the middle of the new
+/// footprint — checked against the pendulum integrated numerically, on random states; the
+/// stop's pelvis targets are kept and the swing clearance is the rule's. And the walking rule
+/// agrees with two pendulums integrated side by side (the gait's and one whose ξ is off by e,
+/// its ZMP moved by half the safe length against it): the foot moves by what remains of the
+/// deviation at touch-down, once that is more than a quarter of the safe length.
+#[test]
+fn the_capture_aim_matches_an_integrated_pendulum() {
+    let rule = CaptureStep {
+        max_step: 10.0,
+        ..CaptureStep::default()
+    };
+    let safe = [-0.046, 0.196];
+    let middle = 0.5 * (safe[0] + safe[1]);
+    let mut rng = common::Rng(7);
+    let (mut aimed, mut held, mut missed) = (0, 0, 0);
+    for _ in 0..300 {
+        let state = CaptureState {
+            cm: [rng.uniform(-0.3, 0.4), rng.uniform(0.7, 1.1)],
+            cm_velocity: [rng.uniform(-1.0, 1.5), rng.uniform(-0.1, 0.1)],
+            pelvis: 0.0,
+            gravity: 9.81,
+        };
+        let omega = (9.81 / state.cm[1]).sqrt();
+        let time = rng.uniform(0.05, 0.8);
+        let xi = state.capture_point().unwrap();
+        let p = xi.clamp(safe[0], safe[1]);
+        let end = integrated_capture_point(state.cm[0], state.cm_velocity[0], omega, p, time);
+        let out = rule.targets(&stop_targets(), &state, safe, time).unwrap();
+        assert!(
+            (out.position[3] - (end - middle)).abs() < 1e-9 * (1.0 + end.abs()),
+            "{state:?} over {time} s: aimed at {} m, the pendulum's ξ − middle is {} m",
+            out.position[3],
+            end - middle
+        );
+        assert_eq!(out.position[0], 0.0, "the stop's pelvis target is kept");
+        assert_eq!(out.swing_height, rule.swing_height);
+        aimed += 1;
+        // walking: a deviation e of ξ from the gait's, the ZMP moved by up to h against it:
+        // two pendulums integrated side by side, their ξ apart by e at the start
+        let step = rng.uniform(0.1, 0.8);
+        let e = rng.uniform(-0.3, 0.3);
+        let h = 0.5 * (safe[1] - safe[0]);
+        let p_ref = rng.uniform(safe[0], safe[1]);
+        let (x, v) = (state.cm[0], state.cm_velocity[0]);
+        let reference = integrated_capture_point(x, v, omega, p_ref, time);
+        let deviated =
+            integrated_capture_point(x, v + e * omega, omega, p_ref + h * e.signum(), time);
+        let remains = ((deviated - reference) * e.signum()).max(0.0);
+        // away from the threshold's edge (1 µm) the closed form and the integration agree
+        if (remains - 0.5 * h).abs() > 1e-6 {
+            let expected = (step + remains * e.signum()).clamp(-rule.max_step, rule.max_step);
+            let got = rule.walking(step, e, &state, safe, time, false);
+            if remains <= 0.5 * h {
+                assert_eq!(got, None, "e = {e} over {time} s: {remains} m remain");
+                held += 1;
+            } else {
+                let got = got.expect("a capture step");
+                assert!(
+                    (got - expected).abs() < 1e-6,
+                    "e = {e}: {got} against {expected}"
+                );
+                missed += 1;
+            }
+            // engaged, the aim always follows (back to the planned step once D = 0)
+            let engaged = rule.walking(step, e, &state, safe, time, true).unwrap();
+            assert!(
+                (engaged - expected).abs() < 1e-6,
+                "{engaged} against {expected}"
+            );
+        }
+    }
+    assert!(
+        aimed == 300 && held > 30 && missed > 30,
+        "{held} held, {missed} missed"
+    );
+    // a step longer than the rule's longest is cut to it, both ways
+    let short = CaptureStep::default();
+    let fast = CaptureState {
+        cm: [0.1, 0.9],
+        cm_velocity: [3.0, 0.0],
+        pelvis: 0.0,
+        gravity: 9.81,
+    };
+    let back = CaptureState {
+        cm_velocity: [-3.0, 0.0],
+        ..fast
+    };
+    let cut = |s: &CaptureState| {
+        short
+            .targets(&stop_targets(), s, safe, 0.5)
+            .unwrap()
+            .position[3]
+    };
+    assert_eq!((cut(&fast), cut(&back)), (short.max_step, -short.max_step));
+}
+
+/// The gait's memory: a deviation is measured against the last step at the same fraction of
+/// the step, only if that step was alike (size and duration) and walked by the gait's rules.
+#[test]
+fn the_gait_memory_compares_like_steps_only() {
+    let mut m = GaitMemory::default();
+    m.begin(0.4, 1.0, true);
+    for k in 0..GAIT_SAMPLES {
+        let f = (k as f64 + 0.5) / GAIT_SAMPLES as f64;
+        assert_eq!(m.deviation(f, f), None, "no step before");
+    }
+    m.begin(0.4, 1.0, true);
+    let d = m.deviation(0.3, 0.5).unwrap();
+    assert!(
+        (d - (0.5 - (0.3 * 64.0f64).floor() / 64.0 - 0.5 / 64.0)).abs() < 1e-12,
+        "{d}"
+    );
+    assert_eq!(m.deviation(1.0, 0.1), None, "outside the step");
+    assert_eq!(m.deviation(0.3, f64::NAN), None);
+    // the step under way was a capture step: the next has no reference
+    m.begin(0.4, 1.0, false);
+    assert_eq!(m.deviation(0.3, 0.5), None);
+    // a step of another size or duration is no reference
+    m.begin(0.5, 1.0, true);
+    assert_eq!(m.deviation(0.3, 0.5), None);
+    m.begin(0.5, 0.9, true);
+    assert_eq!(m.deviation(0.3, 0.5), None);
+}
+
+/// Standing after the experiment's stop, the biped pushed at the trunk topples by the paper's
+/// rule (it holds the stance foot however far the capture point has gone) and, with the
+/// capture step, steps and comes to rest again: 20 N s forwards (measured: 15 N s topples
+/// neither, 20 does by the paper's rule; the capture steps hold up to 40 N s, but from 30 N s
+/// the biped keeps stepping in place) and 40 N s backwards (the paper's rule topples; the
+/// capture steps hold up to 60 N s).
+#[test]
+fn a_standing_biped_pushed_steps_and_stands_again() {
+    let longer = ("duration = 13.0", "duration = 16.0");
+    for impulse in [20.0, -40.0] {
+        let paper = scenario(
+            "scenarios/paper.toml",
+            &[longer, ("capture_step = true", "capture_step = false")],
+            &push(12.0, impulse),
+        )
+        .unwrap();
+        let (outcome, _) = run(&paper);
+        assert!(
+            matches!(outcome, Outcome::Fell { t, .. } if t > 12.0),
+            "{impulse} N s, the paper's stop: {outcome:?}"
+        );
+        let capture = scenario("scenarios/paper.toml", &[longer], &push(12.0, impulse)).unwrap();
+        let (outcome, rec) = run(&capture);
+        assert_eq!(
+            outcome,
+            Outcome::Completed,
+            "{impulse} N s with capture steps"
+        );
+        assert!(capture_steps(&rec) >= 1, "{impulse} N s: no capture step");
+        at_rest(&rec, &format!("{impulse} N s"));
+    }
+}
+
+/// Walking at 0.4 m/s, pushed at the trunk for 0.1 s in mid-step (t = 3.5 s): 20 N s forwards
+/// makes the paper's walk tip over its toe; with the capture step (a walking step whose
+/// footprint cannot hold the capture point is lengthened) the biped walks on, completes the
+/// experiment and stands at rest at its end. Measured on the rigid foot: forwards 30 N s
+/// survive, 35 do not; backwards 70 N s survive (the paper's rule: 14.8 and 33.5 N s).
+#[test]
+fn the_walk_survives_a_20_n_s_push_with_capture_steps() {
+    let paper = scenario(
+        "scenarios/paper.toml",
+        &[("capture_step = true", "capture_step = false")],
+        &push(3.5, 20.0),
+    )
+    .unwrap();
+    assert!(matches!(run(&paper).0, Outcome::Fell { .. }));
+    for impulse in [20.0, -20.0, -50.0] {
+        let s = scenario("scenarios/paper.toml", &[], &push(3.5, impulse)).unwrap();
+        let (outcome, rec) = run(&s);
+        assert_eq!(outcome, Outcome::Completed, "{impulse} N s");
+        at_rest(&rec, &format!("{impulse} N s"));
+        if impulse == 20.0 {
+            assert!(capture_steps(&rec) >= 1, "{impulse} N s: no capture step");
+        }
+    }
+}
+
+/// In the paper's experiment the rule never acts: the run is the same to the bit with it off.
+#[test]
+fn the_capture_rule_leaves_the_papers_experiment_alone() {
+    let on = scenario("scenarios/paper.toml", &[], "").unwrap();
+    let off = scenario(
+        "scenarios/paper.toml",
+        &[("capture_step = true", "capture_step = false")],
+        "",
+    )
+    .unwrap();
+    let (a, ra) = run(&on);
+    let (b, rb) = run(&off);
+    assert_eq!((a, ra.len()), (b, rb.len()));
+    assert!(ra.iter().zip(&rb).all(|(x, y)| x == y));
+    assert_eq!(capture_steps(&ra), 0);
+}
+
+/// Bad capture settings name the field and the value.
+#[test]
+fn bad_capture_settings_are_refused_with_the_field() {
+    for (line, field, value) in [
+        ("capture_step = \"yes\"", "capture_step", "\"yes\""),
+        (
+            "capture_step = { duration = -1.0 }",
+            "capture_step.duration",
+            "-1",
+        ),
+        (
+            "capture_step = { max_step = 9.0 }",
+            "capture_step.max_step",
+            "9",
+        ),
+        (
+            "capture_step = { swing_height = 0.5 }",
+            "capture_step.swing_height",
+            "0.5",
+        ),
+        (
+            "capture_step = { while_walking = 3 }",
+            "capture_step.while_walking",
+            "3",
+        ),
+        (
+            "capture_step = { stride = 0.3 }",
+            "capture_step.stride",
+            "0.3",
+        ),
+        ("standing_horizon = -0.1", "standing_horizon", "-0.1"),
+        ("standing_horizon = nan", "standing_horizon", "NaN"),
+    ] {
+        let key = line.split(' ').next().unwrap();
+        let old = if key == "capture_step" {
+            "capture_step = true"
+        } else {
+            "standing_horizon = 0.0"
+        };
+        let e = scenario("scenarios/paper.toml", &[(old, line)], "")
+            .expect_err(line)
+            .to_string();
+        assert!(e.contains(field) && e.contains(value), "{line}: {e}");
+    }
+}

@@ -59,9 +59,11 @@ fn the_capture_rule_allocates_nothing() {
             step += 1;
         }
         controller.set_task(scenario.task_at(r.t));
+        let trig = controller::Trig::new(&r.q);
+        let terms = scenario.model.tick_terms(&trig, &r.w);
         let before = ALLOCATIONS.with(Cell::get);
-        controller.replan_capture(r.t, &r.q, &r.w);
-        let tick = controller.tick(r.t, &r.q, &r.w);
+        controller.replan_capture_with_terms(r.t, &trig, &terms, &r.w);
+        let tick = controller.tick_with_terms(r.t, &r.q, &terms, &r.w);
         let after = ALLOCATIONS.with(Cell::get);
         assert_eq!(
             after, before,

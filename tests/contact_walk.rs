@@ -259,3 +259,50 @@ fn the_contact_step_divides_any_controller_period() {
     };
     assert_eq!(c.substeps(s.rate), 20);
 }
+
+/// Standing still on the contact floor with the controller's torques (contact.toml with one
+/// phase of step 0 for 10 s): after the first stop step sets the free foot down (the stance
+/// foot slides 2.8 mm then, measured), the biped stands — from 3 s on the stance foot moves
+/// less than 1 µm and turns less than 1 µrad, and at the end ω = 0 and the centre of pressure
+/// is under the centre of mass. (Before the capture step and the standing horizon this run
+/// slid 3.6 mm by 2 s and fell, slipped 2.4 cm, at 3.55 s.)
+#[test]
+fn standing_still_on_the_contact_floor_does_not_drift() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/contact.toml");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let (phases, contact) = (
+        text.find("[[phase]]").unwrap(),
+        text.find("[contact]").unwrap(),
+    );
+    let text = format!(
+        "{}[[phase]]\nstart = 0.0\nstep = 0.0\nspeed = 0.0\npelvis_height = 0.9\n\
+         swing_height = 0.0\n\n{}",
+        &text[..phases],
+        &text[contact..]
+    )
+    .replace("duration = 13.0", "duration = 10.0");
+    let s = Scenario::from_toml(&text, &path).expect("valid scenario");
+    let (run, rec) = recorded(&s);
+    assert_eq!(run.outcome, Outcome::Completed, "{:?}", run.outcome);
+    let settled: Vec<&Record> = rec.iter().filter(|r| r.t >= 3.0).collect();
+    let (first, last) = (settled[0], settled[settled.len() - 1]);
+    let moved = |r: &Record| {
+        (
+            (r.feet.position[0][0] - first.feet.position[0][0]).abs(),
+            (r.feet.foot_angle - first.feet.foot_angle).abs(),
+        )
+    };
+    for r in &settled {
+        let (slide, turn) = moved(r);
+        assert!(
+            slide < 1e-6 && turn < 1e-6,
+            "t = {}: {slide} m, {turn} rad",
+            r.t
+        );
+    }
+    let rate = last.w.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    assert!(
+        (last.zmp_x - last.cm[0]).abs() < 1e-6 && rate < 1e-6,
+        "{rate}"
+    );
+}

@@ -229,10 +229,32 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
     /// its aim follows the state. Call it every tick before [`Self::tick`]; it evaluates the
     /// centre of mass when the rule is on. Allocation-free.
     pub fn replan_capture(&mut self, t: f64, q: &[f64; DOF], w: &[f64; DOF]) {
+        let model = self.model;
+        self.replan(t, || {
+            let trig = Trig::new(q);
+            capture_state(model, &trig, w, model.body_points(&trig)[1][0])
+        });
+    }
+
+    /// [`Self::replan_capture`] with the model terms at (q, ω) already evaluated, as
+    /// [`Self::tick_with_terms`]: `trig = Trig::new(q)`, `terms = model.tick_terms(&trig, w)`.
+    pub fn replan_capture_with_terms(
+        &mut self,
+        t: f64,
+        trig: &Trig,
+        terms: &TickTerms,
+        w: &[f64; DOF],
+    ) {
+        let model = self.model;
+        self.replan(t, || capture_state(model, trig, w, terms.task[0]));
+    }
+
+    /// The capture rule at `t`, `state` evaluated only when the rule needs it.
+    fn replan(&mut self, t: f64, state: impl FnOnce() -> CaptureState) {
         let Some(rule) = self.config.capture else {
             return;
         };
-        let plan = self.plan;
+        let plan = &self.plan;
         let left = plan.end - t;
         let stop = plan.task.step_size == 0.0 || plan.capture && plan.start_stopped;
         if t < plan.start + CAPTURE_SETTLE && !plan.capture
@@ -241,24 +263,51 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
         {
             return; // just landed, about to land (where it is aimed), or the paper's walk
         }
-        let state = self.capture_state(q, w);
-        let margin = self.config.zmp_margin;
-        let p = self.model.parameters();
+        let state = state();
+        let (p, margin) = (self.model.parameters(), self.config.zmp_margin);
         let safe = [p.footprint_min + margin, p.footprint_max - margin];
-        if !stop {
-            let xi = state.capture_point().unwrap_or(f64::NAN);
-            let fraction = (t - plan.start) / (plan.end - plan.start);
-            let Some(deviation) = self.gait.deviation(fraction, xi) else {
-                return;
-            };
-            let planned = plan.task.step_size;
-            if let Some(step) = rule.walking(planned, deviation, &state, safe, left, plan.capture) {
-                self.plan.capture = true;
-                self.plan.targets.position[3] = step;
-                self.plan.targets.swing_height = rule.swing_height.max(plan.targets.swing_height);
-            }
-            return;
+        if stop {
+            self.replan_stop(&rule, t, left, &state, safe);
+        } else {
+            self.replan_walking(&rule, t, left, &state, safe);
         }
+    }
+
+    /// The walking rule: the swing foot moved by the capture point's deviation from the last
+    /// like step's ([`CaptureStep::walking`]).
+    fn replan_walking(
+        &mut self,
+        rule: &CaptureStep,
+        t: f64,
+        left: f64,
+        state: &CaptureState,
+        safe: [f64; 2],
+    ) {
+        let plan = &mut self.plan;
+        let xi = state.capture_point().unwrap_or(f64::NAN);
+        let fraction = (t - plan.start) / (plan.end - plan.start);
+        let Some(deviation) = self.gait.deviation(fraction, xi) else {
+            return;
+        };
+        let planned = plan.task.step_size;
+        if let Some(step) = rule.walking(planned, deviation, state, safe, left, plan.capture) {
+            plan.capture = true;
+            plan.targets.position[3] = step;
+            plan.targets.swing_height = rule.swing_height.max(plan.targets.swing_height);
+        }
+    }
+
+    /// The stopping rule: a stop or standing whose capture point left the safe interval
+    /// becomes a capture step ([`CaptureStep::targets`]), whose aim then follows the state.
+    fn replan_stop(
+        &mut self,
+        rule: &CaptureStep,
+        t: f64,
+        left: f64,
+        state: &CaptureState,
+        safe: [f64; 2],
+    ) {
+        let plan = &mut self.plan;
         let outside = !state
             .capture_point()
             .is_some_and(|xi| safe[0] <= xi && xi <= safe[1]);
@@ -272,33 +321,21 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
         } else {
             left.max(0.5 * rule.duration)
         };
-        let Some(mut targets) = rule.targets(&plan.targets, &state, safe, duration) else {
+        let Some(mut targets) = rule.targets(&plan.targets, state, safe, duration) else {
             return;
         };
-        if !self.plan.capture {
-            self.plan.start = t;
-            self.plan.end = t + duration;
-            self.plan.capture = true;
-            self.plan.start_stopped = true;
-            self.plan.standing = false;
+        if !plan.capture {
+            plan.start = t;
+            plan.end = t + duration;
+            plan.capture = true;
+            plan.start_stopped = true;
+            plan.standing = false;
         }
         // the step's whole duration (the next step's, if it stops, too)
-        targets.duration = self.plan.end - self.plan.start;
-        self.plan.targets = targets;
+        targets.duration = plan.end - plan.start;
+        plan.targets = targets;
         // a step of size ≠ 0: the next step is the stop again, not standing
-        self.plan.task.step_size = targets.position[3];
-    }
-
-    /// The centre of mass and pelvis of the measured state (q rad, ω rad/s), relative to O.
-    fn capture_state(&self, q: &[f64; DOF], w: &[f64; DOF]) -> CaptureState {
-        let trig = Trig::new(q);
-        let cm = self.model.centre_of_mass(&trig, w);
-        CaptureState {
-            cm: cm.position,
-            cm_velocity: cm.velocity,
-            pelvis: self.model.body_points(&trig)[1][0],
-            gravity: self.model.parameters().gravity,
-        }
+        plan.task.step_size = targets.position[3];
     }
 
     fn plan_step(&mut self, t: f64, index: usize, previous_was_stop: bool) {
@@ -514,5 +551,22 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
                 || !out.is_some_and(|x| x >= footprint[0] - 1e-9 && x <= footprint[1] + 1e-9),
         };
         (zmp, c)
+    }
+}
+
+/// The capture rule's state: the centre of mass of `model` at (`trig`, `w`) and the pelvis x
+/// `pelvis` (m), relative to the stance ankle.
+fn capture_state<M: BipedModel + ?Sized>(
+    model: &M,
+    trig: &Trig,
+    w: &[f64; DOF],
+    pelvis: f64,
+) -> CaptureState {
+    let cm = model.centre_of_mass(trig, w);
+    CaptureState {
+        cm: cm.position,
+        cm_velocity: cm.velocity,
+        pelvis,
+        gravity: model.parameters().gravity,
     }
 }

@@ -482,14 +482,15 @@ fn report(runs: &[SweepRun], csv: &Path, files: &[PathBuf]) {
 fn table(runs: &[SweepRun], leading: &[&str]) -> String {
     let mut s = format!(
         "{},outcome,fall,fall_t_s,mean_pelvis_vx_mps,speed_error_mps,zmp_min_m,\
-         zmp_max_m,max_abs_torque_Nm,min_knee_offset_m,max_touch_down_speed_mps,reason\n",
+         zmp_max_m,max_abs_torque_Nm,min_knee_offset_m,max_touch_down_speed_mps,\
+         capture_steps,reason\n",
         leading.join(",")
     );
     let num = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v}"));
     for r in runs {
         match &r.outcome {
             SweepOutcome::Refused { reason } => {
-                s += &format!("{},refused,,,,,,,,,,{}\n", r.leading(), quoted(reason));
+                s += &format!("{},refused,,,,,,,,,,,{}\n", r.leading(), quoted(reason));
             }
             SweepOutcome::Ran(sum) => {
                 let walk = sum.phases.first();
@@ -506,8 +507,9 @@ fn table(runs: &[SweepRun], leading: &[&str]) -> String {
                         [z[0].min(p.zmp_between[0]), z[1].max(p.zmp_between[1])]
                     });
                 let knee = sum.limits.min_knee_offset[0].min(sum.limits.min_knee_offset[1]);
+                let captures: usize = sum.phases.iter().map(|p| p.capture_steps).sum();
                 s += &format!(
-                    "{},{},{},{},{},{},{},{},{},{},{},{}\n",
+                    "{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
                     r.leading(),
                     quoted(r.class()),
                     sum.fell.kind.unwrap_or(""),
@@ -519,6 +521,7 @@ fn table(runs: &[SweepRun], leading: &[&str]) -> String {
                     torque,
                     knee,
                     sum.max_touch_down_speed,
+                    captures,
                     quoted(sum.fell.reason.as_deref().unwrap_or(""))
                 );
             }

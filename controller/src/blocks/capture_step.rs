@@ -134,13 +134,16 @@ impl CaptureStep {
         left: f64,
         engaged: bool,
     ) -> Option<f64> {
+        let half = 0.5 * (safe[1] - safe[0]);
+        // |e| ≤ h/2 leaves at most h/2 whatever g ≥ 1 (the steady walk: no exponential)
+        if !engaged && !(deviation.abs() > 0.5 * half) {
+            return None;
+        }
         let omega = state.omega()?;
         let grow = libm::exp(omega * left.max(0.0));
-        let absorbed = 0.5 * (safe[1] - safe[0]) * (grow - 1.0);
-        let remains = (deviation.abs() * grow - absorbed).max(0.0);
+        let remains = (deviation.abs() * grow - half * (grow - 1.0)).max(0.0);
         // the next step's ZMP takes back part of a deviation at touch-down too: a capture step
         // begins only for more than h/2 left
-        let half = 0.5 * (safe[1] - safe[0]);
         if !remains.is_finite() || !engaged && remains <= 0.5 * half {
             return None;
         }

@@ -166,8 +166,6 @@ impl<'s> ContactSimulation<'s> {
     fn tick(&mut self, t: f64, last: bool, observer: &mut impl Observer) -> Result<(), Fall> {
         self.controller.set_task(self.scenario.task_at(t));
         let mut contact = self.plant.contact(&self.state);
-        let (q, w) = measured(&self.state);
-        self.controller.replan_capture(t, &q, &w);
         if self.landing(t, &contact) {
             self.exchange_legs(t, &contact);
             contact = self.plant.contact(&self.state);
@@ -179,13 +177,32 @@ impl<'s> ContactSimulation<'s> {
             let angle: [f64; DOF + 1] = core::array::from_fn(|k| self.state.x[2 + k]);
             let rate: [f64; DOF + 1] = core::array::from_fn(|k| self.state.u[2 + k]);
             let (q, w) = sensor.measure(self.stance, &angle, &rate);
-            let model = self.scenario.model.tick_terms(&Trig::new(&q), &w);
-            super::control(self.scenario, &self.controller, t, (&q, &w), &model)
+            let trig = Trig::new(&q);
+            let model = self.scenario.model.tick_terms(&trig, &w);
+            super::control(
+                self.scenario,
+                &mut self.controller,
+                t,
+                (&q, &w),
+                (&trig, &model),
+            )
         } else if self.same_model {
-            super::control(self.scenario, &self.controller, t, (&q, &w), &terms)
+            super::control(
+                self.scenario,
+                &mut self.controller,
+                t,
+                (&q, &w),
+                (&trig, &terms),
+            )
         } else {
             let model = self.scenario.model.tick_terms(&trig, &w);
-            super::control(self.scenario, &self.controller, t, (&q, &w), &model)
+            super::control(
+                self.scenario,
+                &mut self.controller,
+                t,
+                (&q, &w),
+                (&trig, &model),
+            )
         };
         if !tick.torques.iter().all(|x| x.is_finite()) {
             return Err(Fall::NonFiniteTorques);

@@ -213,8 +213,6 @@ impl<'s> Simulation<'s> {
     /// fall checks, and (unless `last`) the plant integrated to the next tick.
     fn tick(&mut self, t: f64, last: bool, observer: &mut impl Observer) -> Result<(), Fall> {
         self.controller.set_task(self.scenario.task_at(t));
-        self.controller
-            .replan_capture(t, &self.state.q, &self.state.w);
         let due = match &self.scenario.tracking {
             // along a reference the stance changes when the reference's does
             Some(tracking) => tracking.reference.change_due(
@@ -249,15 +247,34 @@ impl<'s> Simulation<'s> {
         let (mut tick, reference) = if let Some(sensor) = &mut self.sensor {
             let (angle, rate) = (with_foot(&self.state.q), with_foot(&self.state.w));
             let (q, w) = sensor.measure(self.stance, &angle, &rate);
-            let model = self.scenario.model.tick_terms(&Trig::new(&q), &w);
-            control(self.scenario, &self.controller, t, (&q, &w), &model)
+            let trig = Trig::new(&q);
+            let model = self.scenario.model.tick_terms(&trig, &w);
+            control(
+                self.scenario,
+                &mut self.controller,
+                t,
+                (&q, &w),
+                (&trig, &model),
+            )
         } else if self.same_model {
             let state = (&self.state.q, &self.state.w);
-            control(self.scenario, &self.controller, t, state, &terms)
+            control(
+                self.scenario,
+                &mut self.controller,
+                t,
+                state,
+                (&trig, &terms),
+            )
         } else {
             let model = self.scenario.model.tick_terms(&trig, &self.state.w);
             let state = (&self.state.q, &self.state.w);
-            control(self.scenario, &self.controller, t, state, &model)
+            control(
+                self.scenario,
+                &mut self.controller,
+                t,
+                state,
+                (&trig, &model),
+            )
         };
         if !tick.torques.iter().all(|x| x.is_finite()) {
             return Err(Fall::NonFiniteTorques);
@@ -490,13 +507,16 @@ impl<'s> Simulation<'s> {
 /// followed).
 fn control(
     scenario: &Scenario,
-    controller: &Controller<'static, dyn BipedModel>,
+    controller: &mut Controller<'static, dyn BipedModel>,
     t: f64,
     (q, w): (&[f64; DOF], &[f64; DOF]),
-    terms: &TickTerms,
+    (trig, terms): (&Trig, &TickTerms),
 ) -> (Tick, Option<TaskSample>) {
     match &scenario.tracking {
-        None => (controller.tick_with_terms(t, q, terms, w), None),
+        None => {
+            controller.replan_capture_with_terms(t, trig, terms, w);
+            (controller.tick_with_terms(t, q, terms, w), None)
+        }
         Some(tracking) => {
             let r = tracking.reference.sample(controller.plan().index, t);
             let tick = controller.track_with_terms(q, terms, w, &r, tracking.horizon);

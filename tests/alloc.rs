@@ -28,6 +28,21 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static GLOBAL: Counting = Counting;
 
+/// Begins the replayed controller's steps up to record `r`'s, as the simulation did at its
+/// touch-downs (`step`: the steps begun so far).
+fn catch_up(
+    controller: &mut controller::Controller<'static, dyn controller::BipedModel>,
+    scenario: &simulation::Scenario,
+    step: &mut usize,
+    r: &simulation::Record,
+) {
+    while *step < r.step {
+        controller.set_task(scenario.task_at(r.t));
+        controller.begin_step(r.t);
+        *step += 1;
+    }
+}
+
 /// The capture rule between ticks allocates nothing either: the walk pushed 20 N s forwards
 /// (capture steps taken) replayed through a fresh controller, the rule and the tick counted,
 /// reproduces the recorded torques.
@@ -53,11 +68,7 @@ fn the_capture_rule_allocates_nothing() {
     );
     let mut step = 0;
     for r in &run.records {
-        while step < r.step {
-            controller.set_task(scenario.task_at(r.t));
-            controller.begin_step(r.t);
-            step += 1;
-        }
+        catch_up(&mut controller, &scenario, &mut step, r);
         controller.set_task(scenario.task_at(r.t));
         let trig = controller::Trig::new(&r.q);
         let terms = scenario.model.tick_terms(&trig, &r.w);
@@ -97,11 +108,7 @@ fn the_control_tick_allocates_nothing() {
     let mut projected = 0;
     let mut step = 0;
     for r in &run.records {
-        while step < r.step {
-            controller.set_task(scenario.task_at(r.t));
-            controller.begin_step(r.t);
-            step += 1;
-        }
+        catch_up(&mut controller, &scenario, &mut step, r);
         let before = ALLOCATIONS.with(Cell::get);
         let tick = controller.tick(r.t, &r.q, &r.w);
         let after = ALLOCATIONS.with(Cell::get);

@@ -124,6 +124,32 @@ fn the_capture_aim_matches_an_integrated_pendulum() {
         assert_eq!(out.position[0], 0.0, "the stop's pelvis target is kept");
         assert_eq!(out.swing_height, rule.swing_height);
         aimed += 1;
+        // from rest: the extreme ZMPs bound the ξ_T the foot can reach (ξ_T is monotone in
+        // the ZMP); the plan's ξ* = pelvis end x + (x_cm − x_pelvis) + ẋ_end/ω
+        let planned_step = rng.uniform(0.1, 0.8);
+        let plan = GaitTargets {
+            position: [0.5 * planned_step, 0.9, 0.1, planned_step, 0.0, 0.0],
+            velocity: [rng.uniform(0.0, 1.5), 0.0, 0.0, 0.0, 0.0, 0.0],
+            duration: 1.0,
+            swing_height: 0.02,
+        };
+        let ends = [safe[0], safe[1]]
+            .map(|p| integrated_capture_point(state.cm[0], state.cm_velocity[0], omega, p, time));
+        let (lo, hi) = (ends[0].min(ends[1]), ends[0].max(ends[1]));
+        let target = plan.position[0] + (state.cm[0] - state.pelvis) + plan.velocity[0] / omega;
+        let shortfall = target.clamp(lo, hi) - target;
+        let h = 0.5 * (safe[1] - safe[0]);
+        if (shortfall.abs() - h).abs() > 1e-6 {
+            let expected = (planned_step + shortfall).clamp(-rule.max_step, rule.max_step);
+            let got = rule.toward_plan(&plan, planned_step, &state, safe, time, false);
+            match got {
+                None => assert!(shortfall.abs() <= h, "ξ* {target} out of [{lo}, {hi}]"),
+                Some(got) => {
+                    assert!(shortfall.abs() > h, "ξ* {target} in reach [{lo}, {hi}]");
+                    assert!((got - expected).abs() < 1e-6, "{got} against {expected}");
+                }
+            }
+        }
         // walking: a deviation e of ξ from the gait's, the ZMP moved by up to h against it:
         // two pendulums integrated side by side, their ξ apart by e at the start
         let step = rng.uniform(0.1, 0.8);
@@ -330,4 +356,39 @@ fn bad_capture_settings_are_refused_with_the_field() {
             .to_string();
         assert!(e.contains(field) && e.contains(value), "{line}: {e}");
     }
+}
+
+/// A standing start with the pelvis 6.5 cm behind the stance ankle and the swing foot 25 cm
+/// behind (one of `biped robustness`'s random starts): the paper's first step, planned for
+/// 0.4 m/s, lands the foot 0.46 m ahead while the capture point has reached 0.13 m, and the
+/// biped tips back over its heel at 1.58 s. With the capture step the first step (from rest,
+/// no like step before it) is held to the paper's targets: the foot lands where the capture
+/// point can reach, and the experiment completes at rest.
+#[test]
+fn a_start_from_behind_the_ankle_walks_with_a_shortened_first_step() {
+    let initial = "[initial]\npelvis_x = -0.0646\npelvis_y = 0.9201\ntrunk = -0.0090\n\
+                   swing_x = -0.2485\n\n# Task parameters";
+    let start = (
+        "[initial]\npelvis_x = 0.0\npelvis_y = 0.88\ntrunk = 0.05\nswing_x = 0.0\n\n\
+                  # Task parameters",
+        initial,
+    );
+    let paper = scenario(
+        "scenarios/paper.toml",
+        &[start, ("capture_step = true", "capture_step = false")],
+        "",
+    )
+    .unwrap();
+    assert!(
+        matches!(run(&paper).0, Outcome::Fell { t, .. } if t < 2.0),
+        "the paper's rules"
+    );
+    let s = scenario("scenarios/paper.toml", &[start], "").unwrap();
+    let (outcome, rec) = run(&s);
+    assert_eq!(outcome, Outcome::Completed);
+    assert!(
+        rec.iter().any(|r| r.step == 0 && r.capture_step),
+        "the first step kept"
+    );
+    at_rest(&rec, "from behind the ankle");
 }

@@ -103,6 +103,8 @@ pub struct StepPlan {
     /// Whether the capture step replaced a stop (or standing); else it moves a walking step's
     /// foot.
     pub start_stopped: bool,
+    /// Whether the step begins from rest: the first step, or the first after a stop.
+    pub from_rest: bool,
 }
 
 /// What one tick computed.
@@ -166,6 +168,7 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
                 standing: false,
                 capture: false,
                 start_stopped: false,
+                from_rest: true,
             },
             next_task: task,
             constraints: ConstraintSet::new(&config.constraints, model.parameters()),
@@ -286,11 +289,16 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
         let plan = &mut self.plan;
         let xi = state.capture_point().unwrap_or(f64::NAN);
         let fraction = (t - plan.start) / (plan.end - plan.start);
-        let Some(deviation) = self.gait.deviation(fraction, xi) else {
-            return;
-        };
         let planned = plan.task.step_size;
-        if let Some(step) = rule.walking(planned, deviation, state, safe, left, plan.capture) {
+        let moved = match self.gait.deviation(fraction, xi) {
+            Some(deviation) => rule.walking(planned, deviation, state, safe, left, plan.capture),
+            // a step from rest has no like step before it: its plan is the reference
+            None if plan.from_rest => {
+                rule.toward_plan(&plan.targets, planned, state, safe, left, plan.capture)
+            }
+            None => None,
+        };
+        if let Some(step) = moved {
             plan.capture = true;
             plan.targets.position[3] = step;
             plan.targets.swing_height = rule.swing_height.max(plan.targets.swing_height);
@@ -359,6 +367,7 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
             standing,
             capture: false,
             start_stopped: false,
+            from_rest: index == 0 || previous_was_stop,
         };
     }
 

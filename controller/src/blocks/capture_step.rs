@@ -25,9 +25,10 @@
 //! begins — by an amount the pendulum does not predict, the swing leg's and trunk's angular
 //! momentum being left out). A deviation e grows like the pendulum's, e·e^(ω₀T) by
 //! touch-down; what the ZMP cannot take back moves the foot ([`CaptureStep::walking`]): a
-//! push forwards lengthens the step, one backwards shortens it. Steps after a change of the
-//! task parameters (no like step before them) keep the paper's rules; the step after a
-//! capture step is planned by them again.
+//! push forwards lengthens the step, one backwards shortens it. A step from rest has no like
+//! step before it: its reference is the paper's targets, with the tolerance the pendulum's
+//! error needs ([`CaptureStep::toward_plan`]); other steps after a change of the task
+//! parameters keep the paper's rules; the step after a capture step is planned by them again.
 //!
 use crate::blocks::geometric_parameters::GaitTargets;
 
@@ -152,12 +153,44 @@ impl CaptureStep {
     }
 }
 
+impl CaptureStep {
+    /// The step (m from O) of a walking capture step from rest (the first step, or the first
+    /// after a stop: no like step before it), or `None` while the plan holds: the paper's targets `plan` (pelvis end x and ẋ) put the capture point at
+    /// touch-down at ξ* = pelvis end x + (x_cm − x_pelvis) + ẋ_end/ω₀; over the time left `left`
+    /// s a ZMP in `safe` (m) reaches any ξ_T between the one with the ZMP held at the toe and
+    /// the one with it at the heel. While ξ* is within h (half the safe length) of that range
+    /// the plan holds — the pendulum leaves out the swing leg's and trunk's angular momentum,
+    /// and steady walks land up to 0.13 m off their targets; beyond, the foot is moved by the
+    /// shortfall, cut to [−max_step, max(max_step, step)]. `engaged`: a capture step is under
+    /// way, its aim follows the state.
+    pub fn toward_plan(
+        &self,
+        plan: &GaitTargets,
+        step: f64,
+        state: &CaptureState,
+        safe: [f64; 2],
+        left: f64,
+        engaged: bool,
+    ) -> Option<f64> {
+        let (omega, xi) = (state.omega()?, state.capture_point()?);
+        let planned = plan.position[0] + (state.cm[0] - state.pelvis) + plan.velocity[0] / omega;
+        let toe = predicted(xi, safe[1], omega, left);
+        let heel = predicted(xi, safe[0], omega, left);
+        let shortfall = planned.clamp(toe.min(heel), toe.max(heel)) - planned;
+        if !shortfall.is_finite() || !engaged && shortfall.abs() <= 0.5 * (safe[1] - safe[0]) {
+            return None;
+        }
+        Some((step + shortfall).clamp(-self.max_step, self.max_step.max(step)))
+    }
+}
+
 /// Samples of the capture point over a step, relative to its stance ankle (m), by fraction of
 /// the step: what a steady gait does again in the next step, the reference a push is measured
 /// against. Fixed size, no allocation.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GaitMemory {
-    /// The last whole step's samples (NaN: none) and its (step size m, duration s).
+    /// The reference — the last step's samples (NaN: none, or it was a capture step) and its
+    /// (step size m, duration s).
     last: ([f64; GAIT_SAMPLES], [f64; 2]),
     /// The step under way.
     current: ([f64; GAIT_SAMPLES], [f64; 2]),
@@ -177,8 +210,10 @@ impl Default for GaitMemory {
 }
 
 impl GaitMemory {
-    /// A new step of `size` m lasting `duration` s begins; the one before it is kept if it
-    /// was `whole` (walked by the gait's rules, not a capture step).
+    /// A new step of `size` m lasting `duration` s begins; the one before it becomes the
+    /// reference if it was `whole` (walked by the gait's rules), else there is none (a step
+    /// after a capture step keeps the paper's rules: compared with an older step, a gait
+    /// that is not quite periodic chained capture steps, measured).
     pub fn begin(&mut self, size: f64, duration: f64, whole: bool) {
         self.last = if whole {
             self.current
@@ -189,7 +224,7 @@ impl GaitMemory {
     }
 
     /// Records ξ (m) at `fraction` ∈ [0, 1) of the step under way and returns its deviation
-    /// from the last step's at the same fraction, if that step was the same (size and
+    /// from the reference step's at the same fraction, if that step was the same (size and
     /// duration within 1 µm and 1 µs).
     pub fn deviation(&mut self, fraction: f64, xi: f64) -> Option<f64> {
         if !(0.0..1.0).contains(&fraction) || !xi.is_finite() {

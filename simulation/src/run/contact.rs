@@ -173,37 +173,19 @@ impl<'s> ContactSimulation<'s> {
         let (q, w) = measured(&self.state);
         let trig = Trig::new(&q);
         let terms = self.scenario.plant.tick_terms(&trig, &w);
-        let (mut tick, reference) = if let Some(sensor) = &mut self.sensor {
+        let sensed = self.sensor.as_mut().map(|sensor| {
             let angle: [f64; DOF + 1] = core::array::from_fn(|k| self.state.x[2 + k]);
             let rate: [f64; DOF + 1] = core::array::from_fn(|k| self.state.u[2 + k]);
-            let (q, w) = sensor.measure(self.stance, &angle, &rate);
-            let trig = Trig::new(&q);
-            let model = self.scenario.model.tick_terms(&trig, &w);
-            super::control(
-                self.scenario,
-                &mut self.controller,
-                t,
-                (&q, &w),
-                (&trig, &model),
-            )
-        } else if self.same_model {
-            super::control(
-                self.scenario,
-                &mut self.controller,
-                t,
-                (&q, &w),
-                (&trig, &terms),
-            )
-        } else {
-            let model = self.scenario.model.tick_terms(&trig, &w);
-            super::control(
-                self.scenario,
-                &mut self.controller,
-                t,
-                (&q, &w),
-                (&trig, &model),
-            )
-        };
+            sensor.measure(self.stance, &angle, &rate)
+        });
+        let (mut tick, reference) = super::control_measured(
+            self.scenario,
+            &mut self.controller,
+            t,
+            sensed.as_ref().map(|(q, w)| (q, w)),
+            (&q, &w, &trig),
+            self.same_model.then_some(&terms),
+        );
         if !tick.torques.iter().all(|x| x.is_finite()) {
             return Err(Fall::NonFiniteTorques);
         }

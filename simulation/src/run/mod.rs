@@ -244,38 +244,18 @@ impl<'s> Simulation<'s> {
             terms: &terms,
             mass: mass.as_ref(),
         };
-        let (mut tick, reference) = if let Some(sensor) = &mut self.sensor {
+        let sensed = self.sensor.as_mut().map(|sensor| {
             let (angle, rate) = (with_foot(&self.state.q), with_foot(&self.state.w));
-            let (q, w) = sensor.measure(self.stance, &angle, &rate);
-            let trig = Trig::new(&q);
-            let model = self.scenario.model.tick_terms(&trig, &w);
-            control(
-                self.scenario,
-                &mut self.controller,
-                t,
-                (&q, &w),
-                (&trig, &model),
-            )
-        } else if self.same_model {
-            let state = (&self.state.q, &self.state.w);
-            control(
-                self.scenario,
-                &mut self.controller,
-                t,
-                state,
-                (&trig, &terms),
-            )
-        } else {
-            let model = self.scenario.model.tick_terms(&trig, &self.state.w);
-            let state = (&self.state.q, &self.state.w);
-            control(
-                self.scenario,
-                &mut self.controller,
-                t,
-                state,
-                (&trig, &model),
-            )
-        };
+            sensor.measure(self.stance, &angle, &rate)
+        });
+        let (mut tick, reference) = control_measured(
+            self.scenario,
+            &mut self.controller,
+            t,
+            sensed.as_ref().map(|(q, w)| (q, w)),
+            (&self.state.q, &self.state.w, &trig),
+            self.same_model.then_some(&terms),
+        );
         if !tick.torques.iter().all(|x| x.is_finite()) {
             return Err(Fall::NonFiniteTorques);
         }
@@ -505,6 +485,31 @@ impl<'s> Simulation<'s> {
 /// The controller's tick at `t` on the measured state (q, ω) with the controller's model
 /// terms there: the walk's, or along the scenario's reference (then also the reference
 /// followed).
+/// [`control`] on what the controller sees: the sensor's measurement `sensed` (q, ω) if there
+/// is a sensor, else the plant's state `(q, ω, trig)`; the controller's model terms at it — the
+/// plant's own `plant_terms` when the plant is the controller's model and nothing is sensed.
+fn control_measured(
+    scenario: &Scenario,
+    controller: &mut Controller<'static, dyn BipedModel>,
+    t: f64,
+    sensed: Option<(&[f64; DOF], &[f64; DOF])>,
+    (q, w, trig): (&[f64; DOF], &[f64; DOF], &Trig),
+    plant_terms: Option<&TickTerms>,
+) -> (Tick, Option<TaskSample>) {
+    match (sensed, plant_terms) {
+        (Some((q, w)), _) => {
+            let trig = Trig::new(q);
+            let model = scenario.model.tick_terms(&trig, w);
+            control(scenario, controller, t, (q, w), (&trig, &model))
+        }
+        (None, Some(terms)) => control(scenario, controller, t, (q, w), (trig, terms)),
+        (None, None) => {
+            let model = scenario.model.tick_terms(trig, w);
+            control(scenario, controller, t, (q, w), (trig, &model))
+        }
+    }
+}
+
 fn control(
     scenario: &Scenario,
     controller: &mut Controller<'static, dyn BipedModel>,

@@ -239,10 +239,10 @@ fn the_gait_memory_compares_like_steps_only() {
 
 /// Standing after the experiment's stop, the biped pushed at the trunk topples by the paper's
 /// rule (it holds the stance foot however far the capture point has gone) and, with the
-/// capture step, steps and comes to rest again: 20 N s forwards (measured: 15 N s topples
-/// neither, 20 does by the paper's rule; the capture steps hold up to 40 N s, but from 30 N s
-/// the biped keeps stepping in place) and 40 N s backwards (the paper's rule topples; the
-/// capture steps hold up to 60 N s).
+/// capture step, steps and comes to rest again: 20 N s forwards and 40 N s backwards
+/// (measured: the paper's stop stands after 10 N s either way and topples from 20 N s
+/// forwards, 30 backwards; the capture steps come to rest after up to 30 N s forwards and
+/// 60 N s backwards).
 #[test]
 fn a_standing_biped_pushed_steps_and_stands_again() {
     let longer = ("duration = 13.0", "duration = 16.0");
@@ -272,9 +272,11 @@ fn a_standing_biped_pushed_steps_and_stands_again() {
 
 /// Walking at 0.4 m/s, pushed at the trunk for 0.1 s in mid-step (t = 3.5 s): 20 N s forwards
 /// makes the paper's walk tip over its toe; with the capture step (a walking step whose
-/// footprint cannot hold the capture point is lengthened) the biped walks on, completes the
-/// experiment and stands at rest at its end. Measured on the rigid foot: forwards 30 N s
-/// survive, 35 do not; backwards 70 N s survive (the paper's rule: 14.8 and 33.5 N s).
+/// capture point left the last step's by more than the ZMP takes back is lengthened) the
+/// biped walks on, completes the experiment and stands at rest at its end, every knee in front
+/// of its ankle–hip line and every torque within its limit throughout. Measured on the rigid
+/// foot (`biped robustness`): 31.0 N s forwards, 68.8 N s backwards (the paper's rules: 14.8
+/// and 33.5 N s).
 #[test]
 fn the_walk_survives_a_20_n_s_push_with_capture_steps() {
     let paper = scenario(
@@ -289,6 +291,19 @@ fn the_walk_survives_a_20_n_s_push_with_capture_steps() {
         let (outcome, rec) = run(&s);
         assert_eq!(outcome, Outcome::Completed, "{impulse} N s");
         at_rest(&rec, &format!("{impulse} N s"));
+        // the capture steps keep every limit, judged on the plant's bodies: both knees in
+        // front of their ankle–hip lines, every torque within T_max
+        let limits = &s.plant.parameters().limits;
+        for r in &rec {
+            assert!(r.knee_offset.iter().all(|k| *k > 0.0), "t = {}: knees", r.t);
+            for (k, t) in r.torques.iter().enumerate() {
+                assert!(
+                    t.abs() <= limits.joint(k).torque + 1e-9,
+                    "t = {}: T{k} = {t}",
+                    r.t
+                );
+            }
+        }
         if impulse == 20.0 {
             assert!(capture_steps(&rec) >= 1, "{impulse} N s: no capture step");
         }

@@ -53,9 +53,10 @@ pub struct ControllerConfig {
     /// that the drift while this tick's torque is held stays inside (off: the fixed margin
     /// only, the paper's check).
     pub drift_guard: bool,
-    /// Step instead of stopping when the centre of mass cannot come to rest over the stance
-    /// foot ([`CaptureStep`], applied by [`Controller::replan_capture`]; `None`: the paper's
-    /// stop).
+    /// The capture rule ([`CaptureStep`], applied by [`Controller::replan_capture`]): step
+    /// instead of stopping when the centre of mass cannot come to rest over the stance foot,
+    /// and move a walking step's foot when the capture point has left the gait's (`None`: the
+    /// paper's rules).
     pub capture: Option<CaptureStep>,
     /// The time to go of eq. (5) while the biped stands, s (the paper: 0, the time to the
     /// planned end of the last step, floored at `dt_min`, so that the targets are held with

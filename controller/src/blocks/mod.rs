@@ -3,6 +3,8 @@
 //! (accelerations) → [`nonlinear_ctrl`] (ZMP check and projection, sec. 4) →
 //! [`inverse_dynamics`] (eq. 1) → robot; [`forward_kinematics`] closes the loop. Along an
 //! existing trajectory [`tracking`] takes the place of the geometric parameters and ctrl.
+//! Between ticks [`capture_step`] may move the step's targets (an addition to sec. 5), as
+//! [`task_change`] chooses the next step's task parameters.
 
 pub(crate) mod capture_step;
 pub(crate) mod constraints;

@@ -43,8 +43,8 @@ pub struct CaptureStep {
     /// Swing-ankle apex height of a capture step at mid-step, m (≥ 0; a stop's own is
     /// usually 0, which would drag the foot along the floor).
     pub swing_height: f64,
-    /// Whether walking steps become capture steps too when their footprint cannot hold the
-    /// capture point at touch-down.
+    /// Whether walking steps become capture steps too: when their capture point has left the
+    /// last like step's (or, from rest, the paper's targets') by more than the ZMP takes back.
     pub while_walking: bool,
 }
 
@@ -89,9 +89,9 @@ impl CaptureState {
 
 impl CaptureStep {
     /// The targets of a capture step of `duration` s (the time left) in place of `plan` (a
-    /// stop's, a walking step's or the capture step's under way) for `state`, the ZMP held at
-    /// the point of `safe` = [x_lo, x_hi] (m, relative to O; the footprint the ZMP may use)
-    /// nearest the capture point; `None` when the state has no finite capture point.
+    /// stop's, or the stop's capture step under way) for `state`, the ZMP held at the point
+    /// of `safe` = [x_lo, x_hi] (m, relative to O; the footprint the ZMP may use) nearest the
+    /// capture point; `None` when the state has no finite capture point.
     pub fn targets(
         &self,
         plan: &GaitTargets,

@@ -81,7 +81,12 @@ fn the_capture_rule_allocates_nothing() {
             "the rule or the tick at t = {} allocated",
             r.t
         );
-        assert_eq!(controller.plan().capture, r.capture_step, "t = {}", r.t);
+        assert_eq!(
+            controller.plan().capture.is_some(),
+            r.capture_step,
+            "t = {}",
+            r.t
+        );
         for j in 0..6 {
             assert!((tick.torques[j] - r.torques[j]).abs() < 1e-9 * (1.0 + r.torques[j].abs()));
         }

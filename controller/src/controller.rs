@@ -98,14 +98,20 @@ pub struct StepPlan {
     /// Whether the biped stands: the step size was 0 twice in a row; the targets are held and
     /// no more steps begin.
     pub standing: bool,
-    /// Whether this is a capture step ([`CaptureStep`]): its swing-foot target follows the
-    /// measured capture point.
-    pub capture: bool,
-    /// Whether the capture step replaced a stop (or standing); else it moves a walking step's
-    /// foot.
-    pub start_stopped: bool,
+    /// Whether this is a capture step ([`CaptureStep`]), its swing-foot target following the
+    /// measured capture point, and of which kind.
+    pub capture: Option<CaptureKind>,
     /// Whether the step begins from rest: the first step, or the first after a stop.
     pub from_rest: bool,
+}
+
+/// What a capture step replaced ([`StepPlan::capture`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CaptureKind {
+    /// A stop, or standing: the step begun at the capture.
+    Stop,
+    /// A walking step: its foot moved.
+    Walking,
 }
 
 /// What one tick computed.
@@ -167,8 +173,7 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
                 },
                 targets: geometric_parameters(&task, 0.0, 1.0),
                 standing: false,
-                capture: false,
-                start_stopped: false,
+                capture: None,
                 from_rest: true,
             },
             next_task: task,
@@ -216,7 +221,7 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
         // the legs were relabelled: the last tick's accelerations mean other joints now
         self.last_zmp.set(None);
         let stopped = self.plan.task.step_size == 0.0;
-        let whole = !self.plan.capture;
+        let whole = self.plan.capture.is_none();
         self.plan_step(t, self.plan.index + 1, stopped);
         let p = &self.plan;
         self.gait.begin(p.task.step_size, p.end - p.start, whole);
@@ -260,8 +265,9 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
         };
         let plan = &self.plan;
         let left = plan.end - t;
-        let stop = plan.task.step_size == 0.0 || plan.capture && plan.start_stopped;
-        if t < plan.start + CAPTURE_SETTLE && !plan.capture
+        let engaged = plan.capture.is_some();
+        let stop = plan.task.step_size == 0.0 || plan.capture == Some(CaptureKind::Stop);
+        if t < plan.start + CAPTURE_SETTLE && !engaged
             || !plan.standing && left < CAPTURE_SETTLE
             || !stop && !rule.while_walking
         {
@@ -290,17 +296,17 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
         let plan = &mut self.plan;
         let xi = state.capture_point().unwrap_or(f64::NAN);
         let fraction = (t - plan.start) / (plan.end - plan.start);
-        let planned = plan.task.step_size;
+        let (planned, engaged) = (plan.task.step_size, plan.capture.is_some());
         let moved = match self.gait.deviation(fraction, xi) {
-            Some(deviation) => rule.walking(planned, deviation, state, safe, left, plan.capture),
+            Some(deviation) => rule.walking(planned, deviation, state, safe, left, engaged),
             // a step from rest has no like step before it: its plan is the reference
             None if plan.from_rest => {
-                rule.toward_plan(&plan.targets, planned, state, safe, left, plan.capture)
+                rule.toward_plan(&plan.targets, planned, state, safe, left, engaged)
             }
             None => None,
         };
         if let Some(step) = moved {
-            plan.capture = true;
+            plan.capture = Some(CaptureKind::Walking);
             plan.targets.position[3] = step;
             plan.targets.swing_height = rule.swing_height.max(plan.targets.swing_height);
         }
@@ -320,10 +326,11 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
         let outside = !state
             .capture_point()
             .is_some_and(|xi| safe[0] <= xi && xi <= safe[1]);
-        if !(plan.capture || outside) {
+        let engaged = plan.capture.is_some();
+        if !(engaged || outside) {
             return;
         }
-        let duration = if plan.capture {
+        let duration = if engaged {
             left
         } else if plan.standing {
             rule.duration
@@ -333,11 +340,10 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
         let Some(mut targets) = rule.targets(&plan.targets, state, safe, duration) else {
             return;
         };
-        if !plan.capture {
+        if !engaged {
             plan.start = t;
             plan.end = t + duration;
-            plan.capture = true;
-            plan.start_stopped = true;
+            plan.capture = Some(CaptureKind::Stop);
             plan.standing = false;
         }
         // the step's whole duration (the next step's, if it stops, too)
@@ -366,8 +372,7 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
             task,
             targets,
             standing,
-            capture: false,
-            start_stopped: false,
+            capture: None,
             from_rest: index == 0 || previous_was_stop,
         };
     }

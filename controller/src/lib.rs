@@ -65,7 +65,7 @@ pub use blocks::inverse_kinematics::{
 pub use blocks::nonlinear_ctrl::{Projection, ZmpControl, nonlinear_ctrl};
 pub use blocks::task_change::TaskChange;
 pub use blocks::tracking::{TRACKING_HORIZON, TaskSample, tracking_law};
-pub use controller::{CAPTURE_SETTLE, Controller, ControllerConfig, StepPlan, Tick};
+pub use controller::{CAPTURE_SETTLE, CaptureKind, Controller, ControllerConfig, StepPlan, Tick};
 pub use model::{
     BipedModel, CentreOfMass, DOF, Energy, FLOATING_DOF, FootParameters, JointLimit, JointLimits,
     ModelParameters, SegmentParameters, TickTerms, Trig, VerticalReaction, ZmpCoefficients,

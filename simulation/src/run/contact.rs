@@ -377,7 +377,7 @@ impl<'s> ContactSimulation<'s> {
             step: self.controller.plan().index,
             phase: self.phase,
             planned_speed: self.controller.plan().task.speed,
-            capture_step: self.controller.plan().capture,
+            capture_step: self.controller.plan().capture.is_some(),
             stance: self.stance,
             stance_x: s.x[0],
             stance_since: self.run.touch_downs.last().map_or(0.0, |d| d.t),

@@ -131,9 +131,12 @@ fn draw_chart<DB: DrawingBackend>(
         let ends = s.breaks.iter().copied().chain([s.points.len()]);
         let mut start = 0;
         for (k, end) in ends.enumerate() {
-            let pieces = c
-                .draw_series(LineSeries::new(s.points[start..end].iter().copied(), style))
-                .map_err(err)?;
+            // segment by segment: a thick polyline's mitred joins draw spikes far beyond the
+            // data at its sharp peaks (a normal force drawn below zero)
+            let segments = s.points[start..end]
+                .windows(2)
+                .map(|w| PathElement::new(vec![w[0], w[1]], style));
+            let pieces = c.draw_series(segments).map_err(err)?;
             if k == 0 {
                 pieces
                     .label(s.name.as_str())
@@ -419,8 +422,9 @@ fn tracking_charts(run: &[Record], changes: &[f64]) -> Vec<Chart> {
 /// tangential force (on the rigid-foot plant, the stance foot's reaction split between its
 /// heel and toe with the same resultant and moment).
 fn contact_chart(run: &[Record], changes: Vec<f64>) -> Chart {
+    // broken at the leg exchanges: the stance and swing labels change feet there
     let point = |name: &str, color: RGBColor, p: usize| {
-        series(run, name, color, move |r: &Record| r.feet.force[p][1])
+        stepwise(run, name, color, move |r: &Record| r.feet.force[p][1])
     };
     let mut tangential = series(run, "total tangential F_x", RGBColor(120, 120, 120), |r| {
         r.feet.force.iter().map(|f| f[0]).sum()

@@ -281,6 +281,26 @@ fn bad_input_ends_in_a_message_naming_the_problem() {
             paper.replace("pelvis_height = 0.9", "pelvis_height = 1.2"),
             vec!["pelvis_height"],
         ),
+        (
+            "friction-law",
+            paper.replace("friction_law = \"stiction\"", "friction_law = \"sticky\""),
+            vec!["contact.friction_law", "sticky", "regularised"],
+        ),
+        (
+            "other-laws-parameter",
+            paper.replace("# slip_velocity = 0.01", "slip_velocity = 0.01"),
+            vec!["contact.slip_velocity", "\"regularised\" only"],
+        ),
+        (
+            "stiction-parameter",
+            paper.replace("friction_law = \"stiction\"", "friction_law = \"regularised\""),
+            vec!["contact.tangential_stiffness", "\"stiction\" only"],
+        ),
+        (
+            "tangential-stiffness",
+            paper.replace("tangential_stiffness = 1e6", "tangential_stiffness = -1e6"),
+            vec!["contact.tangential_stiffness", "-1000000", "N/m"],
+        ),
     ];
     for (name, text, expect) in cases {
         let path = dir.join(format!("{name}.toml"));

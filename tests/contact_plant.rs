@@ -8,7 +8,7 @@ mod common;
 
 use common::{Rng, floating_bodies, models, velocities};
 use controller::{DOF, FLOATING_DOF, standing_pose};
-use simulation::{ContactModel, FloatingPlant, FloatingState};
+use simulation::{ContactModel, FloatingPlant, FloatingState, FrictionLaw};
 
 const N: usize = FLOATING_DOF;
 
@@ -22,7 +22,11 @@ fn rerooting_moves_no_body() {
         for _ in 0..200 {
             let x: [f64; N] = core::array::from_fn(|_| rng.uniform(-0.8, 0.8));
             let u: [f64; N] = core::array::from_fn(|_| rng.uniform(-2.0, 2.0));
-            let s = FloatingState { x, u };
+            let s = FloatingState {
+                x,
+                u,
+                anchor: [None; 4],
+            };
             let r = s.rerooted(model);
             let (a, b) = (floating_bodies(p, &s.x), floating_bodies(p, &r.x));
             let (va, vb) = (velocities(p, &s.x, &s.u), velocities(p, &r.x, &r.u));
@@ -309,14 +313,25 @@ fn a_biped_dropped_on_one_foot_comes_to_rest_at_the_static_sink() {
 
 /// Pushed along the floor at its ankle while it stands on one foot, held by the gravity
 /// torques, the biped slides when the push exceeds μ m g: the foot runs away, the floor's
-/// friction is saturated at μ F_n (to the regularisation's v/√(v² + v_s²)), and the centre of
-/// mass accelerates at (F − |ΣF_t|)/m (Newton on the whole body: a contact force mapped to the
-/// wrong coordinates breaks it). Below μ m g it does not slide away: it creeps at the
-/// regularised friction's rate v = v_s r/√(1 − r²), r = F/(μ m g) (the price of a continuous
-/// friction law; soft-contact engines creep alike), to 2 %.
+/// friction is saturated at μ F_n (exactly, with the stick point; to v/√(v² + v_s²) with the
+/// regularised law), and the centre of mass accelerates at (F − |ΣF_t|)/m (Newton on the whole
+/// body: a contact force mapped to the wrong coordinates breaks it). Below μ m g the stick-point
+/// law holds the foot: it moves by the springs' stretch F/(2 k_t) (to 5 %) and then not at
+/// all (< 1 µm over the last 0.3 s); the regularised law creeps at its rate
+/// v = v_s r/√(1 − r²), r = F/(μ m g) (the price of a continuous stateless law; soft-contact
+/// engines creep alike), to 2 %.
 #[test]
-fn a_pushed_biped_slides_above_mu_weight_and_creeps_below() {
-    let law = ContactModel::default();
+fn a_pushed_biped_slides_above_mu_weight_and_sticks_or_creeps_below() {
+    let regularised = ContactModel {
+        tangential: FrictionLaw::REGULARISED,
+        ..ContactModel::default()
+    };
+    for law in [ContactModel::default(), regularised] {
+        pushed_along_the_floor(law);
+    }
+}
+
+fn pushed_along_the_floor(law: ContactModel) {
     let model = models()[0];
     let p = model.parameters();
     let weight = p.total_mass * p.gravity;
@@ -334,7 +349,12 @@ fn a_pushed_biped_slides_above_mu_weight_and_creeps_below() {
             if ratio > 1.0 && (50..200).contains(&k) {
                 impulse += (push + tangential) * 5e-4;
                 let v = c.velocity[0][0];
-                let saturated = law.friction * normal * v / v.hypot(law.slip_velocity);
+                let saturated = match law.tangential {
+                    FrictionLaw::Regularised { slip_velocity } => {
+                        law.friction * normal * v / v.hypot(slip_velocity)
+                    }
+                    FrictionLaw::Stiction { .. } => law.friction * normal,
+                };
                 assert!(
                     (tangential + saturated).abs() < 1e-6 * saturated,
                     "sliding: friction {tangential} N, μ F_n = {saturated} N"
@@ -348,20 +368,36 @@ fn a_pushed_biped_slides_above_mu_weight_and_creeps_below() {
             v_cm.push(s.u[0] + cm.velocity[0]);
         };
         balanced(&plant, &q0, &mut s, 400, each_step, each_tick);
-        if ratio < 1.0 {
-            let creep = law.slip_velocity * ratio / (1.0 - ratio * ratio).sqrt();
-            let measured = (x[399] - x[199]) / 0.2;
-            assert!(
-                (measured - creep).abs() < 0.02 * creep,
-                "below μ m g: creeps at {measured} m/s, the law's {creep}"
-            );
-        } else {
-            assert!(x[199] > 0.05, "above μ m g: slid only {} m", x[199]);
-            let gained = p.total_mass * (v_cm[199] - v_cm[49]);
-            assert!(
-                (gained - impulse).abs() < 0.02 * impulse,
-                "momentum gained {gained} N s, impulse of push and friction {impulse} N s"
-            );
+        match law.tangential {
+            _ if ratio > 1.0 => {
+                assert!(x[199] > 0.05, "above μ m g: slid only {} m", x[199]);
+                let gained = p.total_mass * (v_cm[199] - v_cm[49]);
+                assert!(
+                    (gained - impulse).abs() < 0.02 * impulse,
+                    "momentum gained {gained} N s, impulse of push and friction {impulse} N s"
+                );
+            }
+            FrictionLaw::Regularised { slip_velocity } => {
+                let creep = slip_velocity * ratio / (1.0 - ratio * ratio).sqrt();
+                let measured = (x[399] - x[199]) / 0.2;
+                assert!(
+                    (measured - creep).abs() < 0.02 * creep,
+                    "below μ m g: creeps at {measured} m/s, the law's {creep}"
+                );
+            }
+            FrictionLaw::Stiction { stiffness, .. } => {
+                let stretch = push / (2.0 * stiffness);
+                assert!(
+                    (x[399] - stretch).abs() < 0.05 * stretch,
+                    "below μ m g: moved {} m, the springs' stretch {stretch} m",
+                    x[399]
+                );
+                assert!(
+                    (x[399] - x[99]).abs() < 1e-6,
+                    "below μ m g: crept {} m",
+                    x[399] - x[99]
+                );
+            }
         }
     }
 }

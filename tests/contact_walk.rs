@@ -32,6 +32,21 @@ fn law(s: &Scenario) -> (ContactModel, f64) {
     }
 }
 
+/// The zero-moment point of the floor's forces in `r` on the floor plane y = 0, m relative to
+/// the stance ankle: where their moment vanishes, (Σ x F_y − Σ y F_x) / Σ F_y. The points sink
+/// under load, so the friction forces act below the plane; the centre of pressure
+/// Σ x F_y / Σ F_y leaves their moment out (at rest with the stick points' friction holding
+/// the foot's heel and toe against each other, ±40 N, 1 mm deep: 25 µm).
+fn floor_zmp(r: &Record) -> f64 {
+    let f = &r.feet;
+    let (mut moment, mut load) = (0.0, 0.0);
+    for p in 0..simulation::CONTACT_POINTS {
+        moment += f.position[p][0] * f.force[p][1] - f.position[p][1] * f.force[p][0];
+        load += f.force[p][1];
+    }
+    moment / load - r.stance_x
+}
+
 /// Whether the swing foot carries nothing (single support).
 fn single_support(r: &Record) -> bool {
     r.feet.force[2][1] == 0.0 && r.feet.force[3][1] == 0.0
@@ -52,12 +67,13 @@ fn settled_steps(rec: &[Record], phase: usize) -> impl Iterator<Item = &Record> 
 /// between the stance foot's heel and toe at every integrator step (the heel and toe of the
 /// tick and the next, between which the steps lie — a foot rolling on its toe moves them
 /// relative to the ankle by micrometres — to 0.1 µm); and the stance foot stays
-/// put: in the settled steps at 0.4 m/s, once the step is 50 ms old, it turns at most 0.5°
-/// (measured 4.3 mrad) and slides at most 1 mm (measured 0.86 mm); at 0.8 m/s at most 12 mrad
-/// and 2 mm (measured 9.9 mrad, 1.6 mm). Not the "≤ 0.5° and ≤ 1 mm in every step":
-/// the fast steps exceed it, the landing foot settles onto the floor for a few ms after a
-/// touch-down (up to 21 mrad, measured) and the stop step slides 2.0 mm — bounded here at 25
-/// mrad and 3 mm over the whole run (README, "Two plants"). After the stop it stands at rest.
+/// put: in the settled steps of both phases, once the step is 50 ms old, it turns at most 0.5°
+/// (measured 4.3 mrad at 0.4 m/s, 8.5 mrad at 0.8 m/s) and it slides at most 1 mm in every
+/// step of the run (measured 0.84 mm; the stick-point friction holds a loaded foot, the
+/// regularised law crept 1.6 mm in the 0.8 m/s steps and 2.0 mm in the stop). Not the issue's
+/// "≤ 0.5° in every step": the landing foot settles onto the floor for a few ms after a
+/// touch-down (up to 21 mrad, measured) — bounded here at 25 mrad over the whole run (README,
+/// "Two plants"). After the stop it stands at rest.
 #[test]
 fn the_experiment_walks_on_the_contact_plant() {
     let s = contact_scenario(&[]);
@@ -92,10 +108,11 @@ fn the_experiment_walks_on_the_contact_plant() {
     }
     let start = |step: usize| rec.iter().find(|r| r.step == step).map_or(0.0, |r| r.t);
     // (phase, largest settled single-support rotation (rad), largest slide (m)): the issue's
-    // 0.5° and 1 mm at 0.4 m/s; at 0.8 m/s the foot rolls onto its toe before the next landing
-    // (the centre of pressure reaches the toe while the model's ZMP is held 3 cm short of it)
-    // and creeps under the larger friction load: measured 9.9 mrad and 1.6 mm
-    for (phase, bound, slide) in [(0, 0.5f64.to_radians(), 1e-3), (1, 0.012, 2e-3)] {
+    // 0.5° and 1 mm in both phases, measured 4.3 mrad / 0.35 mm at 0.4 m/s and 8.5 mrad /
+    // 0.69 mm at 0.8 m/s (with the regularised friction law the 0.8 m/s steps turned 9.9 mrad
+    // and crept 1.6 mm)
+    let bound = 0.5f64.to_radians();
+    for phase in [0, 1] {
         let steps: Vec<&Record> = settled_steps(&rec, phase).collect();
         assert!(steps.len() > 2000, "phase {phase}: {} records", steps.len());
         let mut turned = 0.0f64;
@@ -103,7 +120,7 @@ fn the_experiment_walks_on_the_contact_plant() {
             if single_support(r) && r.t - start(r.step) >= 0.05 {
                 turned = turned.max(r.feet.foot_angle.abs());
             }
-            assert!(r.feet.slip <= slide, "t = {}: slid {} m", r.t, r.feet.slip);
+            assert!(r.feet.slip <= 1e-3, "t = {}: slid {} m", r.t, r.feet.slip);
         }
         eprintln!("phase {phase}: the stance foot turned up to {turned} rad");
         assert!(
@@ -113,34 +130,44 @@ fn the_experiment_walks_on_the_contact_plant() {
     }
     for r in &rec {
         assert!(r.feet.foot_angle.abs() < 0.025, "t = {}", r.t);
-        assert!(r.feet.slip < 3e-3, "t = {}: slid {} m", r.t, r.feet.slip);
+        assert!(r.feet.slip <= 1e-3, "t = {}: slid {} m", r.t, r.feet.slip);
     }
-    // at rest after the stop (sec. 6): the centre of pressure of the floor forces under the
-    // centre of mass, ω = 0 — measured 4.6e-10 m and 1.3e-7 rad/s (a capture step at the stop,
-    // then standing, eq. (5) aimed 0.1 s ahead; without the capture step the biped topples
-    // forwards over its toe from 12 s)
+    // at rest after the stop (sec. 6): the floor forces' zero-moment point under the centre of
+    // mass, ω = 0 — measured 2e-12 m and 1.2e-12 rad/s (a capture step at the stop, then
+    // standing, eq. (5) aimed 0.1 s ahead; without the capture step the biped topples forwards
+    // over its toe from 12 s)
     let last = rec.last().unwrap();
     let rate = last.w.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let zmp = floor_zmp(last);
+    eprintln!(
+        "at the end: ZMP − CM {} m, max |ω| {rate} rad/s",
+        zmp - last.cm[0]
+    );
     assert!(
-        (last.zmp_x - last.cm[0]).abs() < 1e-6 && rate < 1e-5,
-        "at the end CoP − CM {} m, max |ω| {rate} rad/s",
-        last.zmp_x - last.cm[0]
+        (zmp - last.cm[0]).abs() < 1e-6 && rate < 1e-5,
+        "at the end ZMP − CM {} m, max |ω| {rate} rad/s",
+        zmp - last.cm[0]
     );
 }
 
 /// While it swings — in a walking step, from the first tick it leaves the floor to its
-/// touch-down — the swing foot never presses the floor harder than the touch-down threshold:
-/// no point sinks deeper than that force's static depth (a foot scuffing through the floor
-/// would). (Standing after the stop, both feet are meant to be on the floor.)
+/// touch-down — every point of the swing foot is at or above the floor minus the model's
+/// static sink (the depth at which each of the four points carries a quarter of the weight, as
+/// the biped stands at the start: 0.63 mm): a foot scuffing through the floor would go deeper.
+/// Measured: 0.16 mm, the lifted foot's toe bouncing back onto the floor with 22 N for about
+/// 1 ms, 8 ms after its lift-off (the leg exchange kicks it; README, "Two plants"). (Standing
+/// after the stop, both feet are meant to be on the floor.)
 #[test]
 fn the_swinging_foot_stays_on_top_of_the_floor() {
     let s = contact_scenario(&[]);
-    let (law, threshold) = law(&s);
+    let (law, _) = law(&s);
     let (_, rec) = recorded(&s);
-    let depth = law.static_depth(threshold);
+    let p = s.plant.parameters();
+    let depth = law.static_depth(0.25 * p.total_mass * p.gravity);
     let mut lifted = false;
     let mut step = usize::MAX;
     let mut checked = 0;
+    let mut deepest = 0.0f64;
     for r in &rec {
         if r.step != step {
             (step, lifted) = (r.step, false);
@@ -148,10 +175,12 @@ fn the_swinging_foot_stays_on_top_of_the_floor() {
         lifted |= single_support(r);
         if lifted && s.phases[r.phase].task.step_size > 0.0 {
             let lowest = r.feet.lowest()[1];
+            deepest = deepest.min(lowest);
             assert!(lowest >= -depth, "t = {}: swing foot at {lowest} m", r.t);
             checked += 1;
         }
     }
+    eprintln!("deepest swinging point {deepest} m (bound {depth} m)");
     assert!(checked > 8000, "{checked} records of swinging");
 }
 
@@ -301,8 +330,10 @@ fn standing_still_on_the_contact_floor_does_not_drift() {
         );
     }
     let rate = last.w.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let zmp = floor_zmp(last);
     assert!(
-        (last.zmp_x - last.cm[0]).abs() < 1e-6 && rate < 1e-6,
-        "{rate}"
+        (zmp - last.cm[0]).abs() < 1e-6 && rate < 1e-6,
+        "ZMP − CM {} m, max |ω| {rate} rad/s",
+        zmp - last.cm[0]
     );
 }

@@ -30,7 +30,7 @@ pub use reference::{
     ACCELERATION_COLUMNS, EXTRAPOLATION_REACH, MAX_REFERENCE_BYTES, MAX_REFERENCE_ROWS,
     POSITION_COLUMNS, Reference, StanceChange, Tracking, VELOCITY_COLUMNS,
 };
-pub use robot::contact::ContactModel;
+pub use robot::contact::{ContactModel, ForceSlopes, FrictionLaw};
 pub use robot::floating::{CONTACT_POINTS, Contact, FloatingPlant, FloatingState};
 pub use robot::ldlt::Ldlt;
 pub use robot::perturbed::{BodyFactors, MAX_PERTURBED_MODELS, MassError, PerturbedModel};

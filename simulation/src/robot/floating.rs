@@ -21,13 +21,17 @@ const N: usize = FLOATING_DOF;
 /// Number of contact points: root heel, root toe, other heel, other toe.
 pub const CONTACT_POINTS: usize = 4;
 
-/// The state of the free biped.
+/// The state of the free biped and of the floor's friction.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FloatingState {
     /// x_O, y_O (m), θ0..θ6 (rad).
     pub x: [f64; N],
     /// Their rates.
     pub u: [f64; N],
+    /// Per contact point (root heel, root toe, other heel, other toe): its stick point, floor
+    /// x in m ([`crate::FrictionLaw::Stiction`]; `None` off the floor or with the regularised
+    /// law), as of the state's last contact evaluation.
+    pub anchor: [Option<f64>; CONTACT_POINTS],
 }
 
 /// The feet's contact at one instant.
@@ -76,7 +80,11 @@ impl FloatingState {
         (x[0], x[1]) = (ankle[0], ankle[1]);
         x[3..].copy_from_slice(&theta);
         u[3..].copy_from_slice(&rates);
-        FloatingState { x, u }
+        FloatingState {
+            x,
+            u,
+            anchor: [None; CONTACT_POINTS],
+        }
     }
 
     /// The joint angles q_k = θ_k − θ_(k−1) (θ_0 the root foot's angle) and rates, as the
@@ -104,9 +112,11 @@ impl FloatingState {
                 })
                 .sum::<f64>()
         });
+        let a = self.anchor;
         let mut next = FloatingState {
             x: [0.0; N],
             u: [0.0; N],
+            anchor: [a[2], a[3], a[0], a[1]],
         };
         next.x[0] = self.x[0] + task[3];
         next.x[1] = self.x[1] + task[4];
@@ -174,6 +184,14 @@ impl<'m> FloatingPlant<'m> {
 
     /// The contact points' positions, velocities and forces at `s`.
     pub fn contact(&self, s: &FloatingState) -> Contact {
+        self.contact_and_anchors(s).0
+    }
+
+    /// [`Self::contact`] and the stick points it used (`s`'s, updated to the state).
+    pub fn contact_and_anchors(
+        &self,
+        s: &FloatingState,
+    ) -> (Contact, [Option<f64>; CONTACT_POINTS]) {
         let (trig, foot) = trig_of(&s.x);
         let points = self.model.floating_contact_points(&trig, &foot);
         contact_at(&self.contact, s, &points)
@@ -205,7 +223,7 @@ impl<'m> FloatingPlant<'m> {
             *f += e;
         }
         let points = self.model.floating_contact_points(&trig, &foot);
-        let contact = contact_at(&self.contact, s, &points);
+        let (contact, anchor) = contact_at(&self.contact, s, &points);
         for p in 0..CONTACT_POINTS {
             for axis in 0..2 {
                 let j = point_row(&points, p, axis);
@@ -219,21 +237,26 @@ impl<'m> FloatingPlant<'m> {
             force,
             points,
             contact,
+            anchor,
         }
     }
 
-    /// One classical Runge–Kutta step of `h` seconds with the torques held; the contact at the
-    /// step's start. `None` when the dynamics are not finite on the way.
+    /// One classical Runge–Kutta step of `h` seconds with the torques held; the contact (and
+    /// the stick points, for every stage) at the step's start. `None` when the dynamics are
+    /// not finite on the way.
     pub fn step(
         &self,
         s: &FloatingState,
         torques: &[f64; DOF],
         h: f64,
     ) -> Option<(FloatingState, Contact)> {
-        let (a1, contact) = self.accelerations(s, torques)?;
+        let e = self.equations(s, torques);
+        let a1 = Ldlt::new(&e.mass)?.solve(&e.force)?;
+        let (contact, anchor) = (e.contact, e.anchor);
         let at = |k: &[f64; N], a: &[f64; N], c: f64| FloatingState {
             x: core::array::from_fn(|i| s.x[i] + c * k[i]),
             u: core::array::from_fn(|i| s.u[i] + c * a[i]),
+            anchor,
         };
         let s2 = at(&s.u, &a1, 0.5 * h);
         let (a2, _) = self.accelerations(&s2, torques)?;
@@ -248,6 +271,7 @@ impl<'m> FloatingPlant<'m> {
             u: core::array::from_fn(|i| {
                 s.u[i] + h / 6.0 * (a1[i] + 2.0 * a2[i] + 2.0 * a3[i] + a4[i])
             }),
+            anchor,
         };
         let finite = next.x.iter().chain(&next.u).all(|v| v.is_finite());
         finite.then_some((next, contact))
@@ -256,12 +280,14 @@ impl<'m> FloatingPlant<'m> {
 
 impl FloatingPlant<'_> {
     /// One semi-implicit step of `h` seconds with the torques held: the velocities by
-    /// (M − h Σ_p J_pᵀ D_p J_p) (u⁺ − u) = h (f + Q_T + Q_c) — the contact forces' damping
-    /// D_p = diag(∂F_x/∂v_x, ∂F_y/∂v_y) ≤ 0 (the regularised friction's steep viscous slope
-    /// and the Hunt–Crossley dissipation) taken implicitly, as MuJoCo treats its soft contacts —
-    /// then the positions by x⁺ = x + h u⁺ (symplectic Euler). First order, but stable where
-    /// the explicit step is not: the friction's slope μ F_n / v_s on a foot of 0.2 kg. The
-    /// contact at the step's start.
+    /// (M − h Σ_p J_pᵀ (D_p + h K_p) J_p) (u⁺ − u) = h (f + Q_T + Q_c + h Σ_p J_pᵀ K_p J_p u)
+    /// — the contact forces' damping D_p = diag(∂F_x/∂v_x, ∂F_y/∂v_y) ≤ 0 (the friction's
+    /// damper or steep viscous slope, the Hunt–Crossley dissipation) and the stick point's
+    /// spring K_p = diag(∂F_x/∂x, 0) ≤ 0 taken implicitly (a linearised backward Euler step of
+    /// the contact forces, as MuJoCo treats its soft contacts' damping) — then the positions by
+    /// x⁺ = x + h u⁺ (symplectic Euler). First order, but stable where the explicit step is
+    /// not: the friction's stiffness and slope on a foot of 0.2 kg. The contact at the step's
+    /// start, its stick points the next state's.
     pub fn step_semi_implicit(
         &self,
         s: &FloatingState,
@@ -270,20 +296,26 @@ impl FloatingPlant<'_> {
     ) -> Option<(FloatingState, Contact)> {
         let Equations {
             mut mass,
-            force,
+            mut force,
             points,
             contact,
+            anchor,
         } = self.equations(s, torques);
         for p in 0..CONTACT_POINTS {
-            let damping = self
+            let stretch = stretch(&contact, &anchor, p);
+            let slopes = self
                 .contact
-                .damping(contact.position[p][1], contact.velocity[p]);
-            for (axis, d) in damping.into_iter().enumerate() {
+                .slopes(contact.position[p][1], contact.velocity[p], stretch);
+            for (axis, d) in slopes.damping.into_iter().enumerate() {
+                let spring = if axis == 0 { slopes.stiffness } else { 0.0 };
+                let d = d + h * spring;
                 if d == 0.0 {
                     continue;
                 }
                 let j = point_row(&points, p, axis);
+                let spring = h * spring * contact.velocity[p][axis];
                 for i in 0..N {
+                    force[i] += spring * j[i];
                     for k in 0..=i {
                         mass[i][k] -= h * d * j[i] * j[k];
                     }
@@ -295,6 +327,7 @@ impl FloatingPlant<'_> {
         let next = FloatingState {
             x: core::array::from_fn(|i| s.x[i] + h * u[i]),
             u,
+            anchor,
         };
         let finite = next.x.iter().chain(&next.u).all(|v| v.is_finite());
         finite.then_some((next, contact))
@@ -307,6 +340,8 @@ struct Equations {
     force: [f64; N],
     points: [[[f64; 8]; 2]; 4],
     contact: Contact,
+    /// The stick points the contact used.
+    anchor: [Option<f64>; CONTACT_POINTS],
 }
 
 /// The Jacobian row of contact point `p`'s coordinate `axis` over u:
@@ -319,16 +354,31 @@ fn point_row(points: &[[[f64; 8]; 2]; 4], p: usize, axis: usize) -> [f64; N] {
     })
 }
 
-/// The contact of state `s` from the generated points (relative to O, with derivatives).
-fn contact_at(law: &ContactModel, s: &FloatingState, points: &[[[f64; 8]; 2]; 4]) -> Contact {
+/// The stretch x − x_a of point `p` from its stick point (0 without one), m.
+#[inline]
+fn stretch(c: &Contact, anchor: &[Option<f64>; CONTACT_POINTS], p: usize) -> f64 {
+    anchor[p].map_or(0.0, |a| c.position[p][0] - a)
+}
+
+/// The contact of state `s` from the generated points (relative to O, with derivatives), and
+/// the stick points `s`'s became there.
+fn contact_at(
+    law: &ContactModel,
+    s: &FloatingState,
+    points: &[[[f64; 8]; 2]; 4],
+) -> (Contact, [Option<f64>; CONTACT_POINTS]) {
     let mut c = Contact::default();
+    let mut anchor = [None; CONTACT_POINTS];
     for p in 0..CONTACT_POINTS {
         for axis in 0..2 {
             let d = &points[p][axis];
             c.position[p][axis] = s.x[axis] + d[0];
             c.velocity[p][axis] = s.u[axis] + (0..7).map(|j| d[1 + j] * s.u[2 + j]).sum::<f64>();
         }
-        c.force[p] = law.force(c.position[p][1], c.velocity[p]);
+        let normal = law.normal(c.position[p][1], c.velocity[p][1]);
+        anchor[p] = law.stick_point(c.position[p][0], normal, s.anchor[p]);
+        let tangential = law.tangential(normal, c.velocity[p][0], stretch(&c, &anchor, p));
+        c.force[p] = [tangential, normal];
     }
-    c
+    (c, anchor)
 }

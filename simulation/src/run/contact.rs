@@ -429,14 +429,11 @@ impl<'s> ContactSimulation<'s> {
             }
         }
         let law = self.plant.contact_model();
-        let elastic: f64 = self
-            .plant
-            .contact(s)
-            .position
-            .iter()
-            .map(|x| {
-                let depth = (-x[1]).max(0.0);
-                law.stiffness * depth.powf(law.exponent + 1.0) / (law.exponent + 1.0)
+        let (contact, anchor) = self.plant.contact_and_anchors(s);
+        let elastic: f64 = (0..CONTACT_POINTS)
+            .map(|p| {
+                let x = contact.position[p];
+                law.stored_energy(-x[1], anchor[p].map_or(0.0, |a| x[0] - a))
             })
             .sum();
         kinetic + fp.gravity * fp.total_mass * (cm_y + s.x[1]) + elastic

@@ -14,7 +14,7 @@ use super::file::{
 };
 use super::{ContactPlant, PlantType, TouchDownRule};
 use crate::error::ScenarioError;
-use crate::robot::contact::ContactModel;
+use crate::robot::contact::{ContactModel, FrictionLaw};
 use crate::robot::perturbed::{BodyFactors, MAX_PERTURBED_MODELS, MassError, PerturbedModel};
 use crate::run::{MAX_DELAY, Push, PushPoint, SensorSettings};
 
@@ -480,13 +480,7 @@ impl Check<'_> {
                 10.0,
                 "must be a friction coefficient between 0 and 10",
             )?,
-            slip_velocity: self.number(
-                "contact.slip_velocity",
-                c.slip_velocity.unwrap_or(d.slip_velocity),
-                1e-5,
-                1.0,
-                "must be a speed in m/s between 1e-5 and 1",
-            )?,
+            tangential: self.friction_law(c)?,
         };
         Ok(ContactPlant {
             law,
@@ -527,6 +521,80 @@ impl Check<'_> {
                 "must be a time in s between 0 and 10",
             )?,
         })
+    }
+
+    /// `contact.friction_law` and its parameters: `"stiction"` (the default; `tangential_stiffness`,
+    /// `tangential_damping`) or `"regularised"` (`slip_velocity`); a parameter of the other law
+    /// is refused, not ignored.
+    fn friction_law(&self, c: &ContactFile) -> Result<FrictionLaw, ScenarioError> {
+        let FrictionLaw::Stiction {
+            stiffness: k,
+            damping: d,
+        } = FrictionLaw::STICTION
+        else {
+            unreachable!("the default stick-point law")
+        };
+        let FrictionLaw::Regularised { slip_velocity: v } = FrictionLaw::REGULARISED else {
+            unreachable!("the default regularised law")
+        };
+        let foreign = |field: &str, value: Option<f64>, law: &str| match value {
+            Some(x) => Err(self.invalid(
+                field,
+                x.to_string(),
+                format!("applies to friction_law = \"{law}\" only"),
+            )),
+            None => Ok(()),
+        };
+        match c.friction_law.as_deref() {
+            None | Some("stiction") => {
+                foreign("contact.slip_velocity", c.slip_velocity, "regularised")?;
+                Ok(FrictionLaw::Stiction {
+                    stiffness: self.number(
+                        "contact.tangential_stiffness",
+                        c.tangential_stiffness.unwrap_or(k),
+                        1e3,
+                        1e9,
+                        "must be a stiffness in N/m between 1e3 and 1e9",
+                    )?,
+                    damping: self.number(
+                        "contact.tangential_damping",
+                        c.tangential_damping.unwrap_or(d),
+                        0.0,
+                        1e6,
+                        "must be a damping in N s/m between 0 and 1e6",
+                    )?,
+                })
+            }
+            Some("regularised") => {
+                foreign(
+                    "contact.tangential_stiffness",
+                    c.tangential_stiffness,
+                    "stiction",
+                )?;
+                foreign(
+                    "contact.tangential_damping",
+                    c.tangential_damping,
+                    "stiction",
+                )?;
+                Ok(FrictionLaw::Regularised {
+                    slip_velocity: self.number(
+                        "contact.slip_velocity",
+                        c.slip_velocity.unwrap_or(v),
+                        1e-5,
+                        1.0,
+                        "must be a speed in m/s between 1e-5 and 1",
+                    )?,
+                })
+            }
+            Some(other) => Err(self.invalid(
+                "contact.friction_law",
+                format!("{other:?}"),
+                "must be \"stiction\" (Coulomb friction with a stick point: a loaded foot stays \
+                 where it landed below μ F_n) or \"regularised\" (continuous over slip_velocity; \
+                 creeps below μ F_n)"
+                    .into(),
+            )),
+        }
     }
 
     /// The `[sensor]` section: noise (standard deviations) and delay (s, a whole number of

@@ -39,6 +39,7 @@ fn main() {
             task: &task,
             task_bias: &terms.task_bias,
             footprint,
+            stance_load: None,
         };
         let mut best = f64::INFINITY;
         for _ in 0..3 {

@@ -112,6 +112,13 @@ fn the_control_tick_allocates_nothing() {
     );
     let mut projected = 0;
     let mut step = 0;
+    let mut sensed = Controller::new(
+        scenario.model,
+        scenario.controller,
+        scenario.task_at(0.0),
+        0.0,
+    );
+    let mut sensed_step = 0;
     for r in &run.records {
         catch_up(&mut controller, &scenario, &mut step, r);
         let before = ALLOCATIONS.with(Cell::get);
@@ -124,6 +131,19 @@ fn the_control_tick_allocates_nothing() {
         let along = controller.track(&r.q, &r.w, &r.task, controller::TRACKING_HORIZON);
         let after = ALLOCATIONS.with(Cell::get);
         assert_eq!(after, before, "the tracking tick at t = {} allocated", r.t);
+        // and with the feet's loads measured in double support (the stance ankle's bound), on
+        // a second controller (its warm start must not change the replay's)
+        catch_up(&mut sensed, &scenario, &mut sensed_step, r);
+        sensed.set_foot_loads(Some([0.3 * r.fy, 0.7 * r.fy]));
+        let before = ALLOCATIONS.with(Cell::get);
+        let bounded = sensed.tick(r.t, &r.q, &r.w);
+        let after = ALLOCATIONS.with(Cell::get);
+        assert_eq!(
+            after, before,
+            "the tick with foot loads at t = {} allocated",
+            r.t
+        );
+        assert!(bounded.torques.iter().all(|t| t.is_finite()));
         for j in 0..6 {
             let scale = 1e-9 * (1.0 + tick.torques[j].abs());
             assert!(

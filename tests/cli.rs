@@ -293,7 +293,10 @@ fn bad_input_ends_in_a_message_naming_the_problem() {
         ),
         (
             "stiction-parameter",
-            paper.replace("friction_law = \"stiction\"", "friction_law = \"regularised\""),
+            paper.replace(
+                "friction_law = \"stiction\"",
+                "friction_law = \"regularised\"",
+            ),
             vec!["contact.tangential_stiffness", "\"stiction\" only"],
         ),
         (

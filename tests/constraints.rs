@@ -25,6 +25,8 @@ struct Case {
     terms: TickTerms,
     task: TaskState,
     footprint: [f64; 2],
+    /// The stance foot's measured normal force, N (`None`: no foot force sensor).
+    stance_load: Option<f64>,
 }
 
 impl Case {
@@ -37,6 +39,7 @@ impl Case {
             q,
             w,
             footprint: [p.footprint_min, p.footprint_max],
+            stance_load: None,
         }
     }
 
@@ -61,6 +64,7 @@ impl Case {
             task: &self.task,
             task_bias: &self.terms.task_bias,
             footprint: self.footprint,
+            stance_load: self.stance_load,
         }
     }
 
@@ -315,6 +319,59 @@ fn every_limit_holds_at_the_solution_measured_independently() {
         assert!(
             checked > 1000 && active > 500,
             "{checked} checked, {active} active"
+        );
+    }
+}
+
+/// With the stance foot's measured normal force F_n the stance ankle's torque, by inverse
+/// dynamics at the answer, stays within what that load can carry, x_min F_n ≤ T_1 ≤ x_max F_n
+/// (loads from 0 to 1.5 m g; at 0 the ankle is free of torque); a load that the unbounded answer
+/// already respects changes nothing, and a load that is not finite counts as none.
+#[test]
+fn the_stance_ankle_carries_no_more_than_its_measured_load() {
+    let config = ConstraintConfig::default();
+    let mut rng = Rng(11);
+    for model in models() {
+        let p = model.parameters();
+        let weight = p.total_mass * p.gravity;
+        let (mut bound, mut unchanged) = (0, 0);
+        for n in 0..3000 {
+            let (mut case, dw) = Case::standing_like(model, &mut rng);
+            let free = case.solve(model, &config, &dw);
+            let load = if n % 10 == 0 {
+                0.0
+            } else {
+                rng.uniform(0.0, 1.5 * weight)
+            };
+            case.stance_load = Some(load);
+            let out = case.solve(model, &config, &dw);
+            assert!(out.dw.iter().all(|v| v.is_finite()));
+            if out.relaxed != 0 || free.relaxed != 0 {
+                continue;
+            }
+            let t = inverse_dynamics(&case.terms.mass, &case.terms.forces, &out.dw)[0];
+            let (lo, hi) = (case.footprint[0] * load, case.footprint[1] * load);
+            let tol = 1e-7 * (1.0 + t.abs());
+            assert!(
+                t >= lo - tol && t <= hi + tol,
+                "T_1 {t} outside [{lo}, {hi}]"
+            );
+            let t_free = free.loads.torques[0];
+            if t_free > lo + 1e-6 && t_free < hi - 1e-6 {
+                for k in 0..DOF {
+                    let scale = 1e-9 * (1.0 + free.dw[k].abs());
+                    assert!((out.dw[k] - free.dw[k]).abs() <= scale, "{k}: changed");
+                }
+                unchanged += 1;
+            } else {
+                bound += 1;
+            }
+            case.stance_load = Some(f64::NAN);
+            assert_eq!(case.solve(model, &config, &dw).dw, free.dw);
+        }
+        assert!(
+            bound > 300 && unchanged > 300,
+            "{bound} bound, {unchanged} unchanged"
         );
     }
 }

@@ -67,13 +67,13 @@ fn settled_steps(rec: &[Record], phase: usize) -> impl Iterator<Item = &Record> 
 /// between the stance foot's heel and toe at every integrator step (the heel and toe of the
 /// tick and the next, between which the steps lie — a foot rolling on its toe moves them
 /// relative to the ankle by micrometres — to 0.1 µm); and the stance foot stays
-/// put: in the settled steps of both phases, once the step is 50 ms old, it turns at most 0.5°
-/// (measured 4.3 mrad at 0.4 m/s, 8.5 mrad at 0.8 m/s) and it slides at most 1 mm in every
-/// step of the run (measured 0.84 mm; the stick-point friction holds a loaded foot, the
-/// regularised law crept 1.6 mm in the 0.8 m/s steps and 2.0 mm in the stop). Not the issue's
-/// "≤ 0.5° in every step": the landing foot settles onto the floor for a few ms after a
-/// touch-down (up to 21 mrad, measured) — bounded here at 25 mrad over the whole run (README,
-/// "Two plants"). After the stop it stands at rest.
+/// put: it slides at most 1 mm in every step of the run (measured 0.84 mm; the stick-point
+/// friction holds a loaded foot, the regularised law crept 1.6 mm in the 0.8 m/s steps and
+/// 2.0 mm in the stop), and it turns at most 0.5° at every tick of the walking phases,
+/// landings included (measured 8.4 mrad; without the foot force sensors each landing foot
+/// turned up to 21 mrad). Not the "≤ 0.5° in every step": the stop's first landing,
+/// braking from 0.8 m/s, turns the landing foot 9.8 mrad for a few ms (measured) — bounded
+/// here at 12 mrad (README, "Two plants"). After the stop it stands at rest.
 #[test]
 fn the_experiment_walks_on_the_contact_plant() {
     let s = contact_scenario(&[]);
@@ -107,10 +107,8 @@ fn the_experiment_walks_on_the_contact_plant() {
         );
     }
     let start = |step: usize| rec.iter().find(|r| r.step == step).map_or(0.0, |r| r.t);
-    // (phase, largest settled single-support rotation (rad), largest slide (m)): the issue's
-    // 0.5° and 1 mm in both phases, measured 4.3 mrad / 0.35 mm at 0.4 m/s and 8.5 mrad /
-    // 0.69 mm at 0.8 m/s (with the regularised friction law the 0.8 m/s steps turned 9.9 mrad
-    // and crept 1.6 mm)
+    // the settled steps of both phases once a step is 50 ms old: measured 4.3 mrad at 0.4 m/s
+    // and 8.4 mrad at 0.8 m/s
     let bound = 0.5f64.to_radians();
     for phase in [0, 1] {
         let steps: Vec<&Record> = settled_steps(&rec, phase).collect();
@@ -128,10 +126,17 @@ fn the_experiment_walks_on_the_contact_plant() {
             "phase {phase}: the stance foot turned {turned} rad"
         );
     }
+    let (mut turned, mut slid) = ([0.0f64; 3], 0.0f64);
     for r in &rec {
-        assert!(r.feet.foot_angle.abs() < 0.025, "t = {}", r.t);
-        assert!(r.feet.slip <= 1e-3, "t = {}: slid {} m", r.t, r.feet.slip);
+        turned[r.phase] = turned[r.phase].max(r.feet.foot_angle.abs());
+        slid = slid.max(r.feet.slip);
     }
+    eprintln!("the whole run: turned up to {turned:?} rad per phase, slid up to {slid} m");
+    assert!(slid <= 1e-3, "the stance foot slid {slid} m");
+    assert!(
+        turned[0] <= bound && turned[1] <= bound && turned[2] <= 0.012,
+        "the stance foot turned {turned:?} rad"
+    );
     // at rest after the stop (sec. 6): the floor forces' zero-moment point under the centre of
     // mass, ω = 0 — measured 2e-12 m and 1.2e-12 rad/s (a capture step at the stop, then
     // standing, eq. (5) aimed 0.1 s ahead; without the capture step the biped topples forwards
@@ -148,6 +153,38 @@ fn the_experiment_walks_on_the_contact_plant() {
         "at the end ZMP − CM {} m, max |ω| {rate} rad/s",
         zmp - last.cm[0]
     );
+}
+
+/// The cause of the landings' rotation, kept as a regression test: without the foot force
+/// sensors (`sensor.foot_force = false`) the single-support model hands the landing foot the
+/// whole stance-ankle torque while it carries a fraction of the weight, and every landing foot
+/// of the walking steps turns by more than 10 mrad (measured 11 to 21 mrad); with them, by less
+/// than 0.5° (measured 4.9 to 8.3 mrad).
+#[test]
+fn a_landing_foot_is_not_handed_more_ankle_torque_than_its_load_carries() {
+    let landings = |s: &Scenario| {
+        let (run, rec) = recorded(s);
+        assert_eq!(run.outcome, Outcome::Completed, "{:?}", run.outcome);
+        // the largest rotation in the first 30 ms of each walking step after the first
+        let mut worst = Vec::new();
+        for step in 1..=9 {
+            let t0 = rec.iter().find(|r| r.step == step).unwrap().t;
+            let m = rec
+                .iter()
+                .filter(|r| r.step == step && r.t < t0 + 0.03)
+                .fold(0.0f64, |m, r| m.max(r.feet.foot_angle.abs()));
+            worst.push(m);
+        }
+        worst
+    };
+    let without = landings(&contact_scenario(&[(
+        "foot_force = true",
+        "foot_force = false",
+    )]));
+    let with = landings(&contact_scenario(&[]));
+    eprintln!("landing rotations without {without:?}, with {with:?}");
+    assert!(without.iter().all(|&a| a > 0.010), "{without:?}");
+    assert!(with.iter().all(|&a| a < 0.5f64.to_radians()), "{with:?}");
 }
 
 /// While it swings — in a walking step, from the first tick it leaves the floor to its
@@ -184,23 +221,33 @@ fn the_swinging_foot_stays_on_top_of_the_floor() {
     assert!(checked > 8000, "{checked} records of swinging");
 }
 
-/// The paper's scenario (4 mm ZMP margin) on the contact plant ends in a physical fall, not in
-/// numbers: the stance foot gives way — it slides 2 cm at 5.9 s in the first 0.8 m steps
-/// (measured; before the contact plant planned each step with its start's task it rolled over
-/// its heel at 6.9 s) — and the run says so with the variant and its size.
+/// Why contact.toml keeps 3 cm from the footprint's edges: with the paper's 4 mm the model's ZMP
+/// sits where the compliant foot already rolls, and the stance foot turns and slides far beyond
+/// the 0.5° and 1 mm, or gives way — measured: the foot tips over its heel at 6.0 s, the
+/// first 0.8 m/s steps (with the sensors in every tick of single support too it completed, the
+/// foot turning 17 mrad and sliding 7 mm; before the sensors it slid 2 cm at 5.9 s). A fall is
+/// a physical variant, and the numbers stay finite.
 #[test]
-fn the_papers_margin_tips_the_foot_on_the_compliant_floor() {
+fn the_papers_margin_turns_and_slides_the_foot_on_the_compliant_floor() {
     let s = contact_scenario(&[("zmp_margin = 0.03", "zmp_margin = 0.004")]);
     let (run, rec) = recorded(&s);
-    let Outcome::Fell { t, fall, .. } = run.outcome else {
-        panic!("walked: {:?}", run.outcome)
-    };
-    assert!(
-        matches!(fall, Fall::FootTipped { angle, .. } if angle.abs() > 0.1)
-            || matches!(fall, Fall::FootSlipped { slip } if slip > 0.02),
-        "{fall}"
+    let turned = rec
+        .iter()
+        .fold(0.0f64, |m, r| m.max(r.feet.foot_angle.abs()));
+    let slid = rec.iter().fold(0.0f64, |m, r| m.max(r.feet.slip));
+    eprintln!("{:?}: turned {turned} rad, slid {slid} m", run.outcome);
+    let fell = matches!(
+        run.outcome,
+        Outcome::Fell {
+            fall: Fall::FootTipped { .. } | Fall::FootSlipped { .. },
+            ..
+        }
     );
-    assert!((4.0..10.0).contains(&t), "fell at {t}");
+    assert!(
+        fell || (turned > 0.01 && slid > 3e-3),
+        "{:?}: turned {turned} rad, slid {slid} m",
+        run.outcome
+    );
     assert!(rec.iter().all(|r| r.q.iter().all(|q| q.is_finite())));
 }
 

@@ -63,13 +63,17 @@ fn a_push_changes_the_momentum_by_its_impulse() {
         let m = s.plant.parameters().total_mass;
         let dt = 1.0 / s.rate;
         let (a, b) = (2300, 2400);
-        // the CM velocity in the floor frame: relative to the stance ankle, which does not move
-        // on the rigid foot and creeps by micrometres on the contact floor (same step)
+        // the CM velocity in the floor frame: relative to the stance ankle plus the ankle's own
+        // (zero on the rigid foot; on the contact floor the foot rolls and the ankle moves with
+        // it by millimetres a second), the ankle's by central differences of its floor x
         assert_eq!(
-            rec[a].step, rec[b].step,
+            rec[a - 1].step,
+            rec[b + 1].step,
             "{file}: a touch-down inside the window"
         );
-        let gained = m * (rec[b].cm[2] - rec[a].cm[2]);
+        let floor_velocity =
+            |k: usize| rec[k].cm[2] + (rec[k + 1].stance_x - rec[k - 1].stance_x) / (2.0 * dt);
+        let gained = m * (floor_velocity(b) - floor_velocity(a));
         let floor: f64 = rec[a..b].iter().map(|r| r.fx * dt).sum();
         let impulse = 60.0 * 0.1;
         assert!(
@@ -82,7 +86,8 @@ fn a_push_changes_the_momentum_by_its_impulse() {
 /// The walk at 0.4 m/s pushed at the trunk for 0.1 s in mid-step (t = 3.5 s) survives 20 N s
 /// both ways on both plants (a capture step lengthens or shortens the step) and ends in a
 /// physical fall beyond (measured limits, `biped robustness`: forwards 31.0 N s on the rigid
-/// foot, 21.1 on the contact plant; backwards 68.8 and 33.9 N s): 40 and 30 N s forwards.
+/// foot, 18.9 on the contact plant — where 25 and 30 N s complete too, 35 slips; backwards
+/// 68.8 and 56.5 N s): 40 N s forwards on both.
 #[test]
 fn the_walk_survives_a_measured_push_and_falls_physically_beyond() {
     let cases: [(&str, &[(f64, bool)]); 2] = [
@@ -92,7 +97,7 @@ fn the_walk_survives_a_measured_push_and_falls_physically_beyond() {
         ),
         (
             "scenarios/contact.toml",
-            &[(100.0, true), (-200.0, true), (200.0, true), (300.0, false)],
+            &[(100.0, true), (-200.0, true), (200.0, true), (400.0, false)],
         ),
     ];
     for (file, pushes) in cases {

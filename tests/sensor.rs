@@ -10,10 +10,13 @@ use simulation::{Outcome, Record, Recorded, Scenario, ScenarioError, simulate};
 fn scenario(file: &str, sensor: &str) -> Result<Scenario, ScenarioError> {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(file);
     let text = std::fs::read_to_string(&path).unwrap();
-    let text = text
-        .split_once("\n[sensor]\n")
-        .map_or(&text[..], |(head, _)| head);
-    Scenario::from_toml(&format!("{text}\n[sensor]\n{sensor}\n"), &path)
+    // the file's [sensor] section (its last) replaced by `sensor`, its foot force sensors kept
+    let (text, old) = text.split_once("\n[sensor]\n").unwrap_or((&text[..], ""));
+    let feet = old
+        .lines()
+        .find(|l| l.starts_with("foot_force"))
+        .unwrap_or("");
+    Scenario::from_toml(&format!("{text}\n[sensor]\n{feet}\n{sensor}\n"), &path)
 }
 
 fn records(s: &Scenario, seconds: f64) -> (Outcome, Vec<Record>) {

@@ -153,6 +153,8 @@ pub struct Controller<'m, M: BipedModel + ?Sized> {
     last_zmp: core::cell::Cell<Option<([f64; DOF], f64)>>,
     /// The capture point over the last step and this one ([`CaptureStep`] while walking).
     gait: GaitMemory,
+    /// The feet's measured normal forces, stance and other, N ([`Self::set_foot_loads`]).
+    foot_loads: Option<[f64; 2]>,
 }
 
 impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
@@ -181,6 +183,7 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
             last_active: core::cell::Cell::new(0),
             last_zmp: core::cell::Cell::new(None),
             gait: GaitMemory::default(),
+            foot_loads: None,
         };
         c.plan_step(t, 0, false);
         c
@@ -204,6 +207,19 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
     /// Sets the task parameters of the next step (they take effect at [`Self::begin_step`]).
     pub fn set_task(&mut self, task: TaskParameters) {
         self.next_task = task;
+    }
+
+    /// The feet's measured normal forces [stance, other] (N) for the ticks from now on, as
+    /// force sensors in the soles give them. While the other foot also carries load (double
+    /// support: a foot has just landed, or both stand) the model's vertical reaction is not the
+    /// stance foot's, and the constraint block ([`Projection::Constrained`]) keeps the stance
+    /// ankle's torque within what the stance foot's own load F_n can carry, x_min F_n ≤ T_1 ≤
+    /// x_max F_n (the ZMP check's footprint; see [`ConstraintInputs::stance_load`]); in single
+    /// support the ZMP rows already bound it by the model's reaction. `None` (the default):
+    /// the paper's controller, which measures joint angles and rates only. Held until set
+    /// again — a caller with the sensors sets them before every tick.
+    pub fn set_foot_loads(&mut self, loads: Option<[f64; 2]>) {
+        self.foot_loads = loads;
     }
 
     /// The trunk end angle for pelvis height `h`: the equilibrium angle or the fixed one.
@@ -552,6 +568,11 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
             task,
             task_bias: &terms.task_bias,
             footprint,
+            // double support only: in single support the model's F_y is the stance foot's
+            stance_load: self
+                .foot_loads
+                .filter(|[_, other]| *other > 0.0)
+                .map(|[stance, _]| stance),
         };
         let c = constrained_ctrl(&inputs, &self.constraints, dw, self.last_active.get());
         self.last_active.set(c.active);

@@ -11,7 +11,13 @@
 //!   the paper's two ZMP-planes (eq. 7) as half-spaces; with F_y > 0 they are x_min ≤ x_zmp ≤ x_max;
 //! - 2 — the floor pushes: F_y ≥ F_min > 0;
 //! - 3, 4 — Coulomb friction: |F_x| ≤ μ F_y;
-//! - 5 + 2k, 6 + 2k — torque limits of joint k: −T_max ≤ T_k ≤ T_max;
+//! - 5 + 2k, 6 + 2k — torque limits of joint k: −T_max ≤ T_k ≤ T_max; with the stance foot's
+//!   measured normal force F_n ([`ConstraintInputs::stance_load`], a foot force sensor) the
+//!   stance ankle's (k = 0) also x_min F_n ≤ T_1 ≤ x_max F_n: no more torque than the foot's load
+//!   can carry with its own centre of pressure in the footprint (the foot's mass and the
+//!   friction force's lever neglected). The single-support model asks the whole stance-ankle
+//!   torque of a foot that has just landed and carries a fraction of the weight; on a
+//!   compliant floor that torque turns the foot;
 //! - 17 + 2k, 18 + 2k — joint-angle limits of joint k as second-order barriers on the anatomical
 //!   angle a = s_k q_k ([`JointLimits::ANATOMICAL_SIGN`]): ä ≥ −2λ ȧ − λ² (a − a_min) and
 //!   ä ≤ −2λ ȧ + λ² (a_max − a). Under them a − a_min decays no faster than a critically
@@ -196,6 +202,10 @@ pub struct ConstraintInputs<'a> {
     pub task_bias: &'a [f64; DOF],
     /// The footprint [x_min, x_max] the ZMP must stay in, m.
     pub footprint: [f64; 2],
+    /// The stance foot's measured normal force F_n, N (a foot force sensor), bounding the
+    /// stance ankle's torque (rows 5, 6); `None`: the paper's controller, which measures joint
+    /// angles and rates only. A value that is not finite is ignored; a negative one counts as 0.
+    pub stance_load: Option<f64>,
 }
 
 /// The constant part of the rows, prepared once from a [`ConstraintConfig`] and the model's
@@ -301,6 +311,8 @@ struct TickRows<'i, 'a> {
     set: &'i ConstraintSet,
     /// (sin θ6, cos θ6) of the swing foot's angle θ6.
     foot: (f64, f64),
+    /// The stance ankle's torque bounds [lo, hi] of rows 5, 6, N m.
+    ankle: [f64; 2],
 }
 
 impl<'i, 'a> TickRows<'i, 'a> {
@@ -316,7 +328,23 @@ impl<'i, 'a> TickRows<'i, 'a> {
         } else {
             sin_cos(angle)
         };
-        TickRows { inputs, set, foot }
+        let t_max = set.torque[0];
+        let ankle = match inputs.stance_load {
+            Some(load) if load.is_finite() => {
+                let load = load.max(0.0);
+                [
+                    (inputs.footprint[0] * load).max(-t_max),
+                    (inputs.footprint[1] * load).min(t_max),
+                ]
+            }
+            _ => [-t_max, t_max],
+        };
+        TickRows {
+            inputs,
+            set,
+            foot,
+            ankle,
+        }
     }
 
     /// The smallest slack (+∞ with every class off), by four independent minima: the quick
@@ -363,8 +391,9 @@ impl<'i, 'a> TickRows<'i, 'a> {
         if config.torques {
             for k in 0..DOF {
                 let t = loads.torques[k];
-                f(5 + 2 * k, t + set.torque[k]);
-                f(6 + 2 * k, set.torque[k] - t);
+                let [lo, hi] = self.torque_bounds(k);
+                f(5 + 2 * k, t - lo);
+                f(6 + 2 * k, hi - t);
             }
         }
         let lambda = config.barrier_rate;
@@ -386,6 +415,17 @@ impl<'i, 'a> TickRows<'i, 'a> {
             let foot = SoleKinematics::new(inputs, self.foot, dw);
             f(29, foot.slack(set.sole[0], lambda));
             f(30, foot.slack(set.sole[1], lambda));
+        }
+    }
+
+    /// The bounds [lo, hi] of joint k's torque, N m: ±T_max, the stance ankle's within its
+    /// load's.
+    #[inline(always)]
+    fn torque_bounds(&self, k: usize) -> [f64; 2] {
+        if k == 0 {
+            self.ankle
+        } else {
+            [-self.set.torque[k], self.set.torque[k]]
         }
     }
 
@@ -433,14 +473,14 @@ impl<'i, 'a> TickRows<'i, 'a> {
                     -side * z.horizontal0 - mu * z.vertical0,
                 )
             }
-            // 5 + 2k, 6 + 2k: −T_max ≤ M_k·ω̇ − f_k ≤ T_max
+            // 5 + 2k, 6 + 2k: lo ≤ M_k·ω̇ − f_k ≤ hi (±T_max; the stance ankle's by its load)
             5..17 if config.torques => {
                 let k = (i - 5) / 2;
-                let t_max = set.torque[k];
+                let [lo, hi] = self.torque_bounds(k);
                 if (i - 5).is_multiple_of(2) {
-                    (inputs.mass[k], inputs.forces[k] - t_max)
+                    (inputs.mass[k], inputs.forces[k] + lo)
                 } else {
-                    (inputs.mass[k].map(|v| -v), -inputs.forces[k] - t_max)
+                    (inputs.mass[k].map(|v| -v), -inputs.forces[k] - hi)
                 }
             }
             // 17 + 2k, 18 + 2k: second-order barriers on a = s q_k

@@ -170,6 +170,10 @@ impl<'s> ContactSimulation<'s> {
             self.exchange_legs(t, &contact);
             contact = self.plant.contact(&self.state);
         }
+        if self.scenario.sensor.foot_force {
+            let [stance, other] = contact.foot_forces();
+            self.controller.set_foot_loads(Some([stance[1], other[1]]));
+        }
         let (q, w) = measured(&self.state);
         let trig = Trig::new(&q);
         let terms = self.scenario.plant.tick_terms(&trig, &w);

@@ -24,6 +24,10 @@ pub struct SensorSettings {
     pub delay: usize,
     /// Seed of the noise.
     pub seed: u64,
+    /// Whether the feet's normal forces are measured (force sensors in the soles; the contact
+    /// plant passes them to [`controller::Controller::set_foot_loads`], the rigid-foot plant's
+    /// welded foot has none), exactly and without delay.
+    pub foot_force: bool,
 }
 
 impl SensorSettings {
@@ -187,6 +191,7 @@ mod tests {
             rate_noise: 0.0,
             delay: 0,
             seed: 7,
+            foot_force: false,
         };
         let (mut a, mut b) = (Sensor::new(settings), Sensor::new(settings));
         let zero = [0.0; DOF + 1];

@@ -66,6 +66,7 @@ pub(crate) struct SensorFile {
     pub rate_noise: Option<f64>,
     pub delay: Option<f64>,
     pub seed: Option<u64>,
+    pub foot_force: Option<bool>,
 }
 
 /// The contact plant's floor and its fall thresholds (`plant_type = "contact"`).

@@ -693,6 +693,7 @@ impl Check<'_> {
             rate_noise,
             delay: ticks.round() as usize,
             seed: s.seed.unwrap_or(1),
+            foot_force: s.foot_force.unwrap_or(false),
         })
     }
 

@@ -9,7 +9,7 @@ mod common;
 use common::{Rng, models};
 use controller::{
     BipedModel, CONSTRAINT_ROWS, ConstraintConfig, ConstraintInputs, ConstraintSet, DOF,
-    JointLimits, Projection, TaskState, TickTerms, Trig, Weighting, constrained_ctrl,
+    JointLimits, Projection, StanceLoad, TaskState, TickTerms, Trig, Weighting, constrained_ctrl,
     constraint_rows, forward_kinematics, inverse_dynamics, nonlinear_ctrl, slacks,
 };
 
@@ -25,8 +25,8 @@ struct Case {
     terms: TickTerms,
     task: TaskState,
     footprint: [f64; 2],
-    /// The stance foot's measured normal force, N (`None`: no foot force sensor).
-    stance_load: Option<f64>,
+    /// The stance foot's measured load (`None`: no foot force sensor).
+    stance_load: Option<StanceLoad>,
 }
 
 impl Case {
@@ -324,9 +324,10 @@ fn every_limit_holds_at_the_solution_measured_independently() {
 }
 
 /// With the stance foot's measured normal force F_n the stance ankle's torque, by inverse
-/// dynamics at the answer, stays within what that load can carry, x_min F_n ≤ T_1 ≤ x_max F_n
-/// (loads from 0 to 1.5 m g; at 0 the ankle is free of torque); a load that the unbounded answer
-/// already respects changes nothing, and a load that is not finite counts as none.
+/// dynamics at the answer, stays within what that load can carry, x_lo F_n ≤ T_1 ≤ x_hi F_n
+/// (loads from 0 to 1.5 m g, the interval the footprint or a random one inside it; at 0 the
+/// ankle is free of torque); a load that the unbounded answer already respects changes
+/// nothing, and a load that is not finite counts as none.
 #[test]
 fn the_stance_ankle_carries_no_more_than_its_measured_load() {
     let config = ConstraintConfig::default();
@@ -343,14 +344,26 @@ fn the_stance_ankle_carries_no_more_than_its_measured_load() {
             } else {
                 rng.uniform(0.0, 1.5 * weight)
             };
-            case.stance_load = Some(load);
+            let (lo, hi) = if n % 4 != 0 {
+                (case.footprint[0], case.footprint[1])
+            } else {
+                let a = rng.uniform(case.footprint[0], case.footprint[1]);
+                (a, rng.uniform(a, case.footprint[1]))
+            };
+            let stance = |force| {
+                Some(StanceLoad {
+                    force,
+                    footprint: [lo, hi],
+                })
+            };
+            case.stance_load = stance(load);
             let out = case.solve(model, &config, &dw);
             assert!(out.dw.iter().all(|v| v.is_finite()));
             if out.relaxed != 0 || free.relaxed != 0 {
                 continue;
             }
             let t = inverse_dynamics(&case.terms.mass, &case.terms.forces, &out.dw)[0];
-            let (lo, hi) = (case.footprint[0] * load, case.footprint[1] * load);
+            let (lo, hi) = (lo * load, hi * load);
             let tol = 1e-7 * (1.0 + t.abs());
             assert!(
                 t >= lo - tol && t <= hi + tol,
@@ -366,7 +379,7 @@ fn the_stance_ankle_carries_no_more_than_its_measured_load() {
             } else {
                 bound += 1;
             }
-            case.stance_load = Some(f64::NAN);
+            case.stance_load = stance(f64::NAN);
             assert_eq!(case.solve(model, &config, &dw).dw, free.dw);
         }
         assert!(

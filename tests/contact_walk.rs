@@ -69,11 +69,9 @@ fn settled_steps(rec: &[Record], phase: usize) -> impl Iterator<Item = &Record> 
 /// relative to the ankle by micrometres — to 0.1 µm); and the stance foot stays
 /// put: it slides at most 1 mm in every step of the run (measured 0.84 mm; the stick-point
 /// friction holds a loaded foot, the regularised law crept 1.6 mm in the 0.8 m/s steps and
-/// 2.0 mm in the stop), and it turns at most 0.5° at every tick of the walking phases,
-/// landings included (measured 8.4 mrad; without the foot force sensors each landing foot
-/// turned up to 21 mrad). Not the "≤ 0.5° in every step": the stop's first landing,
-/// braking from 0.8 m/s, turns the landing foot 9.8 mrad for a few ms (measured) — bounded
-/// here at 12 mrad (README, "Two plants"). After the stop it stands at rest.
+/// 2.0 mm in the stop), and it turns at most 0.5° at every tick of the run, landings included
+/// (measured 8.6 mrad; without the foot force sensors each landing foot turned up to 21 mrad).
+/// After the stop it stands at rest.
 #[test]
 fn the_experiment_walks_on_the_contact_plant() {
     let s = contact_scenario(&[]);
@@ -108,7 +106,7 @@ fn the_experiment_walks_on_the_contact_plant() {
     }
     let start = |step: usize| rec.iter().find(|r| r.step == step).map_or(0.0, |r| r.t);
     // the settled steps of both phases once a step is 50 ms old: measured 4.3 mrad at 0.4 m/s
-    // and 8.4 mrad at 0.8 m/s
+    // and 8.6 mrad at 0.8 m/s
     let bound = 0.5f64.to_radians();
     for phase in [0, 1] {
         let steps: Vec<&Record> = settled_steps(&rec, phase).collect();
@@ -134,7 +132,7 @@ fn the_experiment_walks_on_the_contact_plant() {
     eprintln!("the whole run: turned up to {turned:?} rad per phase, slid up to {slid} m");
     assert!(slid <= 1e-3, "the stance foot slid {slid} m");
     assert!(
-        turned[0] <= bound && turned[1] <= bound && turned[2] <= 0.012,
+        turned.iter().all(|&a| a <= bound),
         "the stance foot turned {turned:?} rad"
     );
     // at rest after the stop (sec. 6): the floor forces' zero-moment point under the centre of
@@ -159,7 +157,7 @@ fn the_experiment_walks_on_the_contact_plant() {
 /// sensors (`sensor.foot_force = false`) the single-support model hands the landing foot the
 /// whole stance-ankle torque while it carries a fraction of the weight, and every landing foot
 /// of the walking steps turns by more than 10 mrad (measured 11 to 21 mrad); with them, by less
-/// than 0.5° (measured 4.9 to 8.3 mrad).
+/// than 0.5° (measured 4.9 to 5.7 mrad).
 #[test]
 fn a_landing_foot_is_not_handed_more_ankle_torque_than_its_load_carries() {
     let landings = |s: &Scenario| {
@@ -223,10 +221,9 @@ fn the_swinging_foot_stays_on_top_of_the_floor() {
 
 /// Why contact.toml keeps 3 cm from the footprint's edges: with the paper's 4 mm the model's ZMP
 /// sits where the compliant foot already rolls, and the stance foot turns and slides far beyond
-/// the 0.5° and 1 mm, or gives way — measured: the foot tips over its heel at 6.0 s, the
-/// first 0.8 m/s steps (with the sensors in every tick of single support too it completed, the
-/// foot turning 17 mrad and sliding 7 mm; before the sensors it slid 2 cm at 5.9 s). A fall is
-/// a physical variant, and the numbers stay finite.
+/// the 0.5° and 1 mm, or gives way — measured: it completes, the foot turning 44 mrad
+/// and sliding 2.6 mm (before the foot force sensors it slid 2 cm at 5.9 s, a fall). A fall
+/// would be a physical variant, and the numbers stay finite.
 #[test]
 fn the_papers_margin_turns_and_slides_the_foot_on_the_compliant_floor() {
     let s = contact_scenario(&[("zmp_margin = 0.03", "zmp_margin = 0.004")]);
@@ -244,7 +241,7 @@ fn the_papers_margin_turns_and_slides_the_foot_on_the_compliant_floor() {
         }
     );
     assert!(
-        fell || (turned > 0.01 && slid > 3e-3),
+        fell || (turned > 0.5f64.to_radians() && slid > 1e-3),
         "{:?}: turned {turned} rad, slid {slid} m",
         run.outcome
     );

@@ -13,7 +13,8 @@
 
 use crate::blocks::capture_step::{CaptureState, CaptureStep, GaitMemory};
 use crate::blocks::constraints::{
-    ConstrainedControl, ConstraintConfig, ConstraintInputs, ConstraintSet, constrained_ctrl,
+    ConstrainedControl, ConstraintConfig, ConstraintInputs, ConstraintSet, StanceLoad,
+    constrained_ctrl,
 };
 use crate::blocks::ctrl::{DT_MIN, Horizon};
 use crate::blocks::forward_kinematics::{TaskState, forward_kinematics};
@@ -210,14 +211,15 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
     }
 
     /// The feet's measured normal forces [stance, other] (N) for the ticks from now on, as
-    /// force sensors in the soles give them. While the other foot also carries load (double
-    /// support: a foot has just landed, or both stand) the model's vertical reaction is not the
-    /// stance foot's, and the constraint block ([`Projection::Constrained`]) keeps the stance
-    /// ankle's torque within what the stance foot's own load F_n can carry, x_min F_n ≤ T_1 ≤
-    /// x_max F_n (the ZMP check's footprint; see [`ConstraintInputs::stance_load`]); in single
-    /// support the ZMP rows already bound it by the model's reaction. `None` (the default):
-    /// the paper's controller, which measures joint angles and rates only. Held until set
-    /// again — a caller with the sensors sets them before every tick.
+    /// force sensors in the soles give them: the constraint block ([`Projection::Constrained`])
+    /// then keeps the stance ankle's torque within what the stance foot's own load F_n can
+    /// carry, x_lo F_n ≤ T_1 ≤ x_hi F_n ([`ConstraintInputs::stance_load`]). While the other foot
+    /// also carries load (double support: a foot has just landed, or both stand) the model's
+    /// vertical reaction is not the stance foot's, and [x_lo, x_hi] is the ZMP check's
+    /// footprint, margins and all; in single support it is the foot's own footprint, the
+    /// physical limit (the ZMP rows keep the model's reaction inside the margins already).
+    /// `None` (the default): the paper's controller, which measures joint angles and rates
+    /// only. Held until set again — a caller with the sensors sets them before every tick.
     pub fn set_foot_loads(&mut self, loads: Option<[f64; 2]>) {
         self.foot_loads = loads;
     }
@@ -568,11 +570,17 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
             task,
             task_bias: &terms.task_bias,
             footprint,
-            // double support only: in single support the model's F_y is the stance foot's
-            stance_load: self
-                .foot_loads
-                .filter(|[_, other]| *other > 0.0)
-                .map(|[stance, _]| stance),
+            stance_load: self.foot_loads.map(|[stance, other]| {
+                let p = self.model.parameters();
+                StanceLoad {
+                    force: stance,
+                    footprint: if other > 0.0 {
+                        footprint
+                    } else {
+                        [p.footprint_min, p.footprint_max]
+                    },
+                }
+            }),
         };
         let c = constrained_ctrl(&inputs, &self.constraints, dw, self.last_active.get());
         self.last_active.set(c.active);

@@ -50,7 +50,8 @@ mod trig;
 pub use blocks::capture_step::{CaptureState, CaptureStep, GAIT_SAMPLES, GaitMemory};
 pub use blocks::constraints::{
     CONSTRAINT_ROWS, ConstrainedControl, ConstraintConfig, ConstraintInputs, ConstraintRows,
-    ConstraintSet, Loads, RowClass, Weighting, constrained_ctrl, constraint_rows, slacks,
+    ConstraintSet, Loads, RowClass, StanceLoad, Weighting, constrained_ctrl, constraint_rows,
+    slacks,
 };
 pub use blocks::ctrl::{DT_MIN, Horizon, time_law};
 pub use blocks::forward_kinematics::{TASK_COLUMNS, TaskState, forward_kinematics};

@@ -13,8 +13,8 @@
 //! - 3, 4 — Coulomb friction: |F_x| ≤ μ F_y;
 //! - 5 + 2k, 6 + 2k — torque limits of joint k: −T_max ≤ T_k ≤ T_max; with the stance foot's
 //!   measured normal force F_n ([`ConstraintInputs::stance_load`], a foot force sensor) the
-//!   stance ankle's (k = 0) also x_min F_n ≤ T_1 ≤ x_max F_n: no more torque than the foot's load
-//!   can carry with its own centre of pressure in the footprint (the foot's mass and the
+//!   stance ankle's (k = 0) also x_lo F_n ≤ T_1 ≤ x_hi F_n: no more torque than the foot's load
+//!   can carry with its own centre of pressure in [x_lo, x_hi] (the foot's mass and the
 //!   friction force's lever neglected). The single-support model asks the whole stance-ankle
 //!   torque of a foot that has just landed and carries a fraction of the weight; on a
 //!   compliant floor that torque turns the foot;
@@ -202,10 +202,19 @@ pub struct ConstraintInputs<'a> {
     pub task_bias: &'a [f64; DOF],
     /// The footprint [x_min, x_max] the ZMP must stay in, m.
     pub footprint: [f64; 2],
-    /// The stance foot's measured normal force F_n, N (a foot force sensor), bounding the
-    /// stance ankle's torque (rows 5, 6); `None`: the paper's controller, which measures joint
-    /// angles and rates only. A value that is not finite is ignored; a negative one counts as 0.
-    pub stance_load: Option<f64>,
+    /// The stance foot's measured load, bounding the stance ankle's torque (rows 5, 6);
+    /// `None`: the paper's controller, which measures joint angles and rates only.
+    pub stance_load: Option<StanceLoad>,
+}
+
+/// The stance foot's measured load (a foot force sensor) and where its own centre of pressure
+/// must stay: the stance ankle's torque is kept within x_lo F_n ≤ T_1 ≤ x_hi F_n.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StanceLoad {
+    /// The normal force F_n, N (not finite: ignored; negative: 0).
+    pub force: f64,
+    /// [x_lo, x_hi], m relative to the stance ankle (+x forward).
+    pub footprint: [f64; 2],
 }
 
 /// The constant part of the rows, prepared once from a [`ConstraintConfig`] and the model's
@@ -330,11 +339,11 @@ impl<'i, 'a> TickRows<'i, 'a> {
         };
         let t_max = set.torque[0];
         let ankle = match inputs.stance_load {
-            Some(load) if load.is_finite() => {
-                let load = load.max(0.0);
+            Some(StanceLoad { force, footprint }) if force.is_finite() => {
+                let load = force.max(0.0);
                 [
-                    (inputs.footprint[0] * load).max(-t_max),
-                    (inputs.footprint[1] * load).min(t_max),
+                    (footprint[0] * load).max(-t_max),
+                    (footprint[1] * load).min(t_max),
                 ]
             }
             _ => [-t_max, t_max],

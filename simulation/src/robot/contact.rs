@@ -38,17 +38,23 @@ pub enum FrictionLaw {
 }
 
 impl FrictionLaw {
-    /// k_t = 10⁶ N/m (a point carrying 150 N of friction stretches 0.15 mm) and c_t =
-    /// 5000 N s/m (the biped swaying on one foot's two springs, 2 k_t against its 75 kg,
-    /// damped at about 0.4 of critical).
+    /// The default k_t, N/m: a point carrying 150 N of friction stretches 0.15 mm.
+    pub const STICTION_STIFFNESS: f64 = 1e6;
+    /// The default c_t, N s/m: the biped swaying on one foot's two springs (2 k_t against its
+    /// 75 kg) damped at about 0.4 of critical.
+    pub const STICTION_DAMPING: f64 = 5e3;
+    /// The default v_s, m/s.
+    pub const SLIP_VELOCITY: f64 = 0.01;
+
+    /// The stick-point law with the default k_t and c_t.
     pub const STICTION: FrictionLaw = FrictionLaw::Stiction {
-        stiffness: 1e6,
-        damping: 5e3,
+        stiffness: Self::STICTION_STIFFNESS,
+        damping: Self::STICTION_DAMPING,
     };
 
-    /// v_s = 1 cm/s.
+    /// The regularised law with the default v_s.
     pub const REGULARISED: FrictionLaw = FrictionLaw::Regularised {
-        slip_velocity: 0.01,
+        slip_velocity: Self::SLIP_VELOCITY,
     };
 }
 

@@ -527,16 +527,11 @@ impl Check<'_> {
     /// `tangential_damping`) or `"regularised"` (`slip_velocity`); a parameter of the other law
     /// is refused, not ignored.
     fn friction_law(&self, c: &ContactFile) -> Result<FrictionLaw, ScenarioError> {
-        let FrictionLaw::Stiction {
-            stiffness: k,
-            damping: d,
-        } = FrictionLaw::STICTION
-        else {
-            unreachable!("the default stick-point law")
-        };
-        let FrictionLaw::Regularised { slip_velocity: v } = FrictionLaw::REGULARISED else {
-            unreachable!("the default regularised law")
-        };
+        let (k, d, v) = (
+            FrictionLaw::STICTION_STIFFNESS,
+            FrictionLaw::STICTION_DAMPING,
+            FrictionLaw::SLIP_VELOCITY,
+        );
         let foreign = |field: &str, value: Option<f64>, law: &str| match value {
             Some(x) => Err(self.invalid(
                 field,

@@ -27,7 +27,8 @@ fn main() {
     let mut hint = 0;
     let mut most_rows = 0;
     for r in &rec.records {
-        let terms = model.tick_terms(&Trig::new(&r.q), &r.w);
+        let trig = Trig::new(&r.q);
+        let terms = model.tick_terms(&trig, &r.w);
         let task = forward_kinematics(&terms, &r.w);
         let inputs = ConstraintInputs {
             q: &r.q,
@@ -38,6 +39,7 @@ fn main() {
             jacobian: &terms.jacobian,
             task: &task,
             task_bias: &terms.task_bias,
+            foot: [trig.sin[5], trig.cos[5]],
             footprint,
             stance_load: None,
         };

@@ -74,7 +74,7 @@ fn the_capture_rule_allocates_nothing() {
         let terms = scenario.model.tick_terms(&trig, &r.w);
         let before = ALLOCATIONS.with(Cell::get);
         controller.replan_capture_with_terms(r.t, &trig, &terms, &r.w);
-        let tick = controller.tick_with_terms(r.t, &r.q, &terms, &r.w);
+        let tick = controller.tick_with_terms(r.t, &r.q, &trig, &terms, &r.w);
         let after = ALLOCATIONS.with(Cell::get);
         assert_eq!(
             after, before,

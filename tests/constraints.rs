@@ -63,6 +63,8 @@ impl Case {
             jacobian: &self.terms.jacobian,
             task: &self.task,
             task_bias: &self.terms.task_bias,
+            // the swing foot angle's sine and cosine by the standard library, not the tick's Trig
+            foot: [self.task.position[5].sin(), self.task.position[5].cos()],
             footprint: self.footprint,
             stance_load: self.stance_load,
         }
@@ -525,4 +527,54 @@ fn a_swing_foot_at_rest_on_the_floor_is_no_violation() {
         flagged > 20,
         "only {flagged} states with a negative sole slack"
     );
+}
+
+/// Regression for the floor-clearance rows' sin θ6, cos θ6 taken from the tick's `Trig` (the
+/// block no longer computes them): the controller's tick and the block fed with the standard
+/// library's sine and cosine of the task's foot angle agree, on random states where the sole
+/// rows are violated. Handing the block another angle's (`trig.sin[4]`) fails it.
+#[test]
+fn the_tick_hands_the_block_the_swing_foot_angle() {
+    use controller::{Controller, ControllerConfig, TaskParameters};
+    let config = ControllerConfig {
+        projection: Projection::Constrained,
+        ..ControllerConfig::default()
+    };
+    let task = TaskParameters {
+        step_size: 0.4,
+        speed: 0.4,
+        pelvis_height: 0.9,
+        swing_height: 0.0,
+    };
+    let mut rng = Rng(19);
+    for model in models() {
+        let p = model.parameters();
+        let set = rows_of(model, &config.constraints);
+        let mut sole_rows = 0;
+        for _ in 0..500 {
+            let (mut case, _) = Case::standing_like(model, &mut rng);
+            case.footprint = [
+                p.footprint_min + config.zmp_margin,
+                p.footprint_max - config.zmp_margin,
+            ];
+            let controller = Controller::new(model, config, task, 0.0);
+            let tick = controller.tick(0.0, &case.q, &case.w);
+            let oracle = constrained_ctrl(&case.inputs(model), &set, &tick.requested, 0);
+            sole_rows += usize::from(oracle.violated & (0b11 << 29) != 0);
+            assert_eq!(tick.constraints.violated, oracle.violated);
+            let scale = 1.0 + oracle.dw.iter().map(|v| v.abs()).fold(0.0, f64::max);
+            for k in 0..DOF {
+                assert!(
+                    (tick.constraints.dw[k] - oracle.dw[k]).abs() < 1e-9 * scale,
+                    "{:?} vs {:?}",
+                    tick.constraints.dw,
+                    oracle.dw
+                );
+            }
+        }
+        assert!(
+            sole_rows > 50,
+            "the sole rows violated in {sole_rows} states"
+        );
+    }
 }

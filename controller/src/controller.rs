@@ -400,17 +400,19 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
     /// Allocation-free. On finite input the torques are finite: the acceleration solve is
     /// damped near singular legs and the projection never divides by zero.
     pub fn tick(&self, t: f64, q: &[f64; DOF], w: &[f64; DOF]) -> Tick {
-        self.tick_with_terms(t, q, &self.model.tick_terms(&Trig::new(q), w), w)
+        let trig = Trig::new(q);
+        self.tick_with_terms(t, q, &trig, &self.model.tick_terms(&trig, w), w)
     }
 
-    /// [`Self::tick`] with the model terms at (q, ω) already evaluated:
-    /// `terms = model.tick_terms(&Trig::new(q), w)` for the controller's model (or for a model
+    /// [`Self::tick`] with the model terms at (q, ω) already evaluated: `trig = Trig::new(q)`,
+    /// `terms = model.tick_terms(&trig, w)` for the controller's model (or for a model
     /// generated from the same file). The simulation uses it to evaluate the terms once when the
     /// simulated robot is the controller's nominal model.
     pub fn tick_with_terms(
         &self,
         t: f64,
         q: &[f64; DOF],
+        trig: &Trig,
         terms: &TickTerms,
         w: &[f64; DOF],
     ) -> Tick {
@@ -436,7 +438,7 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
             task_acceleration[i] = horizon.law(task.position[i], task.velocity[i], x1, v1);
             rhs[i] = task_acceleration[i] - terms.task_bias[i];
         }
-        self.command(q, w, terms, &task, task_acceleration, &rhs)
+        self.command((q, w, trig), terms, &task, task_acceleration, &rhs)
     }
 
     /// One tick along an existing trajectory (block [`crate::tracking_law`] in place of the
@@ -450,13 +452,9 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
         reference: &TaskSample,
         horizon: f64,
     ) -> Tick {
-        self.track_with_terms(
-            q,
-            &self.model.tick_terms(&Trig::new(q), w),
-            w,
-            reference,
-            horizon,
-        )
+        let trig = Trig::new(q);
+        let terms = self.model.tick_terms(&trig, w);
+        self.track_with_terms(q, &trig, &terms, w, reference, horizon)
     }
 
     /// [`Self::track`] with the model terms at (q, ω) already evaluated (as
@@ -464,6 +462,7 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
     pub fn track_with_terms(
         &self,
         q: &[f64; DOF],
+        trig: &Trig,
         terms: &TickTerms,
         w: &[f64; DOF],
         reference: &TaskSample,
@@ -473,7 +472,7 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
         let horizon = Horizon::new(horizon, self.config.dt_min);
         let task_acceleration = tracking_law(&task, reference, &horizon);
         let rhs: [f64; DOF] = core::array::from_fn(|i| task_acceleration[i] - terms.task_bias[i]);
-        self.command(q, w, terms, &task, task_acceleration, &rhs)
+        self.command((q, w, trig), terms, &task, task_acceleration, &rhs)
     }
 
     /// The blocks after eq. (5): the task accelerations `task_acceleration` at the actual
@@ -483,8 +482,7 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
     #[inline(never)]
     fn command(
         &self,
-        q: &[f64; DOF],
-        w: &[f64; DOF],
+        (q, w, trig): (&[f64; DOF], &[f64; DOF], &Trig),
         terms: &TickTerms,
         task: &TaskState,
         task_acceleration: [f64; DOF],
@@ -498,7 +496,8 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
             p.footprint_max - self.config.zmp_margin - drift.max(0.0),
         ];
         let (zmp, constraints) = if self.config.projection == Projection::Constrained {
-            self.constrained(q, w, terms, task, footprint, &ik.dw)
+            let foot = [trig.sin[5], trig.cos[5]];
+            self.constrained((q, w, foot), terms, task, footprint, &ik.dw)
         } else {
             let zmp = nonlinear_ctrl(
                 &terms.zmp,
@@ -553,8 +552,7 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
     /// The constraint block on the requested ω̇ `dw`, reported as the ZMP block's result too.
     fn constrained(
         &self,
-        q: &[f64; DOF],
-        w: &[f64; DOF],
+        (q, w, foot): (&[f64; DOF], &[f64; DOF], [f64; 2]),
         terms: &TickTerms,
         task: &TaskState,
         footprint: [f64; 2],
@@ -569,6 +567,7 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
             jacobian: &terms.jacobian,
             task,
             task_bias: &terms.task_bias,
+            foot,
             footprint,
             stance_load: self.foot_loads.map(|[stance, other]| {
                 let p = self.model.parameters();

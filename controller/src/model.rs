@@ -178,8 +178,10 @@ impl VerticalReaction {
 /// Dot product of two 6-vectors.
 #[inline]
 pub fn dot(a: &[f64; DOF], b: &[f64; DOF]) -> f64 {
-    let mut s = 0.0;
-    for k in 0..DOF {
+    // from the first product, not from 0.0: the same sum (but for the sign of a zero) with one
+    // addition fewer, which the compiler may not drop itself (0.0 + x is not x for x = −0.0)
+    let mut s = a[0] * b[0];
+    for k in 1..DOF {
         s += a[k] * b[k];
     }
     s

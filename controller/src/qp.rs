@@ -489,62 +489,83 @@ pub fn solve_on_active_set<F: InverseFactor + ?Sized>(
     normals: &[[f64; DOF]],
     bounds: &[f64],
 ) -> Option<([f64; DOF], bool)> {
-    let q = normals.len();
-    if q > DOF || bounds.len() < q {
-        return None;
+    // one body per row count, its loops of fixed length (unrolled, no index checks); the
+    // arithmetic is the same in every one
+    match normals.len() {
+        0 => Some((*target, true)),
+        1 => on_rows::<F, 1>(factor, target, normals, bounds),
+        2 => on_rows::<F, 2>(factor, target, normals, bounds),
+        3 => on_rows::<F, 3>(factor, target, normals, bounds),
+        4 => on_rows::<F, 4>(factor, target, normals, bounds),
+        5 => on_rows::<F, 5>(factor, target, normals, bounds),
+        6 => on_rows::<F, 6>(factor, target, normals, bounds),
+        _ => None,
     }
+}
+
+/// [`solve_on_active_set`] for exactly `Q` rows (`normals` and `bounds` at least `Q` long).
+#[inline]
+fn on_rows<F: InverseFactor + ?Sized, const Q: usize>(
+    factor: &F,
+    target: &[f64; DOF],
+    normals: &[[f64; DOF]],
+    bounds: &[f64],
+) -> Option<([f64; DOF], bool)> {
+    let (normals, bounds) = (normals.get(..Q)?, bounds.get(..Q)?);
     // g_a = J₀ᵀ c_a, so that C W⁻¹ Cᵀ = G Gᵀ; (G Gᵀ) λ = d − C x_d by Cholesky
-    let mut g = [[0.0; DOF]; DOF];
-    let mut m = [[0.0; DOF]; DOF];
-    let mut rhs = [0.0; DOF];
-    for (a, c) in normals.iter().enumerate() {
-        g[a] = factor.apply_transposed(c);
+    let g: [[f64; DOF]; Q] = core::array::from_fn(|a| factor.apply_transposed(&normals[a]));
+    let mut m = [[0.0; Q]; Q];
+    for a in 0..Q {
         for b in 0..=a {
             m[a][b] = dot(&g[a], &g[b]);
         }
-        rhs[a] = bounds[a] - dot(c, target);
     }
-    let lambda = cholesky_solve(&mut m, &mut rhs, q)?;
+    let mut rhs: [f64; Q] = core::array::from_fn(|a| bounds[a] - dot(&normals[a], target));
+    if !cholesky_solve(&mut m, &mut rhs) {
+        return None;
+    }
+    let lambda = rhs;
     // x = x_d + J₀ (Gᵀ λ)
     let mut v = [0.0; DOF];
-    for a in 0..q {
+    for a in 0..Q {
         for k in 0..DOF {
             v[k] += g[a][k] * lambda[a];
         }
     }
     let step = factor.apply(&v);
     let x = core::array::from_fn(|i| target[i] + step[i]);
-    let scale = lambda[..q].iter().fold(0.0f64, |s, l| s.max(l.abs()));
-    let dual_feasible = lambda[..q].iter().all(|l| *l >= -1e-12 * (1.0 + scale));
+    let scale = lambda.iter().fold(0.0f64, |s, l| s.max(l.abs()));
+    let dual_feasible = lambda.iter().all(|l| *l >= -1e-12 * (1.0 + scale));
     Some((x, dual_feasible))
 }
 
-/// Solves the first `n` rows of the symmetric positive definite system `m` (lower triangle
-/// read, overwritten by its Cholesky factor); `None` when a pivot is ≤ 1e-12 of the largest
-/// diagonal entry. One reciprocal per pivot; the substitutions multiply.
-fn cholesky_solve(m: &mut [[f64; DOF]; DOF], b: &mut [f64; DOF], n: usize) -> Option<[f64; DOF]> {
-    let floor = 1e-12 * (0..n).fold(0.0f64, |s, i| s.max(m[i][i]));
-    let mut inverse = [0.0; DOF];
-    for i in 0..n {
+/// Solves the symmetric positive definite system `m` b' = `b` in place of `b` (lower triangle
+/// of `m` read, overwritten by its Cholesky factor); `false` when a pivot is ≤ 1e-12 of the
+/// largest diagonal entry. One reciprocal per pivot; the substitutions multiply.
+#[inline]
+fn cholesky_solve<const N: usize>(m: &mut [[f64; N]; N], b: &mut [f64; N]) -> bool {
+    let floor = 1e-12 * (0..N).fold(0.0f64, |s, i| s.max(m[i][i]));
+    let mut inverse = [0.0; N];
+    for i in 0..N {
         for k in 0..i {
             let s = (0..k).fold(m[i][k], |s, p| s - m[i][p] * m[k][p]);
             m[i][k] = s * inverse[k];
         }
         let s = (0..i).fold(m[i][i], |s, p| s - m[i][p] * m[i][p]);
         if !(s > floor) {
-            return None;
+            return false;
         }
         inverse[i] = 1.0 / libm::sqrt(s);
     }
-    for i in 0..n {
+    for i in 0..N {
         let s = (0..i).fold(b[i], |s, p| s - m[i][p] * b[p]);
         b[i] = s * inverse[i];
     }
-    for i in (0..n).rev() {
-        let s = (i + 1..n).fold(b[i], |s, p| s - m[p][i] * b[p]);
+    for i in (0..N).rev() {
+        let s = (i + 1..N).fold(b[i], |s, p| s - m[p][i] * b[p]);
         b[i] = s * inverse[i];
     }
-    Some(*b)
+    true
 }
 
 /// The Cholesky factor L (lower, in place of the lower triangle of the leading n×n block of

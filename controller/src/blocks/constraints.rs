@@ -41,7 +41,6 @@ use crate::model::{DOF, JointLimits, ModelParameters, ZmpCoefficients, dot};
 use crate::qp::{
     Inequalities, InverseFactor, QpError, Weight, holds_to_rounding, solve_on_active_set, solve_qp,
 };
-use crate::trig::{SMALL_ANGLE, sin_cos, sin_cos_small_n};
 
 /// Number of rows of the constraint block.
 pub const CONSTRAINT_ROWS: usize = 31;
@@ -200,6 +199,9 @@ pub struct ConstraintInputs<'a> {
     pub task: &'a crate::blocks::forward_kinematics::TaskState,
     /// J̇ω, m/s², rad/s².
     pub task_bias: &'a [f64; DOF],
+    /// sin θ6 and cos θ6 of the swing foot's angle θ6 = `task.position[5]` (the floor-clearance
+    /// rows): `[trig.sin[5], trig.cos[5]]` of the tick's [`crate::Trig`].
+    pub foot: [f64; 2],
     /// The footprint [x_min, x_max] the ZMP must stay in, m.
     pub footprint: [f64; 2],
     /// The stance foot's measured load, bounding the stance ankle's torque (rows 5, 6);
@@ -224,13 +226,16 @@ pub struct ConstraintSet {
     config: ConstraintConfig,
     /// F_min = min_vertical · m g, N.
     min_force: f64,
-    /// T_max of joints q1..q6, N m.
-    torque: [f64; DOF],
+    /// [−T_max, T_max] of joints q1..q6, N m.
+    torque: [[f64; 2]; DOF],
     /// Anatomical ranges with the margin taken off, [a_min, a_max] per joint, rad.
     range: [[f64; 2]; DOF],
+    /// The barrier terms of the joint-angle rows in the joint angles q (the anatomical sign
+    /// folded in): λ² q_min,k and λ² q_max,k, rad/s².
+    joint_bounds: [[f64; 2]; DOF],
     /// The swing sole's heel and toe in the foot frame, m.
     sole: [f64; 2],
-    /// D^(−1/2) of [`Weighting::Task`] (`None`: W = I).
+    /// D^(−1/2) of [`Weighting::Task`] (`None`: W = I, also for a weight that is not > 0).
     task_scale: Option<[f64; DOF]>,
 }
 
@@ -238,19 +243,34 @@ impl ConstraintSet {
     /// The rows of `config` for the model of `model`.
     pub fn new(config: &ConstraintConfig, model: &ModelParameters) -> ConstraintSet {
         let limits = &model.limits;
+        let lambda2 = config.barrier_rate * config.barrier_rate;
         ConstraintSet {
             config: *config,
             min_force: config.min_vertical * model.total_mass * model.gravity,
-            torque: core::array::from_fn(|k| limits.joint(k).torque),
+            torque: core::array::from_fn(|k| {
+                let t_max = limits.joint(k).torque;
+                [-t_max, t_max]
+            }),
             range: core::array::from_fn(|k| {
                 let [lo, hi] = limits.joint(k).angle;
                 [lo + config.angle_margin, hi - config.angle_margin]
             }),
+            joint_bounds: core::array::from_fn(|k| {
+                let [lo, hi] = limits.joint(k).angle;
+                let range = [lo + config.angle_margin, hi - config.angle_margin];
+                // a = s q: a ≥ a_min is q ≥ a_min for s = 1 and q ≤ −a_min for s = −1
+                if JointLimits::anatomical_sign(k) > 0.0 {
+                    [lambda2 * range[0], lambda2 * range[1]]
+                } else {
+                    [-lambda2 * range[1], -lambda2 * range[0]]
+                }
+            }),
             sole: [model.footprint_min, model.footprint_max],
             task_scale: match config.weighting {
                 Weighting::Joint => None,
-                // NaN or ∞ unless the weight is > 0: the tick then uses W = I
-                Weighting::Task(d) => Some(d.map(|v| 1.0 / libm::sqrt(v))),
+                // NaN or ∞ unless the weight is > 0: the ticks then use W = I
+                Weighting::Task(d) => Some(d.map(|v| 1.0 / libm::sqrt(v)))
+                    .filter(|scale| scale.iter().all(|v| v.is_finite())),
             },
         }
     }
@@ -298,7 +318,7 @@ pub fn slacks(
 ) -> ([f64; CONSTRAINT_ROWS], Loads) {
     let loads = Loads::new(inputs, dw);
     let mut s = [1.0; CONSTRAINT_ROWS];
-    TickRows::new(inputs, set).each_slack(dw, &loads, |i, v| s[i] = v);
+    TickRows::new(inputs, set).each_slack(dw, &loads, ALL_CLASSES, |i, v| s[i] = v);
     (s, loads)
 }
 
@@ -307,6 +327,9 @@ pub fn slacks(
 pub fn constraint_rows(inputs: &ConstraintInputs, set: &ConstraintSet) -> ConstraintRows {
     TickRows::new(inputs, set).all()
 }
+
+/// Every [`RowClass`], as the bit set of [`TickRows::each_slack`].
+const ALL_CLASSES: u8 = 0b1111;
 
 /// A slack above −1e-9 of its row's own unit (N, N m, m/s², rad/s²: physically nothing) is
 /// no violation.
@@ -327,26 +350,17 @@ struct TickRows<'i, 'a> {
 impl<'i, 'a> TickRows<'i, 'a> {
     #[inline(always)]
     fn new(inputs: &'i ConstraintInputs<'a>, set: &'i ConstraintSet) -> Self {
-        let angle = inputs.task.position[5];
-        let foot = if !set.config.floor_clearance {
-            (0.0, 1.0)
-        } else if angle.abs() <= SMALL_ANGLE {
-            // a foot near level: the short polynomials, no range reduction
-            let (s, c) = sin_cos_small_n(&[angle]);
-            (s[0], c[0])
-        } else {
-            sin_cos(angle)
-        };
-        let t_max = set.torque[0];
+        let foot = (inputs.foot[0], inputs.foot[1]);
+        let [t_min, t_max] = set.torque[0];
         let ankle = match inputs.stance_load {
             Some(StanceLoad { force, footprint }) if force.is_finite() => {
                 let load = force.max(0.0);
                 [
-                    (footprint[0] * load).max(-t_max),
+                    (footprint[0] * load).max(t_min),
                     (footprint[1] * load).min(t_max),
                 ]
             }
-            _ => [-t_max, t_max],
+            _ => [t_min, t_max],
         };
         TickRows {
             inputs,
@@ -356,25 +370,33 @@ impl<'i, 'a> TickRows<'i, 'a> {
         }
     }
 
-    /// The smallest slack (+∞ with every class off), by four independent minima: the quick
-    /// check of a request that violates nothing, without storing the slacks (a NaN slack may
-    /// be passed over: finite input has finite slacks).
+    /// The smallest slack of each row class (index: [`RowClass`] as usize; +∞ for a class
+    /// switched off): the quick check of a request that
+    /// violates nothing, without storing the slacks (a NaN slack may be passed over: finite
+    /// input has finite slacks).
     #[inline(always)]
-    fn lowest(&self, dw: &[f64; DOF], loads: &Loads) -> f64 {
+    fn lowest_by_class(&self, dw: &[f64; DOF], loads: &Loads) -> [f64; 4] {
         let mut m = [f64::INFINITY; 4];
-        self.each_slack(dw, loads, |i, v| {
-            let k = i % 4;
-            m[k] = if v < m[k] { v } else { m[k] };
+        self.each_slack(dw, loads, ALL_CLASSES, |i, v| {
+            let m = &mut m[RowClass::of(i) as usize];
+            *m = if v < *m { v } else { *m };
         });
-        let (a, b) = (m[0].min(m[1]), m[2].min(m[3]));
-        a.min(b)
+        m
     }
 
-    /// Bit i set: row i's slack at `dw` (loads `loads`) is not ≥ `bound` (below it, or NaN).
+    /// The smallest slack (+∞ with every class off).
     #[inline(always)]
-    fn below(&self, dw: &[f64; DOF], loads: &Loads, bound: f64) -> u32 {
+    fn lowest(&self, dw: &[f64; DOF], loads: &Loads) -> f64 {
+        let m = self.lowest_by_class(dw, loads);
+        m[0].min(m[1]).min(m[2].min(m[3]))
+    }
+
+    /// Bit i set: row i, of a class in `classes` (bit = [`RowClass`] as u8), has a slack at
+    /// `dw` (loads `loads`) that is not ≥ `bound` (below it, or NaN).
+    #[inline(always)]
+    fn below(&self, dw: &[f64; DOF], loads: &Loads, bound: f64, classes: u8) -> u32 {
         let mut bits = 0u32;
-        self.each_slack(dw, loads, |i, v| {
+        self.each_slack(dw, loads, classes, |i, v| {
             if !(v >= bound) {
                 bits |= 1 << i;
             }
@@ -382,22 +404,31 @@ impl<'i, 'a> TickRows<'i, 'a> {
         bits
     }
 
-    /// Calls `f(i, slack_i)` for every row i of a class switched on, in order, at `dw` (whose
-    /// loads are `loads`).
+    /// Calls `f(i, slack_i)` for every row i of a class switched on and in `classes` (bit =
+    /// [`RowClass`] as u8), in order, at `dw` (whose loads are `loads`).
     #[inline(always)]
-    fn each_slack(&self, dw: &[f64; DOF], loads: &Loads, mut f: impl FnMut(usize, f64)) {
+    fn each_slack(
+        &self,
+        dw: &[f64; DOF],
+        loads: &Loads,
+        classes: u8,
+        mut f: impl FnMut(usize, f64),
+    ) {
         let (inputs, set) = (self.inputs, self.set);
         let config = &set.config;
+        let has = |class: RowClass| classes & (1 << class as u8) != 0;
         let (moment, vertical) = (loads.moment, loads.vertical);
-        f(0, moment - inputs.footprint[0] * vertical);
-        f(1, inputs.footprint[1] * vertical - moment);
-        f(2, vertical - set.min_force);
-        if config.friction.is_finite() {
+        if has(RowClass::Contact) {
+            f(0, moment - inputs.footprint[0] * vertical);
+            f(1, inputs.footprint[1] * vertical - moment);
+            f(2, vertical - set.min_force);
+        }
+        if has(RowClass::Friction) && config.friction.is_finite() {
             let horizontal = loads.horizontal;
             f(3, config.friction * vertical - horizontal);
             f(4, config.friction * vertical + horizontal);
         }
-        if config.torques {
+        if has(RowClass::Torques) && config.torques {
             for k in 0..DOF {
                 let t = loads.torques[k];
                 let [lo, hi] = self.torque_bounds(k);
@@ -406,24 +437,31 @@ impl<'i, 'a> TickRows<'i, 'a> {
             }
         }
         let lambda = config.barrier_rate;
+        if !has(RowClass::Kinematics) {
+            return;
+        }
         if config.joint_angles {
-            let lambda2 = lambda * lambda;
+            let (rate2, lambda2) = (2.0 * lambda, lambda * lambda);
             for k in 0..DOF {
-                // ä + 2λ ȧ = s (ω̇ + 2λ ω), a = s q
-                let sign = JointLimits::anatomical_sign(k);
-                let (a, push) = (
-                    sign * inputs.q[k],
-                    sign * (dw[k] + 2.0 * lambda * inputs.w[k]),
-                );
-                let [lo, hi] = set.range[k];
-                f(17 + 2 * k, push + lambda2 * (a - lo));
-                f(18 + 2 * k, lambda2 * (hi - a) - push);
+                // q̈ + 2λ q̇ + λ² q ≥ λ² q_min and ≤ λ² q_max; the anatomical lower bound is
+                // q's lower bound where s = 1, its upper where s = −1
+                let b = dw[k] + (rate2 * inputs.w[k] + lambda2 * inputs.q[k]);
+                let [lo, hi] = set.joint_bounds[k];
+                let (above, below) = (b - lo, hi - b);
+                if JointLimits::anatomical_sign(k) > 0.0 {
+                    f(17 + 2 * k, above);
+                    f(18 + 2 * k, below);
+                } else {
+                    f(17 + 2 * k, below);
+                    f(18 + 2 * k, above);
+                }
             }
         }
         if config.floor_clearance {
-            let foot = SoleKinematics::new(inputs, self.foot, dw);
-            f(29, foot.slack(set.sole[0], lambda));
-            f(30, foot.slack(set.sole[1], lambda));
+            // ḧ + 2λ ḣ + λ² h is affine in the sole point x: heel and toe from one pair
+            let [at_ankle, per_metre] = SoleKinematics::new(inputs, self.foot, dw).slack(lambda);
+            f(29, at_ankle + set.sole[0] * per_metre);
+            f(30, at_ankle + set.sole[1] * per_metre);
         }
     }
 
@@ -434,7 +472,7 @@ impl<'i, 'a> TickRows<'i, 'a> {
         if k == 0 {
             self.ankle
         } else {
-            [-self.set.torque[k], self.set.torque[k]]
+            self.set.torque[k]
         }
     }
 
@@ -551,14 +589,17 @@ impl SoleKinematics {
         }
     }
 
-    /// ḧ + 2λ ḣ + λ² h of the sole point at `x` (foot frame, m).
+    /// ḧ + 2λ ḣ + λ² h of the sole point at x (foot frame, m) as [its value at the ankle, its
+    /// change per metre of x]: h = y_a + x sin θ6, ḣ = ẏ_a + x cos θ6 θ̇6,
+    /// ḧ = ÿ_a + x (cos θ6 θ̈6 − sin θ6 θ̇6²).
     #[inline(always)]
-    fn slack(&self, x: f64, lambda: f64) -> f64 {
-        let h = self.y[0] + x * self.sin;
-        let rate = self.y[1] + x * self.cos * self.angle[0];
-        let acc =
-            self.y[2] + x * (self.cos * self.angle[1] - self.sin * self.angle[0] * self.angle[0]);
-        acc + 2.0 * lambda * rate + lambda * lambda * h
+    fn slack(&self, lambda: f64) -> [f64; 2] {
+        let (y, a) = (&self.y, &self.angle);
+        let at_ankle = y[2] + 2.0 * lambda * y[1] + lambda * lambda * y[0];
+        let per_metre = (self.cos * a[1] - self.sin * a[0] * a[0])
+            + 2.0 * lambda * (self.cos * a[0])
+            + lambda * lambda * self.sin;
+        [at_ankle, per_metre]
     }
 }
 
@@ -568,16 +609,17 @@ impl SoleKinematics {
 #[derive(Debug, Clone, Copy)]
 enum Metric<'a> {
     Identity,
-    Task(TaskJacobianInverse<'a>, [f64; DOF]),
+    Task(TaskJacobianInverse<'a>, &'a [f64; DOF]),
 }
 
 impl<'a> Metric<'a> {
-    fn new(set: &ConstraintSet, jacobian: &'a [[f64; DOF]; DOF]) -> Metric<'a> {
-        match (set.task_scale, TaskJacobianInverse::new(jacobian)) {
-            (Some(scale), Some(inverse)) if scale.iter().all(|v| v.is_finite()) => {
-                Metric::Task(inverse, scale)
-            }
-            _ => Metric::Identity,
+    fn new(set: &'a ConstraintSet, jacobian: &'a [[f64; DOF]; DOF]) -> Metric<'a> {
+        let Some(scale) = &set.task_scale else {
+            return Metric::Identity;
+        };
+        match TaskJacobianInverse::new(jacobian) {
+            Some(inverse) => Metric::Task(inverse, scale),
+            None => Metric::Identity,
         }
     }
 
@@ -628,6 +670,39 @@ pub fn constrained_ctrl(
     hint: u32,
 ) -> ConstrainedControl {
     let loads = Loads::new(inputs, dw);
+    // a negative slack is a violation only beyond 1e-9 of the row's own unit (UNIT) and beyond
+    // the solver's tolerance on its row: rows at their bound to rounding (a swing foot at rest
+    // on the floor, its height's rounding amplified by λ²) are no violation
+    let rows = TickRows::new(inputs, set);
+    let lowest = rows.lowest_by_class(dw, &loads);
+    if lowest[0].min(lowest[1]).min(lowest[2].min(lowest[3])) >= UNIT {
+        // the common tick: built in place, nothing moved
+        return ConstrainedControl {
+            dw: *dw,
+            active: 0,
+            violated: 0,
+            relaxed: 0,
+            infeasible: false,
+            loads,
+            requested_zmp: crate::model::zmp(loads.moment, loads.vertical).unwrap_or(f64::NAN),
+        };
+    }
+    // the classes with a slack below the threshold, the only ones searched for violated rows
+    let classes = (0..4).fold(0u8, |c, k| c | (u8::from(lowest[k] < UNIT) << k));
+    violated(&rows, dw, loads, hint, classes)
+}
+
+/// [`constrained_ctrl`] once the quick check has found a row below its bound at `dw` (whose
+/// loads are `loads`) in the classes `classes` (bit = [`RowClass`] as u8). Not inlined: the
+/// common tick does not carry its frame.
+#[inline(never)]
+fn violated(
+    rows: &TickRows,
+    dw: &[f64; DOF],
+    loads: Loads,
+    hint: u32,
+    classes: u8,
+) -> ConstrainedControl {
     let mut out = ConstrainedControl {
         dw: *dw,
         active: 0,
@@ -637,17 +712,10 @@ pub fn constrained_ctrl(
         loads,
         requested_zmp: crate::model::zmp(loads.moment, loads.vertical).unwrap_or(f64::NAN),
     };
-    // a negative slack is a violation only beyond 1e-9 of the row's own unit (UNIT) and beyond
-    // the solver's tolerance on its row: rows at their bound to rounding (a swing foot at rest
-    // on the floor, its height's rounding amplified by λ²) are no violation
-    let rows = TickRows::new(inputs, set);
-    if rows.lowest(dw, &loads) >= UNIT {
-        return out;
-    }
-    let negative = rows.below(dw, &loads, UNIT);
+    let negative = rows.below(dw, &loads, UNIT, classes);
     // the rows of the warm start's active set, built once: a violated row is most often one
     // of them (the request pushes against the limit it pushed against a tick ago)
-    let hinted = HintRows::new(&rows, hint);
+    let hinted = HintRows::new(rows, hint);
     let mut bits = negative;
     while bits != 0 {
         let i = bits.trailing_zeros() as usize;
@@ -658,7 +726,7 @@ pub fn constrained_ctrl(
         }
     }
     if out.violated != 0 {
-        out.solve(&rows, &hinted, dw);
+        out.solve(rows, &hinted, dw);
     }
     out
 }
@@ -724,7 +792,7 @@ fn warm_start(
     // at their bounds to rounding); one below is checked against its own rounding
     let loads = Loads::new(rows.inputs, &x);
     if rows.lowest(&x, &loads) < UNIT {
-        let mut negative = rows.below(&x, &loads, UNIT);
+        let mut negative = rows.below(&x, &loads, UNIT, ALL_CLASSES);
         while negative != 0 {
             let i = negative.trailing_zeros() as usize;
             negative &= negative - 1;

@@ -520,11 +520,11 @@ fn control(
     match &scenario.tracking {
         None => {
             controller.replan_capture_with_terms(t, trig, terms, w);
-            (controller.tick_with_terms(t, q, terms, w), None)
+            (controller.tick_with_terms(t, q, trig, terms, w), None)
         }
         Some(tracking) => {
             let r = tracking.reference.sample(controller.plan().index, t);
-            let tick = controller.track_with_terms(q, terms, w, &r, tracking.horizon);
+            let tick = controller.track_with_terms(q, trig, terms, w, &r, tracking.horizon);
             (tick, Some(r))
         }
     }

@@ -169,6 +169,7 @@ pub struct Loads {
 
 impl Loads {
     /// The loads of `dw` (rad/s²).
+    #[inline]
     pub fn new(inputs: &ConstraintInputs, dw: &[f64; DOF]) -> Loads {
         let z = inputs.reaction;
         Loads {
@@ -328,6 +329,20 @@ pub fn constraint_rows(inputs: &ConstraintInputs, set: &ConstraintSet) -> Constr
     TickRows::new(inputs, set).all()
 }
 
+/// a·b over the first five entries.
+#[inline(always)]
+fn dot5(a: &[f64; DOF], b: &[f64; DOF]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3] + a[4] * b[4]
+}
+
+/// The least of four numbers none of which is NaN (one `minsd` each: `f64::min`'s NaN rule
+/// costs six instructions more per pair).
+#[inline(always)]
+fn least_of(m: &[f64; 4]) -> f64 {
+    let least = |a: f64, b: f64| if a < b { a } else { b };
+    least(least(m[0], m[1]), least(m[2], m[3]))
+}
+
 /// Every [`RowClass`], as the bit set of [`TickRows::each_slack`].
 const ALL_CLASSES: u8 = 0b1111;
 
@@ -387,8 +402,7 @@ impl<'i, 'a> TickRows<'i, 'a> {
     /// The smallest slack (+∞ with every class off).
     #[inline(always)]
     fn lowest(&self, dw: &[f64; DOF], loads: &Loads) -> f64 {
-        let m = self.lowest_by_class(dw, loads);
-        m[0].min(m[1]).min(m[2].min(m[3]))
+        least_of(&self.lowest_by_class(dw, loads))
     }
 
     /// Bit i set: row i, of a class in `classes` (bit = [`RowClass`] as u8), has a slack at
@@ -584,7 +598,8 @@ impl SoleKinematics {
         SoleKinematics {
             sin,
             cos,
-            y: [p[4], v[4], dot(&j[4], dw) + inputs.task_bias[4]],
+            // the swing ankle's row of J is zero in the last column (TASK_COLUMNS)
+            y: [p[4], v[4], dot5(&j[4], dw) + inputs.task_bias[4]],
             angle: [v[5], dot(&j[5], dw) + inputs.task_bias[5]],
         }
     }
@@ -675,7 +690,7 @@ pub fn constrained_ctrl(
     // on the floor, its height's rounding amplified by λ²) are no violation
     let rows = TickRows::new(inputs, set);
     let lowest = rows.lowest_by_class(dw, &loads);
-    if lowest[0].min(lowest[1]).min(lowest[2].min(lowest[3])) >= UNIT {
+    if least_of(&lowest) >= UNIT {
         // the common tick: built in place, nothing moved
         return ConstrainedControl {
             dw: *dw,
@@ -689,20 +704,21 @@ pub fn constrained_ctrl(
     }
     // the classes with a slack below the threshold, the only ones searched for violated rows
     let classes = (0..4).fold(0u8, |c, k| c | (u8::from(lowest[k] < UNIT) << k));
-    violated(&rows, dw, loads, hint, classes)
+    violated((inputs, set), dw, loads, hint, classes)
 }
 
 /// [`constrained_ctrl`] once the quick check has found a row below its bound at `dw` (whose
 /// loads are `loads`) in the classes `classes` (bit = [`RowClass`] as u8). Not inlined: the
-/// common tick does not carry its frame.
+/// common tick does not carry its frame (nor stores its rows' state for it).
 #[inline(never)]
 fn violated(
-    rows: &TickRows,
+    (inputs, set): (&ConstraintInputs, &ConstraintSet),
     dw: &[f64; DOF],
     loads: Loads,
     hint: u32,
     classes: u8,
 ) -> ConstrainedControl {
+    let rows = &TickRows::new(inputs, set);
     let mut out = ConstrainedControl {
         dw: *dw,
         active: 0,

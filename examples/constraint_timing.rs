@@ -33,12 +33,8 @@ fn main() {
         let inputs = ConstraintInputs {
             q: &r.q,
             w: &r.w,
-            mass: &terms.mass,
-            forces: &terms.forces,
-            reaction: &terms.zmp,
-            jacobian: &terms.jacobian,
+            terms: &terms,
             task: &task,
-            task_bias: &terms.task_bias,
             foot: [trig.sin[5], trig.cos[5]],
             footprint,
             stance_load: None,

@@ -57,12 +57,8 @@ impl Case {
         ConstraintInputs {
             q: &self.q,
             w: &self.w,
-            mass: &self.terms.mass,
-            forces: &self.terms.forces,
-            reaction: &self.terms.zmp,
-            jacobian: &self.terms.jacobian,
+            terms: &self.terms,
             task: &self.task,
-            task_bias: &self.terms.task_bias,
             // the swing foot angle's sine and cosine by the standard library, not the tick's Trig
             foot: [self.task.position[5].sin(), self.task.position[5].cos()],
             footprint: self.footprint,

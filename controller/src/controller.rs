@@ -495,33 +495,31 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
             p.footprint_min + self.config.zmp_margin + (-drift).max(0.0),
             p.footprint_max - self.config.zmp_margin - drift.max(0.0),
         ];
-        let (zmp, constraints) = if self.config.projection == Projection::Constrained {
-            let foot = [trig.sin[5], trig.cos[5]];
-            self.constrained((q, w, foot), terms, task, footprint, &ik.dw)
-        } else {
-            let zmp = nonlinear_ctrl(
-                &terms.zmp,
-                &ik.dw,
-                footprint[0],
-                footprint[1],
-                self.config.projection,
-                &terms.jacobian,
-            );
-            (zmp, ConstrainedControl::default())
-        };
+        // each branch builds its tick whole: the constraint block computed T = M ω̇* − f and
+        // F_x already, the paper's operators leave them to the inverse dynamics
+        let (zmp, constraints, torques, horizontal) =
+            if self.config.projection == Projection::Constrained {
+                let foot = [trig.sin[5], trig.cos[5]];
+                let (zmp, c) = self.constrained((q, w, foot), terms, task, footprint, &ik.dw);
+                let (torques, horizontal) = (c.loads.torques, c.loads.horizontal);
+                (zmp, c, torques, horizontal)
+            } else {
+                let zmp = nonlinear_ctrl(
+                    &terms.zmp,
+                    &ik.dw,
+                    footprint[0],
+                    footprint[1],
+                    self.config.projection,
+                    &terms.jacobian,
+                );
+                let torques = inverse_dynamics(&terms.mass, &terms.forces, &zmp.dw);
+                let horizontal = terms.zmp.horizontal_at(&zmp.dw);
+                (zmp, ConstrainedControl::default(), torques, horizontal)
+            };
         if self.config.drift_guard {
             self.last_zmp
                 .set(zmp.zmp.is_finite().then_some((zmp.dw, zmp.zmp)));
         }
-        // the constraint block computed T = M ω̇* − f and F_x already
-        let (torques, horizontal) = if self.config.projection == Projection::Constrained {
-            (constraints.loads.torques, constraints.loads.horizontal)
-        } else {
-            (
-                inverse_dynamics(&terms.mass, &terms.forces, &zmp.dw),
-                terms.zmp.horizontal_at(&zmp.dw),
-            )
-        };
         Tick {
             torques,
             task: *task,
@@ -561,12 +559,8 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
         let inputs = ConstraintInputs {
             q,
             w,
-            mass: &terms.mass,
-            forces: &terms.forces,
-            reaction: &terms.zmp,
-            jacobian: &terms.jacobian,
+            terms,
             task,
-            task_bias: &terms.task_bias,
             foot,
             footprint,
             stance_load: self.foot_loads.map(|[stance, other]| {

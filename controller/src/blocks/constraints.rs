@@ -4,7 +4,7 @@
 //! ω̇* = argmin ½ (ω̇ − ω̇_des)ᵀ W (ω̇ − ω̇_des)  subject to  the rows below,
 //!
 //! solved by [`crate::solve_qp`]. The ground reaction is affine in ω̇ (M_O = A·ω̇ + A0,
-//! F_y = C·ω̇ + C0, F_x = H·ω̇ + H0, the generated [`ZmpCoefficients`]), and so are the torques
+//! F_y = C·ω̇ + C0, F_x = H·ω̇ + H0, the generated [`crate::ZmpCoefficients`]), and so are the torques
 //! T = M ω̇ − f (eq. 1), so every row is exact, not linearised. The rows, in their fixed order
 //! (the bit positions of [`ConstrainedControl::active`]):
 //! - 0, 1 — the ZMP inside the footprint (eq. 6), M_O − x_min F_y ≥ 0 and x_max F_y − M_O ≥ 0:
@@ -37,7 +37,7 @@
 //! the paper's perpendicular projection would leave it and `infeasible` is set. Never NaN.
 
 use crate::blocks::inverse_kinematics::TaskJacobianInverse;
-use crate::model::{DOF, JointLimits, ModelParameters, ZmpCoefficients, dot};
+use crate::model::{DOF, JointLimits, ModelParameters, TickTerms, dot};
 use crate::qp::{
     Inequalities, InverseFactor, QpError, Weight, holds_to_rounding, solve_on_active_set, solve_qp,
 };
@@ -171,12 +171,14 @@ impl Loads {
     /// The loads of `dw` (rad/s²).
     #[inline]
     pub fn new(inputs: &ConstraintInputs, dw: &[f64; DOF]) -> Loads {
-        let z = inputs.reaction;
+        let z = &inputs.terms.zmp;
         Loads {
             moment: z.moment_at(dw),
             vertical: z.vertical_at(dw),
             horizontal: z.horizontal_at(dw),
-            torques: core::array::from_fn(|k| dot(&inputs.mass[k], dw) - inputs.forces[k]),
+            torques: core::array::from_fn(|k| {
+                dot(&inputs.terms.mass[k], dw) - inputs.terms.forces[k]
+            }),
         }
     }
 }
@@ -188,18 +190,13 @@ pub struct ConstraintInputs<'a> {
     pub q: &'a [f64; DOF],
     /// Joint rates ω, rad/s.
     pub w: &'a [f64; DOF],
-    /// M(q).
-    pub mass: &'a [[f64; DOF]; DOF],
-    /// f(q, ω).
-    pub forces: &'a [f64; DOF],
-    /// The ground-reaction coefficients.
-    pub reaction: &'a ZmpCoefficients,
-    /// The task Jacobian J (for [`Weighting::Task`] and the floor-clearance rows).
-    pub jacobian: &'a [[f64; DOF]; DOF],
+    /// The model terms at (q, ω) ([`BipedModel::tick_terms`](crate::BipedModel::tick_terms)):
+    /// M(q) and f(q, ω) (the torque rows), the ground-reaction coefficients (the contact and
+    /// friction rows), the task Jacobian J and J̇ω (for [`Weighting::Task`] and the
+    /// floor-clearance rows).
+    pub terms: &'a TickTerms,
     /// Task coordinates p and their rates J ω (m, rad, m/s, rad/s).
     pub task: &'a crate::blocks::forward_kinematics::TaskState,
-    /// J̇ω, m/s², rad/s².
-    pub task_bias: &'a [f64; DOF],
     /// sin θ6 and cos θ6 of the swing foot's angle θ6 = `task.position[5]` (the floor-clearance
     /// rows): `[trig.sin[5], trig.cos[5]]` of the tick's [`crate::Trig`].
     pub foot: [f64; 2],
@@ -393,8 +390,11 @@ impl<'i, 'a> TickRows<'i, 'a> {
     fn lowest_by_class(&self, dw: &[f64; DOF], loads: &Loads) -> [f64; 4] {
         let mut m = [f64::INFINITY; 4];
         self.each_slack(dw, loads, ALL_CLASSES, |i, v| {
+            // a class's first row (0, 3, 5, 17) replaces the +∞ outright (i is a constant
+            // where this is inlined: no comparison with ∞ is compiled)
+            let first = matches!(i, 0 | 3 | 5 | 17);
             let m = &mut m[RowClass::of(i) as usize];
-            *m = if v < *m { v } else { *m };
+            *m = if first || v < *m { v } else { *m };
         });
         m
     }
@@ -508,7 +508,7 @@ impl<'i, 'a> TickRows<'i, 'a> {
         let (inputs, set) = (self.inputs, self.set);
         let config = &set.config;
         let never = ([0.0; DOF], -1.0);
-        let z = inputs.reaction;
+        let z = &inputs.terms.zmp;
         let combine = |a: f64, b: f64, u: &[f64; DOF], v: &[f64; DOF]| -> [f64; DOF] {
             core::array::from_fn(|k| a * u[k] + b * v[k])
         };
@@ -539,9 +539,12 @@ impl<'i, 'a> TickRows<'i, 'a> {
                 let k = (i - 5) / 2;
                 let [lo, hi] = self.torque_bounds(k);
                 if (i - 5).is_multiple_of(2) {
-                    (inputs.mass[k], inputs.forces[k] + lo)
+                    (inputs.terms.mass[k], inputs.terms.forces[k] + lo)
                 } else {
-                    (inputs.mass[k].map(|v| -v), -inputs.forces[k] - hi)
+                    (
+                        inputs.terms.mass[k].map(|v| -v),
+                        -inputs.terms.forces[k] - hi,
+                    )
                 }
             }
             // 17 + 2k, 18 + 2k: second-order barriers on a = s q_k
@@ -573,10 +576,11 @@ impl<'i, 'a> TickRows<'i, 'a> {
         let (s, c) = self.foot;
         let h = p[4] + x * s;
         let h_rate = v[4] + x * c * v[5];
-        let j = inputs.jacobian;
+        let j = inputs.terms.jacobian;
         // ḧ = (J_4 + x cos θ6 J_5)·ω̇ + bias_4 + x cos θ6 bias_5 − x sin θ6 θ̇6²
         let row = core::array::from_fn(|k| j[4][k] + x * c * j[5][k]);
-        let offset = inputs.task_bias[4] + x * c * inputs.task_bias[5] - x * s * v[5] * v[5];
+        let offset =
+            inputs.terms.task_bias[4] + x * c * inputs.terms.task_bias[5] - x * s * v[5] * v[5];
         (row, -2.0 * lambda * h_rate - lambda * lambda * h - offset)
     }
 }
@@ -594,13 +598,13 @@ impl SoleKinematics {
     #[inline(always)]
     fn new(inputs: &ConstraintInputs, (sin, cos): (f64, f64), dw: &[f64; DOF]) -> SoleKinematics {
         let (p, v) = (&inputs.task.position, &inputs.task.velocity);
-        let j = inputs.jacobian;
+        let j = inputs.terms.jacobian;
         SoleKinematics {
             sin,
             cos,
             // the swing ankle's row of J is zero in the last column (TASK_COLUMNS)
-            y: [p[4], v[4], dot5(&j[4], dw) + inputs.task_bias[4]],
-            angle: [v[5], dot(&j[5], dw) + inputs.task_bias[5]],
+            y: [p[4], v[4], dot5(&j[4], dw) + inputs.terms.task_bias[4]],
+            angle: [v[5], dot(&j[5], dw) + inputs.terms.task_bias[5]],
         }
     }
 
@@ -828,7 +832,7 @@ impl ConstrainedControl {
         let hint = hinted.hint;
         let out = self;
         let inputs = tick.inputs;
-        let metric = Metric::new(tick.set, inputs.jacobian);
+        let metric = Metric::new(tick.set, &inputs.terms.jacobian);
         // warm start: the previous tick's active set, if it is still this tick's (KKT: its
         // multipliers ≥ 0 and every row holds at its solution), is the answer without a QP
         if let Some((x, loads)) = warm_start(tick, &metric, dw, hinted) {

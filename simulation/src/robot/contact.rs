@@ -156,7 +156,19 @@ impl ContactModel {
     /// (zero while it slides); and the normal force's k δⁿ c. Zero above the floor.
     #[inline]
     pub fn slopes(&self, height: f64, velocity: [f64; 2], stretch: f64) -> ForceSlopes {
-        let normal = self.normal(height, velocity[1]);
+        self.slopes_under(self.normal(height, velocity[1]), height, velocity, stretch)
+    }
+
+    /// [`Self::slopes`] with the point's normal force `normal` = `self.normal(height,
+    /// velocity[1])` (N) already at hand, as the integrator has it from the contact.
+    #[inline]
+    pub fn slopes_under(
+        &self,
+        normal: f64,
+        height: f64,
+        velocity: [f64; 2],
+        stretch: f64,
+    ) -> ForceSlopes {
         if !(normal > 0.0) {
             return ForceSlopes::default();
         }

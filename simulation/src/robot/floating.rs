@@ -303,9 +303,13 @@ impl FloatingPlant<'_> {
         } = self.equations(s, torques);
         for p in 0..CONTACT_POINTS {
             let stretch = stretch(&contact, &anchor, p);
-            let slopes = self
-                .contact
-                .slopes(contact.position[p][1], contact.velocity[p], stretch);
+            // the normal force is the contact's (contact_at computed it with this law)
+            let slopes = self.contact.slopes_under(
+                contact.force[p][1],
+                contact.position[p][1],
+                contact.velocity[p],
+                stretch,
+            );
             for (axis, d) in slopes.damping.into_iter().enumerate() {
                 let spring = if axis == 0 { slopes.stiffness } else { 0.0 };
                 let d = d + h * spring;

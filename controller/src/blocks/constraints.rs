@@ -154,6 +154,22 @@ pub struct ConstrainedControl {
     pub requested_zmp: f64,
 }
 
+impl ConstrainedControl {
+    /// The request `dw` kept, with its loads `loads`: no row violated (yet).
+    #[inline(always)]
+    fn unchanged(dw: &[f64; DOF], loads: Loads) -> ConstrainedControl {
+        ConstrainedControl {
+            dw: *dw,
+            active: 0,
+            violated: 0,
+            relaxed: 0,
+            infeasible: false,
+            loads,
+            requested_zmp: crate::model::zmp(loads.moment, loads.vertical).unwrap_or(f64::NAN),
+        }
+    }
+}
+
 /// What an ω̇ demands of the floor and the actuators.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Loads {
@@ -696,15 +712,7 @@ pub fn constrained_ctrl(
     let lowest = rows.lowest_by_class(dw, &loads);
     if least_of(&lowest) >= UNIT {
         // the common tick: built in place, nothing moved
-        return ConstrainedControl {
-            dw: *dw,
-            active: 0,
-            violated: 0,
-            relaxed: 0,
-            infeasible: false,
-            loads,
-            requested_zmp: crate::model::zmp(loads.moment, loads.vertical).unwrap_or(f64::NAN),
-        };
+        return ConstrainedControl::unchanged(dw, loads);
     }
     // the classes with a slack below the threshold, the only ones searched for violated rows
     let classes = (0..4).fold(0u8, |c, k| c | (u8::from(lowest[k] < UNIT) << k));
@@ -723,15 +731,7 @@ fn violated(
     classes: u8,
 ) -> ConstrainedControl {
     let rows = &TickRows::new(inputs, set);
-    let mut out = ConstrainedControl {
-        dw: *dw,
-        active: 0,
-        violated: 0,
-        relaxed: 0,
-        infeasible: false,
-        loads,
-        requested_zmp: crate::model::zmp(loads.moment, loads.vertical).unwrap_or(f64::NAN),
-    };
+    let mut out = ConstrainedControl::unchanged(dw, loads);
     let negative = rows.below(dw, &loads, UNIT, classes);
     // the rows of the warm start's active set, built once: a violated row is most often one
     // of them (the request pushes against the limit it pushed against a tick ago)

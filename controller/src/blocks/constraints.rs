@@ -36,6 +36,7 @@
 //! actuator saturates whatever is asked. If even the contact rows cannot hold, ω̇ is left as
 //! the paper's perpendicular projection would leave it and `infeasible` is set. Never NaN.
 
+use crate::blocks::forward_kinematics::TASK_COLUMNS;
 use crate::blocks::inverse_kinematics::TaskJacobianInverse;
 use crate::model::{DOF, JointLimits, ModelParameters, TickTerms, dot};
 use crate::qp::{
@@ -258,6 +259,10 @@ impl ConstraintSet {
     pub fn new(config: &ConstraintConfig, model: &ModelParameters) -> ConstraintSet {
         let limits = &model.limits;
         let lambda2 = config.barrier_rate * config.barrier_rate;
+        let range: [[f64; 2]; DOF] = core::array::from_fn(|k| {
+            let [lo, hi] = limits.joint(k).angle;
+            [lo + config.angle_margin, hi - config.angle_margin]
+        });
         ConstraintSet {
             config: *config,
             min_force: config.min_vertical * model.total_mass * model.gravity,
@@ -265,18 +270,14 @@ impl ConstraintSet {
                 let t_max = limits.joint(k).torque;
                 [-t_max, t_max]
             }),
-            range: core::array::from_fn(|k| {
-                let [lo, hi] = limits.joint(k).angle;
-                [lo + config.angle_margin, hi - config.angle_margin]
-            }),
+            range,
             joint_bounds: core::array::from_fn(|k| {
-                let [lo, hi] = limits.joint(k).angle;
-                let range = [lo + config.angle_margin, hi - config.angle_margin];
+                let [lo, hi] = range[k];
                 // a = s q: a ≥ a_min is q ≥ a_min for s = 1 and q ≤ −a_min for s = −1
                 if JointLimits::anatomical_sign(k) > 0.0 {
-                    [lambda2 * range[0], lambda2 * range[1]]
+                    [lambda2 * lo, lambda2 * hi]
                 } else {
-                    [-lambda2 * range[1], -lambda2 * range[0]]
+                    [-lambda2 * hi, -lambda2 * lo]
                 }
             }),
             sole: [model.footprint_min, model.footprint_max],
@@ -342,10 +343,15 @@ pub fn constraint_rows(inputs: &ConstraintInputs, set: &ConstraintSet) -> Constr
     TickRows::new(inputs, set).all()
 }
 
-/// a·b over the first five entries.
+/// J_y,a · ω̇: the swing ankle's height row of J over its non-zero columns
+/// ([`TASK_COLUMNS`]`[4]`).
 #[inline(always)]
-fn dot5(a: &[f64; DOF], b: &[f64; DOF]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3] + a[4] * b[4]
+fn swing_ankle_row(a: &[f64; DOF], b: &[f64; DOF]) -> f64 {
+    let mut sum = a[0] * b[0];
+    for k in 1..TASK_COLUMNS[4] {
+        sum += a[k] * b[k];
+    }
+    sum
 }
 
 /// The least of four numbers none of which is NaN (one `minsd` each: `f64::min`'s NaN rule
@@ -406,10 +412,11 @@ impl<'i, 'a> TickRows<'i, 'a> {
     fn lowest_by_class(&self, dw: &[f64; DOF], loads: &Loads) -> [f64; 4] {
         let mut m = [f64::INFINITY; 4];
         self.each_slack(dw, loads, ALL_CLASSES, |i, v| {
-            // a class's first row (0, 3, 5, 17) replaces the +∞ outright (i is a constant
-            // where this is inlined: no comparison with ∞ is compiled)
-            let first = matches!(i, 0 | 3 | 5 | 17);
-            let m = &mut m[RowClass::of(i) as usize];
+            // a class's first row replaces the +∞ outright (i is a constant where this is
+            // inlined: no comparison with ∞ is compiled)
+            let class = RowClass::of(i);
+            let first = i == class.rows().start;
+            let m = &mut m[class as usize];
             *m = if first || v < *m { v } else { *m };
         });
         m
@@ -618,8 +625,11 @@ impl SoleKinematics {
         SoleKinematics {
             sin,
             cos,
-            // the swing ankle's row of J is zero in the last column (TASK_COLUMNS)
-            y: [p[4], v[4], dot5(&j[4], dw) + inputs.terms.task_bias[4]],
+            y: [
+                p[4],
+                v[4],
+                swing_ankle_row(&j[4], dw) + inputs.terms.task_bias[4],
+            ],
             angle: [v[5], dot(&j[5], dw) + inputs.terms.task_bias[5]],
         }
     }

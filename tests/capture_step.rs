@@ -4,8 +4,10 @@
 
 use std::path::Path;
 
-use controller::{CaptureState, CaptureStep, GAIT_SAMPLES, GaitMemory, GaitTargets};
-use simulation::{Outcome, Record, Recorded, Scenario, ScenarioError, simulate};
+use controller::{CaptureState, CaptureStep, GAIT_SAMPLES, GaitMemory, GaitTargets, REACH_LONGEST};
+use simulation::{
+    Outcome, Record, Recorded, Scenario, ScenarioError, Statistics, Summary, simulate,
+};
 
 mod common;
 
@@ -60,6 +62,12 @@ fn capture_steps(rec: &[Record]) -> usize {
 /// The linear inverted pendulum ẍ = ω² (x − p), integrated by classical Runge–Kutta in
 /// 10 000 steps over `time` s, from (x, ẋ); returns ξ = x + ẋ/ω at the end.
 fn integrated_capture_point(x: f64, v: f64, omega: f64, p: f64, time: f64) -> f64 {
+    let [x, v] = integrated_pendulum(x, v, omega, p, time);
+    x + v / omega
+}
+
+/// The pendulum of [`integrated_capture_point`]; returns (x, ẋ) at the end.
+fn integrated_pendulum(x: f64, v: f64, omega: f64, p: f64, time: f64) -> [f64; 2] {
     let n = 10_000;
     let h = time / n as f64;
     let f = |s: [f64; 2]| [s[1], omega * omega * (s[0] - p)];
@@ -73,7 +81,7 @@ fn integrated_capture_point(x: f64, v: f64, omega: f64, p: f64, time: f64) -> f6
             s[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
         }
     }
-    s[0] + s[1] / omega
+    s
 }
 
 fn stop_targets() -> GaitTargets {
@@ -209,6 +217,129 @@ fn the_capture_aim_matches_an_integrated_pendulum() {
     assert_eq!((cut(&fast), cut(&back)), (short.max_step, -short.max_step));
 }
 
+/// The early landing: on random states whose capture point is past the safe toe and random
+/// plans, the rule brings the touch-down forward exactly when the pendulum integrated with the
+/// ZMP at the toe over the time left passes the plan's touch-down capture point ξ* by more
+/// than half the safe length, to the time at which the integrated pendulum's ξ reaches ξ*,
+/// with the pelvis aimed at the integrated CM there (less the CM's offset from the pelvis).
+/// Landing at the capture point's time without the pelvis aim (the plan's pelvis kept) fell
+/// on the map (README, "Robustness"); here aiming at ξ* + h instead fails it.
+#[test]
+fn the_early_landing_matches_an_integrated_pendulum() {
+    let rule = CaptureStep::default();
+    let safe = [-0.046, 0.196];
+    let (toe, half) = (safe[1], 0.5 * (safe[1] - safe[0]));
+    let mut rng = common::Rng(11);
+    let (mut early, mut kept) = (0, 0);
+    for _ in 0..400 {
+        let state = CaptureState {
+            cm: [rng.uniform(0.0, 0.3), rng.uniform(0.9, 1.2)],
+            cm_velocity: [rng.uniform(-0.1, 0.6), 0.0],
+            pelvis: rng.uniform(-0.15, 0.05),
+            gravity: 9.81,
+        };
+        let omega = (9.81 / state.cm[1]).sqrt();
+        let step = rng.uniform(0.3, 0.8);
+        let plan = GaitTargets {
+            position: [0.5 * step, 0.9, -0.2, step, 0.0, 0.0],
+            velocity: [rng.uniform(0.1, 1.2), 0.0, 0.0, 0.0, 0.0, 0.0],
+            duration: 3.0,
+            swing_height: 0.02,
+        };
+        let left = rng.uniform(0.1, 2.0);
+        let offset = state.cm[0] - state.pelvis;
+        let planned = plan.position[0] + offset + plan.velocity[0] / omega;
+        let (x, v) = (state.cm[0], state.cm_velocity[0]);
+        let xi = state.capture_point().unwrap();
+        let at_left = integrated_capture_point(x, v, omega, toe, left);
+        match rule.early_landing(&plan, &state, safe, left, 0.05) {
+            Some(landing) => {
+                early += 1;
+                assert!(xi > toe && at_left > planned + half, "{state:?} {plan:?}");
+                assert!(landing.left < left && landing.left >= 0.05);
+                let [xe, ve] = integrated_pendulum(x, v, omega, toe, landing.left);
+                if landing.left > 0.05 {
+                    let reached = xe + ve / omega;
+                    assert!((reached - planned).abs() < 1e-9, "ξ {reached} ξ* {planned}");
+                }
+                assert!((landing.pelvis[0] - (xe - offset)).abs() < 1e-9);
+                assert!((landing.pelvis[1] - ve).abs() < 1e-9);
+            }
+            None => {
+                kept += 1;
+                let reaches = xi > toe && planned > xi && at_left > planned + half;
+                // a time at the floor or beyond the time left is no landing brought forward
+                let tau = ((planned - toe) / (xi - toe)).ln() / omega;
+                assert!(
+                    !reaches || tau.max(0.05) >= left,
+                    "{state:?} {plan:?} {left}"
+                );
+            }
+        }
+    }
+    assert!(early > 50 && kept > 50, "early {early}, kept {kept}");
+}
+
+/// The reach rule: on random states and steps, a step is lengthened exactly when the pendulum
+/// integrated with the ZMP at the safe heel over the time left falls short of the speed the
+/// plan asks at touch-down (max(1.5 step / T, exchange)), and then to the time at which the
+/// pendulum integrated with the ZMP at the reserve point (15 % of the safe length ahead of
+/// the heel) reaches the speed asked over the lengthened step. Dropping the exchange speed
+/// from the ask fails it.
+#[test]
+fn the_reach_rule_matches_an_integrated_pendulum() {
+    let rule = CaptureStep::default();
+    let safe = [-0.046, 0.196];
+    let reserve = safe[0] + rule.reach_reserve * (safe[1] - safe[0]);
+    let mut rng = common::Rng(13);
+    let (mut lengthened, mut kept) = (0, 0);
+    for _ in 0..400 {
+        let state = CaptureState {
+            cm: [rng.uniform(-0.02, 0.12), rng.uniform(0.9, 1.2)],
+            cm_velocity: [rng.uniform(0.0, 0.5), 0.0],
+            pelvis: 0.0,
+            gravity: 9.81,
+        };
+        let omega = (9.81 / state.cm[1]).sqrt();
+        let (step, elapsed) = (rng.uniform(0.1, 0.8), rng.uniform(0.0, 0.1));
+        let left = rng.uniform(0.1, 1.0);
+        let exchange = if rng.uniform(0.0, 1.0) < 0.3 {
+            rng.uniform(0.0, 1.0)
+        } else {
+            0.0
+        };
+        let ask = |tau: f64| (1.5 * step / (elapsed + tau)).max(exchange);
+        let (x, v) = (state.cm[0], state.cm_velocity[0]);
+        let speed = |zmp: f64, tau: f64| integrated_pendulum(x, v, omega, zmp, tau)[1];
+        match rule.reachable(&state, safe, left, elapsed, step, exchange) {
+            Some(tau) => {
+                lengthened += 1;
+                assert!(
+                    speed(safe[0], left) < ask(left),
+                    "{state:?}: in reach already"
+                );
+                assert!(tau > left && tau <= REACH_LONGEST * left + 1e-9);
+                let (reached, asked) = (speed(reserve, tau), ask(tau));
+                assert!(
+                    (reached - asked).abs() < 1e-4,
+                    "{reached} m/s for {asked} m/s"
+                );
+            }
+            None => {
+                kept += 1;
+                let out_of_reach = speed(safe[0], left) < ask(left) - 1e-9;
+                let longest = REACH_LONGEST * left;
+                let fixable = speed(reserve, longest) >= ask(longest) + 1e-9;
+                assert!(!(out_of_reach && fixable), "{state:?} {step} {left}: kept");
+            }
+        }
+    }
+    assert!(
+        lengthened > 50 && kept > 50,
+        "lengthened {lengthened}, kept {kept}"
+    );
+}
+
 /// The gait's memory: a deviation is measured against the last step at the same fraction of
 /// the step, only if that step was alike (size and duration) and walked by the gait's rules.
 #[test]
@@ -310,21 +441,150 @@ fn the_walk_survives_a_20_n_s_push_with_capture_steps() {
     }
 }
 
-/// In the paper's experiment the rule never acts: the run is the same to the bit with it off.
+/// paper.toml with one walking phase of `step` m at `speed` m/s for 5 s, then a stop for 5 s
+/// (a cell of `biped sweep`'s map, whose stop lasts 3 s; here time to come to rest), with
+/// `edits`.
+fn one_phase(step: f64, speed: f64, edits: &[(&str, &str)]) -> Scenario {
+    let text = simulation::PAPER;
+    let phases = text.find("[[phase]]").unwrap();
+    let rest = text.find("\n[constraints]").unwrap() + 1;
+    let mut text = format!(
+        "{}[[phase]]\nstart = 0.0\nstep = {step}\nspeed = {speed}\npelvis_height = 0.9\n\
+         swing_height = 0.02\n\n[[phase]]\nstart = 5.0\nstep = 0.0\nspeed = 0.0\n\
+         pelvis_height = 0.9\nswing_height = 0.0\n\n{}",
+        &text[..phases],
+        &text[rest..]
+    )
+    .replace("duration = 13.0", "duration = 10.0");
+    for (find, replace) in edits {
+        assert!(text.contains(find), "{find:?}");
+        text = text.replacen(find, replace, 1);
+    }
+    Scenario::from_toml(&text, Path::new("one_phase.toml")).unwrap()
+}
+
+/// Long, slow steps: 0.8 m at 0.4 m/s (2 s a step). By the paper's rules the centre of mass
+/// passes the footprint's toe with much of the step left, the pendulum runs away over it, and
+/// the leg exchange at 1.5 × 0.4 m/s lands the capture point behind the new heel: it tips
+/// over. With the exchange speed (the pelvis end speed that puts the touch-down capture point
+/// on the new heel) and the early landing (the touch-down brought forward when the capture
+/// point runs ahead of the plan's) it walks at its speed (the steps planned for it average
+/// within 3 %), stops and stands at rest, every knee in front of its ankle–hip line and every
+/// torque within its limit. Measured on the map: with the early landing alone it completes
+/// off its speed, with the exchange speed alone it falls.
+#[test]
+fn a_long_slow_step_lands_before_its_centre_of_mass_runs_away() {
+    let paper = one_phase(
+        0.8,
+        0.4,
+        &[
+            ("exchange_speed = true", "exchange_speed = false"),
+            (
+                "capture_step = true ",
+                "capture_step = { early_landing = false } ",
+            ),
+        ],
+    );
+    let outcome = run(&paper).0;
+    assert!(
+        matches!(outcome, Outcome::Fell { .. }),
+        "the paper's rules: {outcome:?}"
+    );
+    let s = one_phase(0.8, 0.4, &[]);
+    let (mut rec, mut stats) = (Recorded::all(), Statistics::new(&s));
+    let result = simulate(&s, &mut (&mut rec, &mut stats));
+    assert_eq!(result.outcome, Outcome::Completed);
+    let summary = Summary::new(&s, &result, &stats);
+    let mean = summary.phases[0]
+        .mean_pelvis_vx
+        .expect("steps at the speed");
+    assert!((mean - 0.4).abs() < 0.03 * 0.4, "mean pelvis speed {mean}");
+    let rec = rec.records;
+    assert!(capture_steps(&rec) >= 1, "no landing brought forward");
+    at_rest(&rec, "after the long steps");
+    let limits = &s.plant.parameters().limits;
+    for r in &rec {
+        assert!(r.knee_offset.iter().all(|k| *k > 0.0), "t = {}: knees", r.t);
+        for (k, t) in r.torques.iter().enumerate() {
+            assert!(
+                t.abs() <= limits.joint(k).torque + 1e-9,
+                "t = {}: T{k} = {t}",
+                r.t
+            );
+        }
+    }
+}
+
+/// Short, fast steps from standing: 0.5 m at 1.1 m/s (0.45 s a step). The paper's first step
+/// asks the pelvis to reach 1.65 m/s in 0.45 s, the pendulum gives the CM at most 0.5 m/s
+/// with the ZMP at the heel, and the biped tips over in its first step. With the reach rule
+/// the first steps are lengthened, their size kept, each as far as the pendulum needs from its
+/// own state; the walk reaches the commanded speed (the steps planned for it average within
+/// 3 % of it), stops and stands at rest, every knee in front of its ankle–hip line. The stop
+/// takes capture steps, and the stop after them comes to rest where its capture point is
+/// (`rest_aim`); held to the paper's pelvis over the ankle it steps on and on.
+#[test]
+fn a_fast_start_lengthens_its_first_steps_to_the_pendulums_reach() {
+    let paper = one_phase(
+        0.5,
+        1.1,
+        &[("capture_step = true ", "capture_step = { reach = false } ")],
+    );
+    let outcome = run(&paper).0;
+    assert!(
+        matches!(outcome, Outcome::Fell { t, .. } if t < 1.0),
+        "without the reach rule: {outcome:?}"
+    );
+    let s = one_phase(0.5, 1.1, &[]);
+    let (mut rec, mut stats) = (Recorded::all(), Statistics::new(&s));
+    let result = simulate(&s, &mut (&mut rec, &mut stats));
+    assert_eq!(result.outcome, Outcome::Completed);
+    let summary = Summary::new(&s, &result, &stats);
+    let mean = summary.phases[0]
+        .mean_pelvis_vx
+        .expect("steps at the speed");
+    assert!((mean - 1.1).abs() < 0.03 * 1.1, "mean pelvis speed {mean}");
+    let rec = rec.records;
+    let first = rec.iter().find(|r| r.step == 1).expect("a second step");
+    assert!(first.t > 0.5, "the first step lasted {} s", first.t);
+    at_rest(&rec, "after the fast steps");
+    assert!(rec.iter().all(|r| r.knee_offset.iter().all(|k| *k > 0.0)));
+    // the stop from 1.1 m/s takes capture steps; the stop after them holding the pelvis over
+    // the ankle (the paper's target) pushes the capture point out again, step after step
+    let paper_stop = one_phase(
+        0.5,
+        1.1,
+        &[(
+            "capture_step = true ",
+            "capture_step = { rest_aim = false } ",
+        )],
+    );
+    let (outcome, rec) = run(&paper_stop);
+    assert_eq!(outcome, Outcome::Completed);
+    let last = rec.last().unwrap();
+    assert!(
+        capture_steps(&rec) > 10 && (last.zmp_x - last.cm[0]).abs() > 1e-2,
+        "the paper's stop target after capture steps: {} capture steps, ZMP − CM {} m",
+        capture_steps(&rec),
+        last.zmp_x - last.cm[0]
+    );
+}
+
+/// In the paper's experiment neither the capture rule nor the exchange speed acts: the run is
+/// the same to the bit with them off.
 #[test]
 fn the_capture_rule_leaves_the_papers_experiment_alone() {
     let on = scenario("scenarios/paper.toml", &[], "").unwrap();
-    let off = scenario(
-        "scenarios/paper.toml",
-        &[("capture_step = true", "capture_step = false")],
-        "",
-    )
-    .unwrap();
     let (a, ra) = run(&on);
-    let (b, rb) = run(&off);
-    assert_eq!((a, ra.len()), (b, rb.len()));
-    assert!(ra.iter().zip(&rb).all(|(x, y)| x == y));
     assert_eq!(capture_steps(&ra), 0);
+    for off in [
+        ("capture_step = true", "capture_step = false"),
+        ("exchange_speed = true", "exchange_speed = false"),
+    ] {
+        let (b, rb) = run(&scenario("scenarios/paper.toml", &[off], "").unwrap());
+        assert_eq!((&a, ra.len()), (&b, rb.len()), "{off:?}");
+        assert!(ra.iter().zip(&rb).all(|(x, y)| x == y), "{off:?}");
+    }
 }
 
 /// Bad capture settings name the field and the value.
@@ -353,6 +613,23 @@ fn bad_capture_settings_are_refused_with_the_field() {
             "3",
         ),
         (
+            "capture_step = { early_landing = 0.5 }",
+            "capture_step.early_landing",
+            "0.5",
+        ),
+        ("exchange_speed = 3", "exchange_speed", "3"),
+        ("capture_step = { reach = 2 }", "capture_step.reach", "2"),
+        (
+            "capture_step = { reach_reserve = 1.5 }",
+            "capture_step.reach_reserve",
+            "1.5",
+        ),
+        (
+            "capture_step = { rest_aim = \"x\" }",
+            "capture_step.rest_aim",
+            "\"x\"",
+        ),
+        (
             "capture_step = { stride = 0.3 }",
             "capture_step.stride",
             "0.3",
@@ -361,10 +638,10 @@ fn bad_capture_settings_are_refused_with_the_field() {
         ("standing_horizon = nan", "standing_horizon", "NaN"),
     ] {
         let key = line.split(' ').next().unwrap();
-        let old = if key == "capture_step" {
-            "capture_step = true"
-        } else {
-            "standing_horizon = 0.0"
+        let old = match key {
+            "capture_step" => "capture_step = true",
+            "exchange_speed" => "exchange_speed = true",
+            _ => "standing_horizon = 0.0",
         };
         let e = scenario("scenarios/paper.toml", &[(old, line)], "")
             .expect_err(line)

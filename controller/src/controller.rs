@@ -17,6 +17,7 @@ use crate::blocks::constraints::{
     constrained_ctrl,
 };
 use crate::blocks::ctrl::{DT_MIN, Horizon};
+use crate::blocks::exchange_speed::exchange_speed;
 use crate::blocks::forward_kinematics::{TaskState, forward_kinematics};
 use crate::blocks::geometric_parameters::{
     GaitTargets, TaskParameters, TrunkRule, geometric_parameters,
@@ -64,6 +65,10 @@ pub struct ControllerConfig {
     /// eq. (5)'s stiffest law, 6/dt_min² = 60 000 /s²; such gains turn a floor's compliance into
     /// chatter).
     pub standing_horizon: f64,
+    /// End each walking step with the pelvis at least as fast as puts the capture point at
+    /// touch-down on the new footprint's heel edge ([`exchange_speed`]; off: the paper's
+    /// 1.5 × speed whatever the step size).
+    pub exchange_speed: bool,
 }
 
 impl Default for ControllerConfig {
@@ -79,6 +84,7 @@ impl Default for ControllerConfig {
             drift_guard: false,
             capture: None,
             standing_horizon: 0.0,
+            exchange_speed: false,
         }
     }
 }
@@ -104,6 +110,13 @@ pub struct StepPlan {
     pub capture: Option<CaptureKind>,
     /// Whether the step begins from rest: the first step, or the first after a stop.
     pub from_rest: bool,
+    /// Whether the reach rule ([`CaptureStep::reachable`]) has checked this step.
+    pub reach_checked: bool,
+    /// Whether the step before was a capture step.
+    pub after_capture: bool,
+    /// The pelvis x (m, relative to the stance ankle) at which a stop after a capture step
+    /// brings the biped to rest ([`CaptureStep::rest_pelvis`]; carried into standing).
+    pub rest: Option<f64>,
 }
 
 /// What a capture step replaced ([`StepPlan::capture`]).
@@ -178,6 +191,9 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
                 standing: false,
                 capture: None,
                 from_rest: true,
+                reach_checked: false,
+                after_capture: false,
+                rest: None,
             },
             next_task: task,
             constraints: ConstraintSet::new(&config.constraints, model.parameters()),
@@ -297,21 +313,31 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
         if stop {
             self.replan_stop(&rule, t, left, &state, safe);
         } else {
-            self.replan_walking(&rule, t, left, &state, safe);
+            self.replan_walking(&rule, t, &state, safe);
         }
     }
 
-    /// The walking rule: the swing foot moved by the capture point's deviation from the last
-    /// like step's ([`CaptureStep::walking`]).
-    fn replan_walking(
-        &mut self,
-        rule: &CaptureStep,
-        t: f64,
-        left: f64,
-        state: &CaptureState,
-        safe: [f64; 2],
-    ) {
+    /// The walking rules at `t` (s): a step out of the pendulum's reach lengthened once
+    /// ([`CaptureStep::reachable`]), its touch-down brought forward when the capture point
+    /// runs ahead ([`CaptureStep::early_landing`]), the swing foot moved by the capture point's
+    /// deviation from the last like step's ([`CaptureStep::walking`]).
+    fn replan_walking(&mut self, rule: &CaptureStep, t: f64, state: &CaptureState, safe: [f64; 2]) {
+        if rule.reach && !self.plan.reach_checked {
+            self.plan.reach_checked = true;
+            self.lengthen(rule, t, state, safe);
+        }
+        let left = self.plan.end - t;
         let plan = &mut self.plan;
+        let early = rule.while_walking && rule.early_landing;
+        let landing =
+            early.then(|| rule.early_landing(&plan.targets, state, safe, left, CAPTURE_SETTLE));
+        if let Some(Some(landing)) = landing {
+            plan.end = t + landing.left;
+            plan.targets.duration = plan.end - plan.start;
+            [plan.targets.position[0], plan.targets.velocity[0]] = landing.pelvis;
+            plan.capture.get_or_insert(CaptureKind::Walking);
+        }
+        let left = plan.end - t;
         let xi = state.capture_point().unwrap_or(f64::NAN);
         let fraction = (t - plan.start) / (plan.end - plan.start);
         let (planned, engaged) = (plan.task.step_size, plan.capture.is_some());
@@ -345,6 +371,12 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
             .capture_point()
             .is_some_and(|xi| safe[0] <= xi && xi <= safe[1]);
         let engaged = plan.capture.is_some();
+        let aim = rule.rest_aim && plan.after_capture && plan.rest.is_none() && !engaged;
+        if let Some(x) = aim.then(|| rule.rest_pelvis(state, safe)).flatten() {
+            plan.targets.position[0] = x;
+            plan.targets.velocity[0] = 0.0;
+            plan.rest = Some(x);
+        }
         if !(engaged || outside) {
             return;
         }
@@ -371,17 +403,69 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
         plan.task.step_size = targets.position[3];
     }
 
+    /// Sec. 5's targets of a step of `task` (the last step's duration `last` s), its pelvis
+    /// end speed raised by [`exchange_speed`] when that rule is on.
+    fn step_targets(&self, task: &TaskParameters, last: f64) -> GaitTargets {
+        let trunk = self.trunk_angle(task.pelvis_height);
+        let mut targets = geometric_parameters(task, trunk, last);
+        let raised = self.config.exchange_speed && task.step_size > 0.0;
+        if let Some(v) = raised
+            .then(|| exchange_speed(self.model, &targets, self.heel()))
+            .flatten()
+        {
+            targets.velocity[0] = v;
+        }
+        targets
+    }
+
+    /// The new footprint's heel edge of the ZMP check, m from its ankle (margin taken off).
+    fn heel(&self) -> f64 {
+        self.model.parameters().footprint_min + self.config.zmp_margin
+    }
+
+    /// The reach rule ([`CaptureStep::reachable`]), once per walking step: a step whose end
+    /// speed the pendulum cannot reach from `state` at `t` (s) is lengthened, its size kept.
+    fn lengthen(&mut self, rule: &CaptureStep, t: f64, state: &CaptureState, safe: [f64; 2]) {
+        let plan = &self.plan;
+        let exchange = if self.config.exchange_speed {
+            // the exchange speed alone: the rule's speed for a pelvis asked to stop
+            let mut still = plan.targets;
+            still.velocity[0] = 0.0;
+            exchange_speed(self.model, &still, self.heel()).unwrap_or(0.0)
+        } else {
+            0.0
+        };
+        let (left, elapsed, step) = (plan.end - t, t - plan.start, plan.task.step_size);
+        let Some(tau) = rule.reachable(state, safe, left, elapsed, step, exchange) else {
+            return;
+        };
+        let task = TaskParameters {
+            speed: step / (elapsed + tau),
+            ..plan.task
+        };
+        let mut targets = self.step_targets(&task, plan.targets.duration);
+        targets.swing_height = plan.targets.swing_height;
+        let plan = &mut self.plan;
+        plan.task = task;
+        plan.targets = targets;
+        plan.end = t + tau;
+    }
+
     fn plan_step(&mut self, t: f64, index: usize, previous_was_stop: bool) {
         let last = self.plan.targets.duration;
         let task = self
             .config
             .task_change
             .next(&self.plan.task, last, &self.next_task);
-        let trunk = self.trunk_angle(task.pelvis_height);
-        let mut targets = geometric_parameters(&task, trunk, last);
+        let mut targets = self.step_targets(&task, last);
         let standing = previous_was_stop && task.step_size == 0.0;
         if standing {
             targets.swing_height = 0.0; // a standing biped lifts no foot
+        }
+        let after_capture = self.plan.capture.is_some();
+        let carried = if standing { self.plan.rest } else { None };
+        if let Some(x) = carried {
+            targets.position[0] = x;
         }
         self.plan = StepPlan {
             index,
@@ -392,6 +476,9 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
             standing,
             capture: None,
             from_rest: index == 0 || previous_was_stop,
+            reach_checked: false,
+            after_capture,
+            rest: carried,
         };
     }
 

@@ -47,13 +47,16 @@ pub mod models;
 mod qp;
 mod trig;
 
-pub use blocks::capture_step::{CaptureState, CaptureStep, GAIT_SAMPLES, GaitMemory};
+pub use blocks::capture_step::{
+    CaptureState, CaptureStep, EarlyLanding, GAIT_SAMPLES, GaitMemory, REACH_LONGEST,
+};
 pub use blocks::constraints::{
     CONSTRAINT_ROWS, ConstrainedControl, ConstraintConfig, ConstraintInputs, ConstraintRows,
     ConstraintSet, Loads, RowClass, StanceLoad, Weighting, constrained_ctrl, constraint_rows,
     slacks,
 };
 pub use blocks::ctrl::{DT_MIN, Horizon, time_law};
+pub use blocks::exchange_speed::exchange_speed;
 pub use blocks::forward_kinematics::{TASK_COLUMNS, TaskState, forward_kinematics};
 pub use blocks::geometric_parameters::{
     GaitTargets, TaskParameters, TrunkRule, equilibrium_trunk_angle, geometric_parameters,

@@ -14,9 +14,10 @@ use crate::sweep::{Axis, AxisValues, SweepRun};
 /// The categories of [`SweepRun::category`] in the legend's order, with their colours.
 /// The contact plant's physical falls (foot tipped or slipped, toppled, a body on the floor,
 /// airborne) have their own.
-const CATEGORIES: [(&str, RGBColor); 13] = [
+const CATEGORIES: [(&str, RGBColor); 14] = [
     ("walks", RGBColor(60, 170, 80)),
     ("walks, off speed", RGBColor(160, 215, 120)),
+    ("walks, not at rest", RGBColor(90, 190, 190)),
     ("walks, knee past straight", RGBColor(230, 190, 40)),
     ("falls: tipping", RGBColor(215, 70, 55)),
     ("falls: collapse", RGBColor(140, 30, 30)),

@@ -27,6 +27,15 @@ pub const MAX_RUNS: usize = 10_000;
 /// speed (the experiment's 3 %, sec. 6).
 pub const SPEED_TOLERANCE: f64 = 0.03;
 
+/// A run that did not fall is at rest at its end when its ZMP is within this of its centre of
+/// mass (m) and every joint rate below [`REST_RATE`]: the stop's criterion of sec. 6 with a
+/// tolerance (the runs that settle are within 1e-4 m and 3e-4 rad/s after the sweep's 3 s
+/// stop, those still stepping 2e-3 m and 1e-2 rad/s or more, measured on the default maps).
+pub const REST_ZMP: f64 = 1e-3;
+
+/// The largest joint rate at rest (rad/s), see [`REST_ZMP`].
+pub const REST_RATE: f64 = 1e-2;
+
 /// Arguments of `biped sweep`.
 #[derive(Args, Debug)]
 pub struct SweepArgs {
@@ -146,8 +155,8 @@ impl SweepRun {
             .join(",")
     }
 
-    /// The map's category: "walks", "walks, off speed", "walks, knee past straight",
-    /// "refused", or for a fall "falls: " and the fall's kind ("tipping", "collapse",
+    /// The map's category: "walks", "walks, off speed", "walks, not at rest", "walks, knee
+    /// past straight", "refused", or for a fall "falls: " and the fall's kind ("tipping", "collapse",
     /// "lift-off", …).
     pub fn category(&self) -> String {
         match &self.outcome {
@@ -160,13 +169,19 @@ impl SweepRun {
 
     /// "walks", "walks, off speed" (it did not fall, but its walking phase's mean speed over
     /// the steps planned for it is more than [`SPEED_TOLERANCE`] off, or no step reached it),
-    /// "walks, knee past straight", "falls" or "refused".
+    /// "walks, not at rest" (it did not fall, but at its end it has not come to rest:
+    /// [`REST_ZMP`], [`REST_RATE`]), "walks, knee past straight", "falls" or "refused".
     pub fn class(&self) -> &'static str {
         match &self.outcome {
             SweepOutcome::Refused { .. } => "refused",
             SweepOutcome::Ran(s) if s.fell.fell => "falls",
             SweepOutcome::Ran(s) if s.limits.min_knee_offset.iter().any(|k| *k < 0.0) => {
                 "walks, knee past straight"
+            }
+            SweepOutcome::Ran(s)
+                if !(s.final_zmp_cm_distance <= REST_ZMP && s.final_max_abs_w <= REST_RATE) =>
+            {
+                "walks, not at rest"
             }
             SweepOutcome::Ran(s) => {
                 let at_speed = s
@@ -461,11 +476,13 @@ fn write_table(out: &Path, runs: &[SweepRun], leading: &[&str]) -> Result<PathBu
 fn report(runs: &[SweepRun], csv: &Path, files: &[PathBuf]) {
     let count = |class: &str| runs.iter().filter(|r| r.class() == class).count();
     crate::say(&format!(
-        "{} runs: {} walk, {} walk off the commanded speed, {} walk with a knee past straight, \
-         {} fall, {} refused by the scenario check\nwrote {} and {}\n",
+        "{} runs: {} walk, {} walk off the commanded speed, {} walk but are not at rest at \
+         the end, {} walk with a knee past straight, {} fall, {} refused by the scenario \
+         check\nwrote {} and {}\n",
         runs.len(),
         count("walks"),
         count("walks, off speed"),
+        count("walks, not at rest"),
         count("walks, knee past straight"),
         count("falls"),
         count("refused"),
@@ -483,14 +500,14 @@ fn table(runs: &[SweepRun], leading: &[&str]) -> String {
     let mut s = format!(
         "{},outcome,fall,fall_t_s,mean_pelvis_vx_mps,speed_error_mps,zmp_min_m,\
          zmp_max_m,max_abs_torque_Nm,min_knee_offset_m,max_touch_down_speed_mps,\
-         capture_steps,reason\n",
+         capture_steps,final_zmp_cm_m,final_max_abs_w_radps,reason\n",
         leading.join(",")
     );
     let num = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v}"));
     for r in runs {
         match &r.outcome {
             SweepOutcome::Refused { reason } => {
-                s += &format!("{},refused,,,,,,,,,,,{}\n", r.leading(), quoted(reason));
+                s += &format!("{},refused,,,,,,,,,,,,,{}\n", r.leading(), quoted(reason));
             }
             SweepOutcome::Ran(sum) => {
                 let walk = sum.phases.first();
@@ -509,7 +526,7 @@ fn table(runs: &[SweepRun], leading: &[&str]) -> String {
                 let knee = sum.limits.min_knee_offset[0].min(sum.limits.min_knee_offset[1]);
                 let captures: usize = sum.phases.iter().map(|p| p.capture_steps).sum();
                 s += &format!(
-                    "{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
+                    "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
                     r.leading(),
                     quoted(r.class()),
                     sum.fell.kind.unwrap_or(""),
@@ -522,6 +539,8 @@ fn table(runs: &[SweepRun], leading: &[&str]) -> String {
                     knee,
                     sum.max_touch_down_speed,
                     captures,
+                    sum.final_zmp_cm_distance,
+                    sum.final_max_abs_w,
                     quoted(sum.fell.reason.as_deref().unwrap_or(""))
                 );
             }

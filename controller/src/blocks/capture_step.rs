@@ -46,10 +46,26 @@ pub struct CaptureStep {
     /// Whether walking steps become capture steps too: when their capture point has left the
     /// last like step's (or, from rest, the paper's targets') by more than the ZMP takes back.
     pub while_walking: bool,
+    /// Whether a walking step lands sooner when its capture point runs ahead of the plan's
+    /// faster than the ZMP can hold it ([`CaptureStep::early_landing`]; needs
+    /// `while_walking`).
+    pub early_landing: bool,
+    /// Whether a walking step whose end speed the pendulum cannot reach from the measured
+    /// state is lengthened until it can ([`CaptureStep::reachable`]; needs `while_walking`).
+    pub reach: bool,
+    /// The share of the safe footprint kept behind the ZMP the reach rule assumes (∈ [0, 1):
+    /// 0 holds the ZMP at the safe heel for the whole step, leaving no authority for anything
+    /// else).
+    pub reach_reserve: f64,
+    /// Whether a stop after a capture step brings the biped to rest where its capture point
+    /// is ([`CaptureStep::rest_pelvis`]) instead of over the stance ankle.
+    pub rest_aim: bool,
 }
 
 impl Default for CaptureStep {
-    /// 0.5 s, 0.8 m, 0.02 m, while walking too: a quick step (during it ξ's distance beyond
+    /// 0.5 s, 0.8 m, 0.02 m, while walking too, landing early, steps lengthened to the
+    /// pendulum's reach with 15 % of the footprint in reserve, the stop after a capture step
+    /// at the capture point: a quick step (during it ξ's distance beyond
     /// the footprint grows e^(ω₀ · 0.5) ≈ 5× at the CM height 0.9 m) as long as the paper's
     /// longest, with the swing clearance of the paper experiment's walking phases.
     fn default() -> Self {
@@ -58,6 +74,10 @@ impl Default for CaptureStep {
             max_step: 0.8,
             swing_height: 0.02,
             while_walking: true,
+            early_landing: true,
+            reach: true,
+            reach_reserve: 0.15,
+            rest_aim: true,
         }
     }
 }
@@ -182,6 +202,152 @@ impl CaptureStep {
         }
         Some((step + shortfall).clamp(-self.max_step, self.max_step.max(step)))
     }
+}
+
+/// A walking step's touch-down brought forward ([`CaptureStep::early_landing`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EarlyLanding {
+    /// The time to touch-down, s.
+    pub left: f64,
+    /// The pelvis end x (m, relative to the stance ankle) and ẋ (m/s) at that touch-down: the
+    /// pendulum's CM there, less the CM's present offset from the pelvis.
+    pub pelvis: [f64; 2],
+}
+
+impl CaptureStep {
+    /// The touch-down of a walking step brought forward, or `None` while the plan's time
+    /// holds. A long, slow step carries the centre of mass past the footprint's safe toe with
+    /// much of the step left (0.6 m at 0.2 m/s: 0.9 s): the pendulum then diverges, ξ̇ =
+    /// ω₀ (ξ − p) with the ZMP held at the toe p, and by the planned touch-down its capture
+    /// point is far beyond the one the plan lands with,
+    /// ξ* = pelvis end x + (x_cm − x_pelvis) + ẋ_end/ω₀ ([`CaptureStep::toward_plan`]).
+    /// The rule: when the capture point is past the
+    /// toe and, with the ZMP held there over the time left `left` (s), would pass ξ* by more
+    /// than h (half the safe length of `safe`, m; the tolerance the pendulum's error needs),
+    /// the foot lands at the time τ ≥ `floor` (s) at which ξ reaches ξ*, and the pelvis is
+    /// aimed at the pendulum's CM at τ, so that eq. (5) asks the braking the foot gives and no
+    /// more. Evaluated every tick, it moves a landing it brought forward again only when the
+    /// state runs ahead of the new plan by more than h too (following the state every tick
+    /// did worse on the stability maps; README, "Robustness").
+    pub fn early_landing(
+        &self,
+        plan: &GaitTargets,
+        state: &CaptureState,
+        safe: [f64; 2],
+        left: f64,
+        floor: f64,
+    ) -> Option<EarlyLanding> {
+        let (omega, xi) = (state.omega()?, state.capture_point()?);
+        let offset = state.cm[0] - state.pelvis;
+        let planned = plan.position[0] + offset + plan.velocity[0] / omega;
+        let (toe, half) = (safe[1], 0.5 * (safe[1] - safe[0]));
+        let ahead = predicted(xi, toe, omega, left) > planned + half;
+        if !(xi > toe && planned > xi && ahead) {
+            return None;
+        }
+        // ξ(τ) = ξ*: toe + (ξ − toe) e^(ω₀τ) = ξ*
+        let tau = (libm::log((planned - toe) / (xi - toe)) / omega).max(floor);
+        if !(tau < left) {
+            return None;
+        }
+        let [x, v] = pendulum(state, toe, omega, tau);
+        let pelvis = [x - offset, v];
+        pelvis
+            .iter()
+            .all(|p| p.is_finite())
+            .then_some(EarlyLanding { left: tau, pelvis })
+    }
+}
+
+impl CaptureStep {
+    /// The time to touch-down (s) of a walking step lengthened until the pendulum can reach
+    /// its end speed, or `None` while it can (or no length would do). The paper hands a step
+    /// its speed whole: standing, told to take 0.2 m steps at 0.8 m/s, the biped must reach
+    /// the pelvis end speed 1.2 m/s within 0.25 s, when the CM's speed can grow at most to
+    /// v(τ) = ω₀ (x − p) sinh(ω₀τ) + ẋ cosh(ω₀τ) with the ZMP held at p — at the safe heel of
+    /// `safe` (m) 0.15 m/s from rest. The rule takes p at [`CaptureStep::reach_reserve`] of
+    /// the safe length ahead of the heel (authority kept for the rest), keeps the step's size `step` (m) and
+    /// lengthens its time, so that the speed asked at touch-down, max(1.5 step / T,
+    /// `exchange`) over the step's whole time T = `elapsed` + τ (s; `exchange`: the
+    /// exchange-speed rule's pelvis end speed, m/s, 0 without it), is what the pendulum
+    /// reaches in the time left τ; lengthened to at most [`REACH_LONGEST`] × the time left
+    /// `left` (s), found by bisection to 1 µs. The next step asks again, from its own state:
+    /// a standing start becomes a run of longer, slower steps whose speed grows as fast as the
+    /// foot lets it.
+    pub fn reachable(
+        &self,
+        state: &CaptureState,
+        safe: [f64; 2],
+        left: f64,
+        elapsed: f64,
+        step: f64,
+        exchange: f64,
+    ) -> Option<f64> {
+        let omega = state.omega()?;
+        let (x, v) = (state.cm[0], state.cm_velocity[0]);
+        // reach − ask with the ZMP held at `zmp`, increasing in τ (the ask falls, the reach
+        // grows)
+        let short_with = |zmp: f64, tau: f64| {
+            let (c, s) = (libm::cosh(omega * tau), libm::sinh(omega * tau));
+            let reach = omega * (x - zmp) * s + v * c;
+            reach - (1.5 * step / (elapsed + tau)).max(exchange)
+        };
+        // out of reach even with the ZMP at the safe heel: lengthened so that it is in reach
+        // with the reserve kept
+        let short_at_heel = short_with(safe[0], left);
+        let zmp = safe[0] + self.reach_reserve * (safe[1] - safe[0]);
+        let short = |tau: f64| short_with(zmp, tau);
+        let longest = REACH_LONGEST * left;
+        let bracketed = short_at_heel < 0.0 && short(longest) >= 0.0;
+        if !(left > 0.0 && longest.is_finite() && step > 0.0 && bracketed) {
+            return None;
+        }
+        // short(left) < 0 too: the reserve only asks for more
+        let (mut lo, mut hi) = (left, longest);
+        // at most 64 halvings (a bounded loop whatever the input)
+        for _ in 0..64 {
+            if hi - lo <= 1e-6 {
+                break;
+            }
+            let mid = 0.5 * (lo + hi);
+            if short(mid) < 0.0 {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        Some(hi)
+    }
+}
+
+impl CaptureStep {
+    /// The pelvis x (m, relative to the stance ankle) at which a stop after a capture step
+    /// brings the biped to rest, or `None` with the capture point outside `safe` (m; the
+    /// capture rule steps again then). The paper's stop holds the pelvis over the ankle: after
+    /// a capture step that lands the capture point inside the new footprint, ξ = 0.10 m with
+    /// the CM 0.19 m behind the ankle at 0.85 m/s (0.5 m steps at 1.1 m/s, stopped), eq. (5)
+    /// asks for the pelvis at the ankle within the stop's time, the ZMP goes to the heel to
+    /// push the CM on, ξ leaves the toe and the biped steps again, and again (README,
+    /// "Robustness"). With the ZMP held at ξ the pendulum's CM comes to rest at ξ: the pelvis
+    /// is aimed there, less the CM's present offset from it.
+    pub fn rest_pelvis(&self, state: &CaptureState, safe: [f64; 2]) -> Option<f64> {
+        let xi = state.capture_point()?;
+        (safe[0] <= xi && xi <= safe[1]).then(|| xi - (state.cm[0] - state.pelvis))
+    }
+}
+
+/// The longest lengthening of [`CaptureStep::reachable`]: this many times the time left.
+pub const REACH_LONGEST: f64 = 4.0;
+
+/// The linear inverted pendulum's CM (x m, ẋ m/s) after `time` s from `state` with the ZMP
+/// held at `zmp` (m): ẍ = ω₀² (x − zmp).
+fn pendulum(state: &CaptureState, zmp: f64, omega: f64, time: f64) -> [f64; 2] {
+    let (x, v) = (state.cm[0] - zmp, state.cm_velocity[0]);
+    let (cosh, sinh) = (libm::cosh(omega * time), libm::sinh(omega * time));
+    [
+        zmp + x * cosh + v / omega * sinh,
+        x * omega * sinh + v * cosh,
+    ]
 }
 
 /// Samples of the capture point over a step, relative to its stance ankle (m), by fraction of

@@ -1,7 +1,7 @@
 //! The blocks of the paper's Fig. 2, one file each, in the order the signal flows:
-//! task parameters → [`geometric_parameters`] → [`ctrl`] (eq. 5) → [`inverse_kinematics`]
-//! (accelerations) → [`nonlinear_ctrl`] (ZMP check and projection, sec. 4) →
-//! [`inverse_dynamics`] (eq. 1) → robot; [`forward_kinematics`] closes the loop. Along an
+//! task parameters → [`geometric_parameters`] (with [`exchange_speed`]) → [`ctrl`] (eq. 5) →
+//! [`inverse_kinematics`] (accelerations) → [`nonlinear_ctrl`] (ZMP check and projection,
+//! sec. 4) → [`inverse_dynamics`] (eq. 1) → robot; [`forward_kinematics`] closes the loop. Along an
 //! existing trajectory [`tracking`] takes the place of the geometric parameters and ctrl.
 //! Between ticks [`capture_step`] may move the step's targets (an addition to sec. 5), as
 //! [`task_change`] chooses the next step's task parameters.
@@ -9,6 +9,7 @@
 pub(crate) mod capture_step;
 pub(crate) mod constraints;
 pub(crate) mod ctrl;
+pub(crate) mod exchange_speed;
 pub(crate) mod forward_kinematics;
 pub(crate) mod geometric_parameters;
 pub(crate) mod inverse_dynamics;

@@ -17,6 +17,7 @@ pub(crate) struct ScenarioFile {
     pub trunk: Option<toml::Value>,
     pub task_ramp: Option<f64>,
     pub zmp_drift_guard: Option<bool>,
+    pub exchange_speed: Option<bool>,
     pub capture_step: Option<toml::Value>,
     pub standing_horizon: Option<f64>,
     pub assume_no_tipping: Option<bool>,

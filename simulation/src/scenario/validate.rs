@@ -155,6 +155,7 @@ impl Check<'_> {
             trunk: self.trunk(raw.trunk.as_ref())?,
             constraints: self.constraints(raw.constraints.as_ref(), rate)?,
             drift_guard: raw.zmp_drift_guard.unwrap_or(false),
+            exchange_speed: raw.exchange_speed.unwrap_or(false),
             capture: self.capture_step(raw.capture_step.as_ref())?,
             standing_horizon: self.number(
                 "standing_horizon",
@@ -295,14 +296,15 @@ impl Check<'_> {
     }
 
     /// `capture_step`: `false` (the paper's stop), `true` (the defaults of [`CaptureStep`]) or
-    /// a table of `duration` (s), `max_step` (m), `swing_height` (m), `while_walking`, each
-    /// optional.
+    /// a table of `duration` (s), `max_step` (m), `swing_height` (m), `reach_reserve`,
+    /// `while_walking`, `early_landing`, `reach`, `rest_aim`, each optional.
     fn capture_step(
         &self,
         value: Option<&toml::Value>,
     ) -> Result<Option<CaptureStep>, ScenarioError> {
         let what = "must be false (the paper's stop), true, or a table of duration (s), max_step \
-                    (m), swing_height (m) and while_walking (true or false)";
+                    (m), swing_height (m), reach_reserve (a share), while_walking, \
+                    early_landing, reach and rest_aim (true or false)";
         let table = match value {
             None | Some(toml::Value::Boolean(false)) => return Ok(None),
             Some(toml::Value::Boolean(true)) => return Ok(Some(CaptureStep::default())),
@@ -314,8 +316,15 @@ impl Check<'_> {
         let mut rule = CaptureStep::default();
         for (key, v) in table {
             let field = format!("capture_step.{key}");
-            if key == "while_walking" {
-                rule.while_walking = v.as_bool().ok_or_else(|| {
+            let flag = match key.as_str() {
+                "while_walking" => Some(&mut rule.while_walking),
+                "early_landing" => Some(&mut rule.early_landing),
+                "reach" => Some(&mut rule.reach),
+                "rest_aim" => Some(&mut rule.rest_aim),
+                _ => None,
+            };
+            if let Some(flag) = flag {
+                *flag = v.as_bool().ok_or_else(|| {
                     self.invalid(&field, v.to_string(), "must be true or false".into())
                 })?;
                 continue;
@@ -338,6 +347,12 @@ impl Check<'_> {
                     0.0,
                     0.2,
                     "a height in m between 0 and 0.2",
+                ),
+                "reach_reserve" => (
+                    &mut rule.reach_reserve,
+                    0.0,
+                    0.9,
+                    "a share of the safe footprint between 0 and 0.9",
                 ),
                 _ => {
                     return Err(self.invalid(

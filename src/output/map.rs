@@ -17,7 +17,7 @@ use crate::sweep::{Axis, AxisValues, SweepRun};
 const CATEGORIES: [(&str, RGBColor); 14] = [
     ("walks", RGBColor(60, 170, 80)),
     ("walks, off speed", RGBColor(160, 215, 120)),
-    ("walks, not at rest", RGBColor(90, 190, 190)),
+    ("walks, not at rest", RGBColor(140, 150, 50)),
     ("walks, knee past straight", RGBColor(230, 190, 40)),
     ("falls: tipping", RGBColor(215, 70, 55)),
     ("falls: collapse", RGBColor(140, 30, 30)),

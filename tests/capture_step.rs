@@ -49,6 +49,44 @@ fn at_rest(rec: &[Record], what: &str) {
     );
 }
 
+/// The capture rules keep every limit, judged on the plant's bodies: both knees in front of
+/// their ankle–hip lines, every torque within T_max.
+fn within_limits(s: &Scenario, rec: &[Record]) {
+    let limits = &s.plant.parameters().limits;
+    for r in rec {
+        assert!(r.knee_offset.iter().all(|k| *k > 0.0), "t = {}: knees", r.t);
+        for (k, t) in r.torques.iter().enumerate() {
+            assert!(
+                t.abs() <= limits.joint(k).torque + 1e-9,
+                "t = {}: T{k} = {t}",
+                r.t
+            );
+        }
+    }
+}
+
+/// [`one_phase`] of `step` m at `speed` m/s with the default rules: it completes and its
+/// steps planned for the speed average within 3 % of it; the scenario and the records.
+fn walked_at_speed(step: f64, speed: f64) -> (Scenario, Vec<Record>) {
+    let s = one_phase(step, speed, &[]);
+    let (mut rec, mut stats) = (Recorded::all(), Statistics::new(&s));
+    let result = simulate(&s, &mut (&mut rec, &mut stats));
+    assert_eq!(
+        result.outcome,
+        Outcome::Completed,
+        "{step} m at {speed} m/s"
+    );
+    let summary = Summary::new(&s, &result, &stats);
+    let mean = summary.phases[0]
+        .mean_pelvis_vx
+        .expect("steps at the speed");
+    assert!(
+        (mean - speed).abs() < 0.03 * speed,
+        "{step} m at {speed} m/s: mean pelvis speed {mean}"
+    );
+    (s, rec.records)
+}
+
 fn capture_steps(rec: &[Record]) -> usize {
     let mut steps: Vec<usize> = rec
         .iter()
@@ -422,19 +460,7 @@ fn the_walk_survives_a_20_n_s_push_with_capture_steps() {
         let (outcome, rec) = run(&s);
         assert_eq!(outcome, Outcome::Completed, "{impulse} N s");
         at_rest(&rec, &format!("{impulse} N s"));
-        // the capture steps keep every limit, judged on the plant's bodies: both knees in
-        // front of their ankle–hip lines, every torque within T_max
-        let limits = &s.plant.parameters().limits;
-        for r in &rec {
-            assert!(r.knee_offset.iter().all(|k| *k > 0.0), "t = {}: knees", r.t);
-            for (k, t) in r.torques.iter().enumerate() {
-                assert!(
-                    t.abs() <= limits.joint(k).torque + 1e-9,
-                    "t = {}: T{k} = {t}",
-                    r.t
-                );
-            }
-        }
+        within_limits(&s, &rec);
         if impulse == 20.0 {
             assert!(capture_steps(&rec) >= 1, "{impulse} N s: no capture step");
         }
@@ -490,29 +516,10 @@ fn a_long_slow_step_lands_before_its_centre_of_mass_runs_away() {
         matches!(outcome, Outcome::Fell { .. }),
         "the paper's rules: {outcome:?}"
     );
-    let s = one_phase(0.8, 0.4, &[]);
-    let (mut rec, mut stats) = (Recorded::all(), Statistics::new(&s));
-    let result = simulate(&s, &mut (&mut rec, &mut stats));
-    assert_eq!(result.outcome, Outcome::Completed);
-    let summary = Summary::new(&s, &result, &stats);
-    let mean = summary.phases[0]
-        .mean_pelvis_vx
-        .expect("steps at the speed");
-    assert!((mean - 0.4).abs() < 0.03 * 0.4, "mean pelvis speed {mean}");
-    let rec = rec.records;
+    let (s, rec) = walked_at_speed(0.8, 0.4);
     assert!(capture_steps(&rec) >= 1, "no landing brought forward");
     at_rest(&rec, "after the long steps");
-    let limits = &s.plant.parameters().limits;
-    for r in &rec {
-        assert!(r.knee_offset.iter().all(|k| *k > 0.0), "t = {}: knees", r.t);
-        for (k, t) in r.torques.iter().enumerate() {
-            assert!(
-                t.abs() <= limits.joint(k).torque + 1e-9,
-                "t = {}: T{k} = {t}",
-                r.t
-            );
-        }
-    }
+    within_limits(&s, &rec);
 }
 
 /// Short, fast steps from standing: 0.5 m at 1.1 m/s (0.45 s a step). The paper's first step
@@ -535,20 +542,11 @@ fn a_fast_start_lengthens_its_first_steps_to_the_pendulums_reach() {
         matches!(outcome, Outcome::Fell { t, .. } if t < 1.0),
         "without the reach rule: {outcome:?}"
     );
-    let s = one_phase(0.5, 1.1, &[]);
-    let (mut rec, mut stats) = (Recorded::all(), Statistics::new(&s));
-    let result = simulate(&s, &mut (&mut rec, &mut stats));
-    assert_eq!(result.outcome, Outcome::Completed);
-    let summary = Summary::new(&s, &result, &stats);
-    let mean = summary.phases[0]
-        .mean_pelvis_vx
-        .expect("steps at the speed");
-    assert!((mean - 1.1).abs() < 0.03 * 1.1, "mean pelvis speed {mean}");
-    let rec = rec.records;
+    let (s, rec) = walked_at_speed(0.5, 1.1);
+    within_limits(&s, &rec);
     let first = rec.iter().find(|r| r.step == 1).expect("a second step");
     assert!(first.t > 0.5, "the first step lasted {} s", first.t);
     at_rest(&rec, "after the fast steps");
-    assert!(rec.iter().all(|r| r.knee_offset.iter().all(|k| *k > 0.0)));
     // the stop from 1.1 m/s takes capture steps; the stop after them holding the pelvis over
     // the ankle (the paper's target) pushes the capture point out again, step after step
     let paper_stop = one_phase(

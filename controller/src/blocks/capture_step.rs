@@ -193,7 +193,7 @@ impl CaptureStep {
         engaged: bool,
     ) -> Option<f64> {
         let (omega, xi) = (state.omega()?, state.capture_point()?);
-        let planned = plan.position[0] + (state.cm[0] - state.pelvis) + plan.velocity[0] / omega;
+        let planned = touch_down_capture_point(plan, state, omega);
         let toe = predicted(xi, safe[1], omega, left);
         let heel = predicted(xi, safe[0], omega, left);
         let shortfall = planned.clamp(toe.min(heel), toe.max(heel)) - planned;
@@ -239,7 +239,7 @@ impl CaptureStep {
     ) -> Option<EarlyLanding> {
         let (omega, xi) = (state.omega()?, state.capture_point()?);
         let offset = state.cm[0] - state.pelvis;
-        let planned = plan.position[0] + offset + plan.velocity[0] / omega;
+        let planned = touch_down_capture_point(plan, state, omega);
         let (toe, half) = (safe[1], 0.5 * (safe[1] - safe[0]));
         let ahead = predicted(xi, toe, omega, left) > planned + half;
         if !(xi > toe && planned > xi && ahead) {
@@ -407,6 +407,13 @@ impl GaitMemory {
         let before = self.last.0[k];
         (same_size && same_time && before.is_finite()).then_some(xi - before)
     }
+}
+
+/// The capture point the paper's targets `plan` put at touch-down, m:
+/// ξ* = pelvis end x + (x_cm − x_pelvis) + ẋ_end/ω₀, the CM's offset from the pelvis taken
+/// from `state`.
+fn touch_down_capture_point(plan: &GaitTargets, state: &CaptureState, omega: f64) -> f64 {
+    plan.position[0] + (state.cm[0] - state.pelvis) + plan.velocity[0] / omega
 }
 
 /// The pendulum's ξ after `time` s from `xi` with the ZMP held at `zmp` (m, 1/s, s).

@@ -568,6 +568,41 @@ fn a_fast_start_lengthens_its_first_steps_to_the_pendulums_reach() {
     );
 }
 
+/// Stopped from 1.2 m/s in 0.3 m steps, the capture steps land the capture point inside the
+/// new footprint again and again; the stop after them aimed at its capture point but asked to
+/// arrive within the last step's 0.3 s (`rest_time = 0`) brakes late, the capture point leaves
+/// the toe, and the biped steps on without end; given two of the pendulum's time constants
+/// (the default) it comes to rest.
+#[test]
+fn a_stop_after_capture_steps_takes_the_pendulums_time() {
+    let (outcome, rec) = run(&one_phase(0.3, 1.2, &[]));
+    assert_eq!(outcome, Outcome::Completed);
+    at_rest(&rec, "0.3 m at 1.2 m/s, stopped");
+    let hurried = one_phase(
+        0.3,
+        1.2,
+        &[(
+            "capture_step = true ",
+            "capture_step = { rest_time = 0.0 } ",
+        )],
+    );
+    let (outcome, rec) = run(&hurried);
+    assert_eq!(outcome, Outcome::Completed);
+    // not at rest by `biped sweep`'s measure (|x_zmp − x_cm| ≤ 1 mm, every |ω| ≤ 0.01 rad/s)
+    let last = rec.last().unwrap();
+    let rate = last.w.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    assert!(
+        (last.zmp_x - last.cm[0]).abs() > 1e-3 || rate > 1e-2,
+        "rest_time = 0: ZMP − CM {} m, max |ω| {rate} rad/s at the end",
+        last.zmp_x - last.cm[0]
+    );
+    assert!(
+        capture_steps(&rec) > 10,
+        "{} capture steps",
+        capture_steps(&rec)
+    );
+}
+
 /// In the paper's experiment neither the capture rule nor the exchange speed acts: the run is
 /// the same to the bit with them off.
 #[test]
@@ -621,6 +656,11 @@ fn bad_capture_settings_are_refused_with_the_field() {
             "capture_step = { reach_reserve = 1.5 }",
             "capture_step.reach_reserve",
             "1.5",
+        ),
+        (
+            "capture_step = { rest_time = -1.0 }",
+            "capture_step.rest_time",
+            "-1",
         ),
         (
             "capture_step = { rest_aim = \"x\" }",

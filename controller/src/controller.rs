@@ -376,6 +376,12 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
             plan.targets.position[0] = x;
             plan.targets.velocity[0] = 0.0;
             plan.rest = Some(x);
+            // the time to come to rest: at least `rest_time` of the pendulum's time constants
+            let end = state.omega().map_or(plan.end, |w0| t + rule.rest_time / w0);
+            if end > plan.end {
+                plan.end = end;
+                plan.targets.duration = plan.end - plan.start;
+            }
         }
         if !(engaged || outside) {
             return;

@@ -60,12 +60,15 @@ pub struct CaptureStep {
     /// Whether a stop after a capture step brings the biped to rest where its capture point
     /// is ([`CaptureStep::rest_pelvis`]) instead of over the stance ankle.
     pub rest_aim: bool,
+    /// The least time to go of that stop, in the pendulum's time constants 1/ω₀ (≥ 0; the
+    /// paper's stop lasts the last step's duration, 0.3 s after a quick capture step).
+    pub rest_time: f64,
 }
 
 impl Default for CaptureStep {
     /// 0.5 s, 0.8 m, 0.02 m, while walking too, landing early, steps lengthened to the
     /// pendulum's reach with 15 % of the footprint in reserve, the stop after a capture step
-    /// at the capture point: a quick step (during it ξ's distance beyond
+    /// at the capture point, in at least two time constants: a quick step (during it ξ's distance beyond
     /// the footprint grows e^(ω₀ · 0.5) ≈ 5× at the CM height 0.9 m) as long as the paper's
     /// longest, with the swing clearance of the paper experiment's walking phases.
     fn default() -> Self {
@@ -78,6 +81,7 @@ impl Default for CaptureStep {
             reach: true,
             reach_reserve: 0.15,
             rest_aim: true,
+            rest_time: 2.0,
         }
     }
 }
@@ -329,7 +333,10 @@ impl CaptureStep {
     /// asks for the pelvis at the ankle within the stop's time, the ZMP goes to the heel to
     /// push the CM on, ξ leaves the toe and the biped steps again, and again (README,
     /// "Robustness"). With the ZMP held at ξ the pendulum's CM comes to rest at ξ: the pelvis
-    /// is aimed there, less the CM's present offset from it.
+    /// is aimed there, less the CM's present offset from it, and the stop is given at least
+    /// [`CaptureStep::rest_time`] time constants 1/ω₀ (the pendulum's approach to ξ is
+    /// exponential; eq. (5) asked to arrive within the last step's 0.3 s brakes late, beyond
+    /// what the toe gives, and ξ leaves again).
     pub fn rest_pelvis(&self, state: &CaptureState, safe: [f64; 2]) -> Option<f64> {
         let xi = state.capture_point()?;
         (safe[0] <= xi && xi <= safe[1]).then(|| xi - (state.cm[0] - state.pelvis))

@@ -297,14 +297,14 @@ impl Check<'_> {
 
     /// `capture_step`: `false` (the paper's stop), `true` (the defaults of [`CaptureStep`]) or
     /// a table of `duration` (s), `max_step` (m), `swing_height` (m), `reach_reserve`,
-    /// `while_walking`, `early_landing`, `reach`, `rest_aim`, each optional.
+    /// `rest_time`, `while_walking`, `early_landing`, `reach`, `rest_aim`, each optional.
     fn capture_step(
         &self,
         value: Option<&toml::Value>,
     ) -> Result<Option<CaptureStep>, ScenarioError> {
         let what = "must be false (the paper's stop), true, or a table of duration (s), max_step \
-                    (m), swing_height (m), reach_reserve (a share), while_walking, \
-                    early_landing, reach and rest_aim (true or false)";
+                    (m), swing_height (m), reach_reserve (a share), rest_time (time \
+                    constants), while_walking, early_landing, reach and rest_aim (true or false)";
         let table = match value {
             None | Some(toml::Value::Boolean(false)) => return Ok(None),
             Some(toml::Value::Boolean(true)) => return Ok(Some(CaptureStep::default())),
@@ -353,6 +353,12 @@ impl Check<'_> {
                     0.0,
                     0.9,
                     "a share of the safe footprint between 0 and 0.9",
+                ),
+                "rest_time" => (
+                    &mut rule.rest_time,
+                    0.0,
+                    10.0,
+                    "a number of the pendulum's time constants between 0 and 10",
                 ),
                 _ => {
                     return Err(self.invalid(

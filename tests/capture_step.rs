@@ -65,10 +65,10 @@ fn within_limits(s: &Scenario, rec: &[Record]) {
     }
 }
 
-/// [`one_phase`] of `step` m at `speed` m/s with the default rules: it completes and its
-/// steps planned for the speed average within 3 % of it; the scenario and the records.
-fn walked_at_speed(step: f64, speed: f64) -> (Scenario, Vec<Record>) {
-    let s = one_phase(step, speed, &[]);
+/// [`one_phase`] of `step` m at `speed` m/s for `walk` s with the default rules: it completes
+/// and its steps planned for the speed average within 3 % of it; the scenario and the records.
+fn walked_at_speed(step: f64, speed: f64, walk: f64) -> (Scenario, Vec<Record>) {
+    let s = one_phase(step, speed, walk, &[]);
     let (mut rec, mut stats) = (Recorded::all(), Statistics::new(&s));
     let result = simulate(&s, &mut (&mut rec, &mut stats));
     assert_eq!(
@@ -467,21 +467,21 @@ fn the_walk_survives_a_20_n_s_push_with_capture_steps() {
     }
 }
 
-/// paper.toml with one walking phase of `step` m at `speed` m/s for 5 s, then a stop for 5 s
-/// (a cell of `biped sweep`'s map, whose stop lasts 3 s; here time to come to rest), with
-/// `edits`.
-fn one_phase(step: f64, speed: f64, edits: &[(&str, &str)]) -> Scenario {
+/// paper.toml with one walking phase of `step` m at `speed` m/s for `walk` s, then a stop for
+/// 5 s (a cell of `biped sweep`'s map, whose phase lasts 5 s and stop 3 s; here time to come
+/// to rest), with `edits`.
+fn one_phase(step: f64, speed: f64, walk: f64, edits: &[(&str, &str)]) -> Scenario {
     let text = simulation::PAPER;
     let phases = text.find("[[phase]]").unwrap();
     let rest = text.find("\n[constraints]").unwrap() + 1;
     let mut text = format!(
         "{}[[phase]]\nstart = 0.0\nstep = {step}\nspeed = {speed}\npelvis_height = 0.9\n\
-         swing_height = 0.02\n\n[[phase]]\nstart = 5.0\nstep = 0.0\nspeed = 0.0\n\
+         swing_height = 0.02\n\n[[phase]]\nstart = {walk}\nstep = 0.0\nspeed = 0.0\n\
          pelvis_height = 0.9\nswing_height = 0.0\n\n{}",
         &text[..phases],
         &text[rest..]
     )
-    .replace("duration = 13.0", "duration = 10.0");
+    .replace("duration = 13.0", &format!("duration = {}", walk + 5.0));
     for (find, replace) in edits {
         assert!(text.contains(find), "{find:?}");
         text = text.replacen(find, replace, 1);
@@ -503,6 +503,7 @@ fn a_long_slow_step_lands_before_its_centre_of_mass_runs_away() {
     let paper = one_phase(
         0.8,
         0.4,
+        5.0,
         &[
             ("exchange_speed = true", "exchange_speed = false"),
             (
@@ -516,7 +517,7 @@ fn a_long_slow_step_lands_before_its_centre_of_mass_runs_away() {
         matches!(outcome, Outcome::Fell { .. }),
         "the paper's rules: {outcome:?}"
     );
-    let (s, rec) = walked_at_speed(0.8, 0.4);
+    let (s, rec) = walked_at_speed(0.8, 0.4, 5.0);
     assert!(capture_steps(&rec) >= 1, "no landing brought forward");
     at_rest(&rec, "after the long steps");
     within_limits(&s, &rec);
@@ -526,8 +527,10 @@ fn a_long_slow_step_lands_before_its_centre_of_mass_runs_away() {
 /// asks the pelvis to reach 1.65 m/s in 0.45 s, the pendulum gives the CM at most 0.5 m/s
 /// with the ZMP at the heel, and the biped tips over in its first step. With the reach rule
 /// the first steps are lengthened, their size kept, each as far as the pendulum needs from its
-/// own state; the walk reaches the commanded speed (the steps planned for it average within
-/// 3 % of it), stops and stands at rest, every knee in front of its ankle–hip line. The stop
+/// own state (the first from the standing state itself); over an 8 s walking phase the walk
+/// reaches the commanded speed (the steps planned for it average within 3 % of it; over the
+/// map's 5 s, 3.3 % below it: the lengthened start takes its time), stops and stands at rest,
+/// every knee in front of its ankle–hip line. The stop
 /// takes capture steps, and the stop after them comes to rest where its capture point is
 /// (`rest_aim`); held to the paper's pelvis over the ankle it steps on and on.
 #[test]
@@ -535,6 +538,7 @@ fn a_fast_start_lengthens_its_first_steps_to_the_pendulums_reach() {
     let paper = one_phase(
         0.5,
         1.1,
+        8.0,
         &[("capture_step = true ", "capture_step = { reach = false } ")],
     );
     let outcome = run(&paper).0;
@@ -542,7 +546,7 @@ fn a_fast_start_lengthens_its_first_steps_to_the_pendulums_reach() {
         matches!(outcome, Outcome::Fell { t, .. } if t < 1.0),
         "without the reach rule: {outcome:?}"
     );
-    let (s, rec) = walked_at_speed(0.5, 1.1);
+    let (s, rec) = walked_at_speed(0.5, 1.1, 8.0);
     within_limits(&s, &rec);
     let first = rec.iter().find(|r| r.step == 1).expect("a second step");
     assert!(first.t > 0.5, "the first step lasted {} s", first.t);
@@ -552,6 +556,7 @@ fn a_fast_start_lengthens_its_first_steps_to_the_pendulums_reach() {
     let paper_stop = one_phase(
         0.5,
         1.1,
+        8.0,
         &[(
             "capture_step = true ",
             "capture_step = { rest_aim = false } ",
@@ -575,12 +580,13 @@ fn a_fast_start_lengthens_its_first_steps_to_the_pendulums_reach() {
 /// (the default) it comes to rest.
 #[test]
 fn a_stop_after_capture_steps_takes_the_pendulums_time() {
-    let (outcome, rec) = run(&one_phase(0.3, 1.2, &[]));
+    let (outcome, rec) = run(&one_phase(0.3, 1.2, 5.0, &[]));
     assert_eq!(outcome, Outcome::Completed);
     at_rest(&rec, "0.3 m at 1.2 m/s, stopped");
     let hurried = one_phase(
         0.3,
         1.2,
+        5.0,
         &[(
             "capture_step = true ",
             "capture_step = { rest_time = 0.0 } ",

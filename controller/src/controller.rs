@@ -268,8 +268,9 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
     /// a walking step whose capture point has left the last like step's by more than the ZMP
     /// can take back has its foot moved. Not in a step's first [`CAPTURE_SETTLE`] s (a
     /// landing foot's impact makes the measured rates of the new stance frame meaningless for
-    /// a few ms), nor in its last (the foot lands where it is aimed); during a capture step
-    /// its aim follows the state. Call it every tick before [`Self::tick`]; it evaluates the
+    /// a few ms; a step from rest, which follows no landing, has its reach checked at once),
+    /// nor in its last (the foot lands where it is aimed); during a capture step its aim
+    /// follows the state. Call it every tick before [`Self::tick`]; it evaluates the
     /// centre of mass when the rule is on. Allocation-free.
     pub fn replan_capture(&mut self, t: f64, q: &[f64; DOF], w: &[f64; DOF]) {
         let model = self.model;
@@ -301,6 +302,17 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
         let left = plan.end - t;
         let engaged = plan.capture.is_some();
         let stop = plan.task.step_size == 0.0 || plan.capture == Some(CaptureKind::Stop);
+        let (p, margin) = (self.model.parameters(), self.config.zmp_margin);
+        let safe = [p.footprint_min + margin, p.footprint_max - margin];
+        // a step from rest follows no landing: its reach is checked at once (eq. (5) of a
+        // 0.2 s step has thrown the state about within the settling time)
+        let reach_now = plan.from_rest && !stop && rule.while_walking && rule.reach;
+        if reach_now && !plan.reach_checked {
+            self.plan.reach_checked = true;
+            self.lengthen(&rule, t, &state(), safe);
+            return;
+        }
+        let plan = &self.plan;
         if t < plan.start + CAPTURE_SETTLE && !engaged
             || !plan.standing && left < CAPTURE_SETTLE
             || !stop && !rule.while_walking
@@ -308,8 +320,6 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
             return; // just landed, about to land (where it is aimed), or the paper's walk
         }
         let state = state();
-        let (p, margin) = (self.model.parameters(), self.config.zmp_margin);
-        let safe = [p.footprint_min + margin, p.footprint_max - margin];
         if stop {
             self.replan_stop(&rule, t, left, &state, safe);
         } else {

@@ -43,52 +43,78 @@ fn catch_up(
     }
 }
 
-/// The capture rule between ticks allocates nothing either: the walk pushed 20 N s forwards
-/// (capture steps taken) replayed through a fresh controller, the rule and the tick counted,
-/// reproduces the recorded torques.
+/// paper.toml with `extra` appended, or with its phases replaced by one walking phase of
+/// `(step, speed)` for `walk` s and a stop for 5 s.
+fn paper_with(extra: &str, phase: Option<(f64, f64, f64)>) -> simulation::Scenario {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/paper.toml");
+    let mut text = std::fs::read_to_string(&path).unwrap();
+    if let Some((step, speed, walk)) = phase {
+        let phases = text.find("[[phase]]").unwrap();
+        let rest = text.find("\n[constraints]").unwrap() + 1;
+        text = format!(
+            "{}[[phase]]\nstart = 0.0\nstep = {step}\nspeed = {speed}\npelvis_height = 0.9\n\
+             swing_height = 0.02\n\n[[phase]]\nstart = {walk}\nstep = 0.0\nspeed = 0.0\n\
+             pelvis_height = 0.9\nswing_height = 0.0\n\n{}",
+            &text[..phases],
+            &text[rest..]
+        )
+        .replace("duration = 13.0", &format!("duration = {}", walk + 5.0));
+    }
+    simulation::Scenario::from_toml(&format!("{text}\n{extra}\n"), &path).unwrap()
+}
+
+/// The capture rules between ticks allocate nothing either: walks that take capture steps —
+/// pushed 20 N s forwards; 0.8 m steps at 0.4 m/s (early landings, the exchange speed);
+/// 0.5 m steps at 1.1 m/s from standing (steps lengthened to the pendulum's reach, a stop at
+/// the capture point) — replayed through a fresh controller, the rules and the tick counted,
+/// reproduce the recorded torques.
 #[test]
 fn the_capture_rule_allocates_nothing() {
     use controller::Controller;
-    use simulation::{Recorded, Scenario, simulate};
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/paper.toml");
-    let text = std::fs::read_to_string(&path).unwrap();
+    use simulation::{Recorded, simulate};
     let push = "[[push]]\nstart = 3.5\nduration = 0.1\nforce = [200.0, 0.0]";
-    let scenario = Scenario::from_toml(&format!("{text}\n{push}\n"), &path).unwrap();
-    let mut run = Recorded::all();
-    simulate(&scenario, &mut run);
-    assert!(
-        run.records.iter().any(|r| r.capture_step),
-        "no capture step"
-    );
-    let mut controller = Controller::new(
-        scenario.model,
-        scenario.controller,
-        scenario.task_at(0.0),
-        0.0,
-    );
-    let mut step = 0;
-    for r in &run.records {
-        catch_up(&mut controller, &scenario, &mut step, r);
-        controller.set_task(scenario.task_at(r.t));
-        let trig = controller::Trig::new(&r.q);
-        let terms = scenario.model.tick_terms(&trig, &r.w);
-        let before = ALLOCATIONS.with(Cell::get);
-        controller.replan_capture_with_terms(r.t, &trig, &terms, &r.w);
-        let tick = controller.tick_with_terms(r.t, &r.q, &trig, &terms, &r.w);
-        let after = ALLOCATIONS.with(Cell::get);
-        assert_eq!(
-            after, before,
-            "the rule or the tick at t = {} allocated",
-            r.t
+    for scenario in [
+        paper_with(push, None),
+        paper_with("", Some((0.8, 0.4, 5.0))),
+        paper_with("", Some((0.5, 1.1, 8.0))),
+    ] {
+        let mut run = Recorded::all();
+        simulate(&scenario, &mut run);
+        assert!(
+            run.records.iter().any(|r| r.capture_step),
+            "no capture step"
         );
-        assert_eq!(
-            controller.plan().capture.is_some(),
-            r.capture_step,
-            "t = {}",
-            r.t
+        let mut controller = Controller::new(
+            scenario.model,
+            scenario.controller,
+            scenario.task_at(0.0),
+            0.0,
         );
-        for j in 0..6 {
-            assert!((tick.torques[j] - r.torques[j]).abs() < 1e-9 * (1.0 + r.torques[j].abs()));
+        let mut step = 0;
+        for r in &run.records {
+            catch_up(&mut controller, &scenario, &mut step, r);
+            controller.set_task(scenario.task_at(r.t));
+            let trig = controller::Trig::new(&r.q);
+            let terms = scenario.model.tick_terms(&trig, &r.w);
+            let before = ALLOCATIONS.with(Cell::get);
+            controller.replan_capture_with_terms(r.t, &trig, &terms, &r.w);
+            let tick = controller.tick_with_terms(r.t, &r.q, &trig, &terms, &r.w);
+            let after = ALLOCATIONS.with(Cell::get);
+            assert_eq!(
+                after, before,
+                "the rule or the tick at t = {} allocated",
+                r.t
+            );
+            assert_eq!(
+                controller.plan().capture.is_some(),
+                r.capture_step,
+                "t = {}",
+                r.t
+            );
+            for j in 0..6 {
+                let (a, b) = (tick.torques[j], r.torques[j]);
+                assert!((a - b).abs() < 1e-9 * (1.0 + b.abs()), "t = {}: T{j}", r.t);
+            }
         }
     }
 }

@@ -5,6 +5,8 @@
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
+mod common;
+
 struct Counting;
 
 thread_local! {
@@ -47,19 +49,10 @@ fn catch_up(
 /// `(step, speed)` for `walk` s and a stop for 5 s.
 fn paper_with(extra: &str, phase: Option<(f64, f64, f64)>) -> simulation::Scenario {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/paper.toml");
-    let mut text = std::fs::read_to_string(&path).unwrap();
-    if let Some((step, speed, walk)) = phase {
-        let phases = text.find("[[phase]]").unwrap();
-        let rest = text.find("\n[constraints]").unwrap() + 1;
-        text = format!(
-            "{}[[phase]]\nstart = 0.0\nstep = {step}\nspeed = {speed}\npelvis_height = 0.9\n\
-             swing_height = 0.02\n\n[[phase]]\nstart = {walk}\nstep = 0.0\nspeed = 0.0\n\
-             pelvis_height = 0.9\nswing_height = 0.0\n\n{}",
-            &text[..phases],
-            &text[rest..]
-        )
-        .replace("duration = 13.0", &format!("duration = {}", walk + 5.0));
-    }
+    let text = match phase {
+        Some((step, speed, walk)) => common::one_phase_text(step, speed, walk, 5.0),
+        None => std::fs::read_to_string(&path).unwrap(),
+    };
     simulation::Scenario::from_toml(&format!("{text}\n{extra}\n"), &path).unwrap()
 }
 

@@ -471,17 +471,7 @@ fn the_walk_survives_a_20_n_s_push_with_capture_steps() {
 /// 5 s (a cell of `biped sweep`'s map, whose phase lasts 5 s and stop 3 s; here time to come
 /// to rest), with `edits`.
 fn one_phase(step: f64, speed: f64, walk: f64, edits: &[(&str, &str)]) -> Scenario {
-    let text = simulation::PAPER;
-    let phases = text.find("[[phase]]").unwrap();
-    let rest = text.find("\n[constraints]").unwrap() + 1;
-    let mut text = format!(
-        "{}[[phase]]\nstart = 0.0\nstep = {step}\nspeed = {speed}\npelvis_height = 0.9\n\
-         swing_height = 0.02\n\n[[phase]]\nstart = {walk}\nstep = 0.0\nspeed = 0.0\n\
-         pelvis_height = 0.9\nswing_height = 0.0\n\n{}",
-        &text[..phases],
-        &text[rest..]
-    )
-    .replace("duration = 13.0", &format!("duration = {}", walk + 5.0));
+    let mut text = common::one_phase_text(step, speed, walk, 5.0);
     for (find, replace) in edits {
         assert!(text.contains(find), "{find:?}");
         text = text.replacen(find, replace, 1);

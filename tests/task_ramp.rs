@@ -5,26 +5,18 @@
 
 use simulation::{Outcome, Record, Recorded, Scenario, Statistics, Summary, simulate};
 
+mod common;
+
 /// paper.toml with one walking phase of 0.5 m at 1.0 m/s for 10 s, then a stop for 8 s,
 /// and `task_ramp` (m/s per step; 0: the paper's rule).
 fn scenario(ramp: f64) -> Scenario {
-    let text = simulation::PAPER;
-    let phases = text.find("[[phase]]").unwrap();
-    let rest = text.find("\n[constraints]").unwrap() + 1;
-    let text = format!(
-        "{}[[phase]]\nstart = 0.0\nstep = 0.5\nspeed = 1.0\npelvis_height = 0.9\n\
-         swing_height = 0.02\n\n[[phase]]\nstart = 10.0\nstep = 0.0\nspeed = 0.0\n\
-         pelvis_height = 0.9\nswing_height = 0.0\n\n{}",
-        &text[..phases],
-        &text[rest..]
-    )
-    .replace("duration = 13.0", "duration = 18.0")
-    .replace("task_ramp = 0.0 ", &format!("task_ramp = {ramp} "))
-    // the paper's rules: without the ramp, no capture step either
-    .replace(
-        "capture_step = true ",
-        &format!("capture_step = {} ", ramp > 0.0),
-    );
+    let text = common::one_phase_text(0.5, 1.0, 10.0, 8.0)
+        .replace("task_ramp = 0.0 ", &format!("task_ramp = {ramp} "))
+        // the paper's rules: without the ramp, no capture step either
+        .replace(
+            "capture_step = true ",
+            &format!("capture_step = {} ", ramp > 0.0),
+        );
     Scenario::from_toml(&text, std::path::Path::new("ramp.toml")).unwrap()
 }
 

@@ -459,7 +459,10 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
             speed: step / (elapsed + tau),
             ..plan.task
         };
-        let mut targets = self.step_targets(&task, plan.targets.duration);
+        // the same end pose: the exchange speed found above, not evaluated again
+        let trunk = self.trunk_angle(task.pelvis_height);
+        let mut targets = geometric_parameters(&task, trunk, plan.targets.duration);
+        targets.velocity[0] = targets.velocity[0].max(exchange);
         targets.swing_height = plan.targets.swing_height;
         let plan = &mut self.plan;
         plan.task = task;

@@ -200,3 +200,19 @@ pub fn biped(args: &[&str]) -> (bool, String, String) {
         String::from_utf8_lossy(&out.stderr).into_owned(),
     )
 }
+
+/// The text of scenarios/paper.toml with its phases replaced by one walking phase of `step` m
+/// at `speed` m/s from t = 0 and a stop from `walk` s, the run lasting `walk + stop` s.
+pub fn one_phase_text(step: f64, speed: f64, walk: f64, stop: f64) -> String {
+    let text = simulation::PAPER;
+    let phases = text.find("[[phase]]").unwrap();
+    let rest = text.find("\n[constraints]").unwrap() + 1;
+    format!(
+        "{}[[phase]]\nstart = 0.0\nstep = {step}\nspeed = {speed}\npelvis_height = 0.9\n\
+         swing_height = 0.02\n\n[[phase]]\nstart = {walk}\nstep = 0.0\nspeed = 0.0\n\
+         pelvis_height = 0.9\nswing_height = 0.0\n\n{}",
+        &text[..phases],
+        &text[rest..]
+    )
+    .replace("duration = 13.0", &format!("duration = {}", walk + stop))
+}

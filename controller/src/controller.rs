@@ -382,7 +382,7 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
             .is_some_and(|xi| safe[0] <= xi && xi <= safe[1]);
         let engaged = plan.capture.is_some();
         let aim = rule.rest_aim && plan.after_capture && plan.rest.is_none() && !engaged;
-        if let Some(x) = aim.then(|| rule.rest_pelvis(state, safe)).flatten() {
+        if let Some(x) = aim.then(|| CaptureStep::rest_pelvis(state, safe)).flatten() {
             plan.targets.position[0] = x;
             plan.targets.velocity[0] = 0.0;
             plan.rest = Some(x);

@@ -111,6 +111,16 @@ impl CaptureState {
     }
 }
 
+/// A walking step's touch-down brought forward ([`CaptureStep::early_landing`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EarlyLanding {
+    /// The time to touch-down, s.
+    pub left: f64,
+    /// The pelvis end x (m, relative to the stance ankle) and ẋ (m/s) at that touch-down: the
+    /// pendulum's CM there, less the CM's present offset from the pelvis.
+    pub pelvis: [f64; 2],
+}
+
 impl CaptureStep {
     /// The targets of a capture step of `duration` s (the time left) in place of `plan` (a
     /// stop's, or the stop's capture step under way) for `state`, the ZMP held at the point
@@ -175,9 +185,7 @@ impl CaptureStep {
         let moved = step + remains.copysign(deviation);
         Some(moved.clamp(-self.max_step, self.max_step.max(step)))
     }
-}
 
-impl CaptureStep {
     /// The step (m from O) of a walking capture step from rest (the first step, or the first
     /// after a stop: no like step before it), or `None` while the plan holds: the paper's targets `plan` (pelvis end x and ẋ) put the capture point at
     /// touch-down at ξ* = pelvis end x + (x_cm − x_pelvis) + ẋ_end/ω₀; over the time left `left`
@@ -206,22 +214,10 @@ impl CaptureStep {
         }
         Some((step + shortfall).clamp(-self.max_step, self.max_step.max(step)))
     }
-}
 
-/// A walking step's touch-down brought forward ([`CaptureStep::early_landing`]).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct EarlyLanding {
-    /// The time to touch-down, s.
-    pub left: f64,
-    /// The pelvis end x (m, relative to the stance ankle) and ẋ (m/s) at that touch-down: the
-    /// pendulum's CM there, less the CM's present offset from the pelvis.
-    pub pelvis: [f64; 2],
-}
-
-impl CaptureStep {
     /// The touch-down of a walking step brought forward, or `None` while the plan's time
     /// holds. A long, slow step carries the centre of mass past the footprint's safe toe with
-    /// much of the step left (0.6 m at 0.2 m/s: 0.9 s): the pendulum then diverges, ξ̇ =
+    /// much of the step left: the pendulum then diverges, ξ̇ =
     /// ω₀ (ξ − p) with the ZMP held at the toe p, and by the planned touch-down its capture
     /// point is far beyond the one the plan lands with,
     /// ξ* = pelvis end x + (x_cm − x_pelvis) + ẋ_end/ω₀ ([`CaptureStep::toward_plan`]).
@@ -261,9 +257,7 @@ impl CaptureStep {
             .all(|p| p.is_finite())
             .then_some(EarlyLanding { left: tau, pelvis })
     }
-}
 
-impl CaptureStep {
     /// The time to touch-down (s) of a walking step lengthened until the pendulum can reach
     /// its end speed, or `None` while it can (or no length would do). The paper hands a step
     /// its speed whole: standing, told to take 0.2 m steps at 0.8 m/s, the biped must reach
@@ -288,13 +282,10 @@ impl CaptureStep {
         exchange: f64,
     ) -> Option<f64> {
         let omega = state.omega()?;
-        let (x, v) = (state.cm[0], state.cm_velocity[0]);
         // reach − ask with the ZMP held at `zmp`, increasing in τ (the ask falls, the reach
         // grows)
         let short_with = |zmp: f64, tau: f64| {
-            let (c, s) = (libm::cosh(omega * tau), libm::sinh(omega * tau));
-            let reach = omega * (x - zmp) * s + v * c;
-            reach - (1.5 * step / (elapsed + tau)).max(exchange)
+            pendulum(state, zmp, omega, tau)[1] - (1.5 * step / (elapsed + tau)).max(exchange)
         };
         // out of reach even with the ZMP at the safe heel: lengthened so that it is in reach
         // with the reserve kept
@@ -322,22 +313,19 @@ impl CaptureStep {
         }
         Some(hi)
     }
-}
 
-impl CaptureStep {
     /// The pelvis x (m, relative to the stance ankle) at which a stop after a capture step
     /// brings the biped to rest, or `None` with the capture point outside `safe` (m; the
     /// capture rule steps again then). The paper's stop holds the pelvis over the ankle: after
-    /// a capture step that lands the capture point inside the new footprint, ξ = 0.10 m with
-    /// the CM 0.19 m behind the ankle at 0.85 m/s (0.5 m steps at 1.1 m/s, stopped), eq. (5)
-    /// asks for the pelvis at the ankle within the stop's time, the ZMP goes to the heel to
+    /// a capture step that lands the capture point inside the new footprint with the CM
+    /// behind the ankle, eq. (5) asks for the pelvis at the ankle within the stop's time, the ZMP goes to the heel to
     /// push the CM on, ξ leaves the toe and the biped steps again, and again (README,
     /// "Robustness"). With the ZMP held at ξ the pendulum's CM comes to rest at ξ: the pelvis
     /// is aimed there, less the CM's present offset from it, and the stop is given at least
     /// [`CaptureStep::rest_time`] time constants 1/ω₀ (the pendulum's approach to ξ is
     /// exponential; eq. (5) asked to arrive within the last step's 0.3 s brakes late, beyond
     /// what the toe gives, and ξ leaves again).
-    pub fn rest_pelvis(&self, state: &CaptureState, safe: [f64; 2]) -> Option<f64> {
+    pub fn rest_pelvis(state: &CaptureState, safe: [f64; 2]) -> Option<f64> {
         let xi = state.capture_point()?;
         (safe[0] <= xi && xi <= safe[1]).then(|| xi - (state.cm[0] - state.pelvis))
     }

@@ -5,8 +5,8 @@
 //! about half a step; the linear inverted pendulum (ω₀ = √(g / y_cm)) with the ZMP held at the
 //! new footprint's heel p keeps its orbital energy ẋ² − ω₀² (x − p)² from growing, so the CM
 //! reaches the footprint only if that energy is ≥ 0 at the exchange: only if the capture point
-//! ξ = x + ẋ/ω₀ lies at or ahead of p. A long, slow step (0.6 m at 0.2 m/s: ξ 0.07 m behind
-//! the heel) lands with a CM that falls back.
+//! ξ = x + ẋ/ω₀ lies at or ahead of p. A long, slow step lands with ξ behind the heel and a
+//! CM that falls back.
 //!
 //! The rule: the pelvis end speed is the larger of the paper's 1.5 × speed and the one that
 //! puts the capture point at touch-down on the new footprint's heel edge (the ZMP check's,

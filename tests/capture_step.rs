@@ -675,7 +675,7 @@ fn bad_capture_settings_are_refused_with_the_field() {
         let old = match key {
             "capture_step" => "capture_step = true",
             "exchange_speed" => "exchange_speed = true",
-            _ => "standing_horizon = 0.0",
+            _ => "standing_horizon = 0.1",
         };
         let e = scenario("scenarios/paper.toml", &[(old, line)], "")
             .expect_err(line)

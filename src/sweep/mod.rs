@@ -72,7 +72,8 @@ pub struct SweepArgs {
     /// Duration of the walking phase, s; then the stop phase.
     #[arg(long, default_value_t = 5.0)]
     walk: f64,
-    /// Duration of the stop phase, s.
+    /// How long a run lasts after its stop step's planned end, s (the walking phase's last
+    /// step and the stop step, which keeps its duration, take 2 × step/speed after --walk).
     #[arg(long, default_value_t = 3.0)]
     stop: f64,
     /// Set the task ramp of every run: the largest change of the walking speed from one step
@@ -201,8 +202,10 @@ impl SweepRun {
 
 /// The scenario of one run: `base` (TOML text of a scenario file) with `values` of the axes
 /// written in. When step or speed is among them, the phases are replaced by one walking phase
-/// (step and speed from `values`, else the base's first phase's) for `walk` s and a stop for
-/// `stop` s; otherwise the base's phases and duration stay. Validated as any scenario file.
+/// (step and speed from `values`, else the base's first phase's) for `walk` s and a stop,
+/// the run lasting `stop` s after the stop step's planned end ([`stepping_time`]: a slow gait's
+/// stop step lasts as long as its walking steps, 5 s at 0.5 m and 0.1 m/s); otherwise the
+/// base's phases and duration stay. Validated as any scenario file.
 pub fn derived(
     base: &str,
     file: &Path,
@@ -240,25 +243,40 @@ pub fn derived(
             }
             toml::Value::Table(t)
         };
+        let (step, speed) = (value(Axis::Step, "step"), value(Axis::Speed, "speed"));
+        let stepping = stepping_time(&step, &speed);
         doc.insert(
             "phase".into(),
             toml::Value::Array(vec![
-                phase(
-                    0.0,
-                    value(Axis::Step, "step"),
-                    value(Axis::Speed, "speed"),
-                    keep("swing_height"),
-                ),
+                phase(0.0, step, speed, keep("swing_height")),
                 phase(walk, 0.0.into(), 0.0.into(), Some(0.0.into())),
             ]),
         );
-        doc.insert("duration".into(), (walk + stop).into());
+        doc.insert("duration".into(), (walk + stepping + stop).into());
     }
     for &(axis, v) in values {
         axis.apply(&mut doc, v, push_at);
     }
     let text = toml::to_string(&doc).map_err(|e| e.to_string())?;
     Scenario::from_toml(&text, file).map_err(|e| e.to_string())
+}
+
+/// The time from the end of the walking phase to the planned end of the stop step, s, at most:
+/// the step under way then (one step duration, step / speed) and the stop step, which keeps the
+/// last step's duration (sec. 5) — 2 step / speed; 0 when either is not a positive number (the
+/// scenario check refuses the run then).
+fn stepping_time(step: &toml::Value, speed: &toml::Value) -> f64 {
+    let number = |v: &toml::Value| {
+        v.as_float()
+            .or_else(|| v.as_integer().map(|i| i as f64))
+            .unwrap_or(f64::NAN)
+    };
+    let duration = number(step) / number(speed);
+    if duration.is_finite() && duration > 0.0 {
+        2.0 * duration
+    } else {
+        0.0
+    }
 }
 
 /// The text and name of the scenario file `path` (default: the bundled paper.toml).
@@ -555,5 +573,30 @@ fn quoted(text: &str) -> String {
         format!("\"{}\"", text.replace('"', "\"\""))
     } else {
         text.into()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A cell's run lasts `--stop` s after its stop step's planned end: the walking phase's
+    /// last step and the stop step (which keeps the last step's duration) after `--walk`.
+    #[test]
+    fn a_slow_cell_is_given_its_stop_steps_time() {
+        let base = simulation::PAPER;
+        let file = Path::new("scenarios/paper.toml");
+        let duration = |step: f64, speed: f64| {
+            let values = [(Axis::Step, step), (Axis::Speed, speed)];
+            derived(base, file, &values, (5.0, 3.0, 3.5))
+                .unwrap()
+                .duration
+        };
+        // 0.5 m at 0.1 m/s: 5 s steps, so two of them after the 5 s walking phase
+        assert!((duration(0.5, 0.1) - 18.0).abs() < 1e-12);
+        // the paper's first operating point: 1 s steps
+        assert!((duration(0.4, 0.4) - 10.0).abs() < 1e-12);
+        assert_eq!(stepping_time(&0.4.into(), &0.0.into()), 0.0);
+        assert_eq!(stepping_time(&1.into(), &2.into()), 1.0);
     }
 }

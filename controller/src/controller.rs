@@ -24,6 +24,7 @@ use crate::blocks::geometric_parameters::{
 };
 use crate::blocks::inverse_dynamics::inverse_dynamics;
 use crate::blocks::inverse_kinematics::{EPSILON, joint_accelerations};
+use crate::blocks::leg_reach::leg_reach_height;
 use crate::blocks::nonlinear_ctrl::{Projection, ZmpControl, nonlinear_ctrl};
 use crate::blocks::task_change::TaskChange;
 use crate::blocks::tracking::{TaskSample, tracking_law};
@@ -69,6 +70,10 @@ pub struct ControllerConfig {
     /// touch-down on the new footprint's heel edge ([`exchange_speed`]; off: the paper's
     /// 1.5 × speed whatever the step size).
     pub exchange_speed: bool,
+    /// End each walking step with the pelvis no higher than leaves both legs spanning this
+    /// fraction of their length at the leg exchange ([`leg_reach_height`]; 0: the paper's
+    /// commanded pelvis height whatever the step size).
+    pub leg_reach: f64,
 }
 
 impl Default for ControllerConfig {
@@ -85,6 +90,7 @@ impl Default for ControllerConfig {
             capture: None,
             standing_horizon: 0.0,
             exchange_speed: false,
+            leg_reach: 0.0,
         }
     }
 }
@@ -419,11 +425,28 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
         plan.task.step_size = targets.position[3];
     }
 
-    /// Sec. 5's targets of a step of `task` (the last step's duration `last` s), its pelvis
-    /// end speed raised by [`exchange_speed`] when that rule is on.
-    fn step_targets(&self, task: &TaskParameters, last: f64) -> GaitTargets {
+    /// Sec. 5's targets of a step of `task` (the last step's duration `last` s), the pelvis
+    /// end height held to the legs' reach when that rule is on ([`leg_reach_height`]).
+    fn reachable_targets(&self, task: &TaskParameters, last: f64) -> GaitTargets {
         let trunk = self.trunk_angle(task.pelvis_height);
         let mut targets = geometric_parameters(task, trunk, last);
+        if self.config.leg_reach > 0.0 {
+            let p = self.model.parameters();
+            let leg = p.shank.length + p.thigh.length;
+            targets.position[1] = leg_reach_height(
+                targets.position[1],
+                task.step_size,
+                leg,
+                self.config.leg_reach,
+            );
+        }
+        targets
+    }
+
+    /// [`Self::reachable_targets`], the pelvis end speed raised by [`exchange_speed`] when that
+    /// rule is on.
+    fn step_targets(&self, task: &TaskParameters, last: f64) -> GaitTargets {
+        let mut targets = self.reachable_targets(task, last);
         let raised = self.config.exchange_speed && task.step_size > 0.0;
         if let Some(v) = raised
             .then(|| exchange_speed(self.model, &targets, self.heel()))
@@ -460,8 +483,7 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
             ..plan.task
         };
         // the same end pose: the exchange speed found above, not evaluated again
-        let trunk = self.trunk_angle(task.pelvis_height);
-        let mut targets = geometric_parameters(&task, trunk, plan.targets.duration);
+        let mut targets = self.reachable_targets(&task, plan.targets.duration);
         targets.velocity[0] = targets.velocity[0].max(exchange);
         targets.swing_height = plan.targets.swing_height;
         let plan = &mut self.plan;

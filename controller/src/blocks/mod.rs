@@ -1,5 +1,6 @@
 //! The blocks of the paper's Fig. 2, one file each, in the order the signal flows:
-//! task parameters → [`geometric_parameters`] (with [`exchange_speed`]) → [`ctrl`] (eq. 5) →
+//! task parameters → [`geometric_parameters`] (with [`leg_reach`] and [`exchange_speed`]) →
+//! [`ctrl`] (eq. 5) →
 //! [`inverse_kinematics`] (accelerations) → [`nonlinear_ctrl`] (ZMP check and projection,
 //! sec. 4) → [`inverse_dynamics`] (eq. 1) → robot; [`forward_kinematics`] closes the loop. Along an
 //! existing trajectory [`tracking`] takes the place of the geometric parameters and ctrl.
@@ -14,6 +15,7 @@ pub(crate) mod forward_kinematics;
 pub(crate) mod geometric_parameters;
 pub(crate) mod inverse_dynamics;
 pub(crate) mod inverse_kinematics;
+pub(crate) mod leg_reach;
 pub(crate) mod nonlinear_ctrl;
 pub(crate) mod task_change;
 pub(crate) mod tracking;

@@ -18,6 +18,7 @@ pub(crate) struct ScenarioFile {
     pub task_ramp: Option<f64>,
     pub zmp_drift_guard: Option<bool>,
     pub exchange_speed: Option<bool>,
+    pub leg_reach: Option<f64>,
     pub capture_step: Option<toml::Value>,
     pub standing_horizon: Option<f64>,
     pub assume_no_tipping: Option<bool>,

@@ -156,6 +156,18 @@ impl Check<'_> {
             constraints: self.constraints(raw.constraints.as_ref(), rate)?,
             drift_guard: raw.zmp_drift_guard.unwrap_or(false),
             exchange_speed: raw.exchange_speed.unwrap_or(false),
+            leg_reach: match raw.leg_reach {
+                None => defaults.leg_reach,
+                Some(0.0) => 0.0,
+                Some(v) => self.number(
+                    "leg_reach",
+                    v,
+                    0.5,
+                    1.0,
+                    "must be 0 (the paper's rule: the commanded pelvis height) or the fraction of \
+                     the leg's length both legs may span at the leg exchange, between 0.5 and 1",
+                )?,
+            },
             capture: self.capture_step(raw.capture_step.as_ref())?,
             standing_horizon: self.number(
                 "standing_horizon",

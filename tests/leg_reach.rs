@@ -1,0 +1,69 @@
+//! The leg reach (`leg_reach` in a scenario, controller::leg_reach_height): the pelvis end
+//! height held to what leaves both legs bent at the leg exchange — judged on the plant.
+
+use std::path::Path;
+
+use simulation::{Outcome, Record, Recorded, Scenario, simulate};
+
+/// paper.toml with `leg_reach` and the plant's trunk mass factor set.
+fn experiment(reach: f64, trunk: f64) -> Scenario {
+    let text = simulation::PAPER;
+    for key in ["leg_reach = 0.0 ", "trunk_mass = 1.0 "] {
+        assert!(text.contains(key), "{key:?} not in paper.toml");
+    }
+    let text = text
+        .replacen("leg_reach = 0.0 ", &format!("leg_reach = {reach} "), 1)
+        .replacen("trunk_mass = 1.0 ", &format!("trunk_mass = {trunk} "), 1);
+    Scenario::from_toml(&text, Path::new("leg_reach.toml")).unwrap()
+}
+
+fn run(s: &Scenario) -> (Outcome, Vec<Record>) {
+    let mut rec = Recorded::all();
+    let outcome = simulate(s, &mut rec).outcome;
+    (outcome, rec.records)
+}
+
+/// A trunk 20 % lighter than the controller's model: with the paper's pelvis height the
+/// 0.8 m steps hold the ZMP at the toe's margin for the last quarter of every step, the
+/// lighter plant's ZMP passes the toe, and the walk tips over in its first 0.8 m/s steps. With
+/// the pelvis end height held to 0.96 of the legs' length at the exchange (0.873 m for 0.8 m
+/// steps) it completes the experiment: every knee in front of its ankle–hip line, the floor
+/// pushing (F_y > 0 from tick to tick), the plant's ZMP inside the footprint between ticks.
+/// The 0.4 m steps are not changed: the run is the same to the bit until the first 0.8 m step.
+#[test]
+fn a_lighter_trunk_walks_the_long_steps_with_bent_knees() {
+    let (outcome, paper) = run(&experiment(0.0, 0.8));
+    assert!(
+        matches!(outcome, Outcome::Fell { t, .. } if (5.0..6.5).contains(&t)),
+        "the paper's pelvis height: {outcome:?}"
+    );
+    let (outcome, reached) = run(&experiment(0.96, 0.8));
+    assert_eq!(outcome, Outcome::Completed);
+    for r in &reached {
+        assert!(r.knee_offset.iter().all(|k| *k > 0.0), "t = {}: knees", r.t);
+        assert!(r.fy_min > 0.0, "t = {}: F_y {}", r.t, r.fy_min);
+        let [lo, hi] = r.zmp_range;
+        assert!(lo >= -0.05 && hi <= 0.2, "t = {}: ZMP [{lo}, {hi}]", r.t);
+    }
+    let before = |rec: &[Record]| rec.iter().take_while(|r| r.t < 5.0).count();
+    let n = before(&paper);
+    assert!(n > 4000 && n == before(&reached));
+    assert!(paper[..n] == reached[..n], "the 0.4 m steps changed");
+    assert!(paper[n..].iter().zip(&reached[n..]).any(|(a, b)| a != b));
+}
+
+/// A reach outside (0.5, 1] (other than 0, the paper's rule) is refused naming the field.
+#[test]
+fn a_bad_leg_reach_is_refused_with_the_field() {
+    for value in ["0.3", "1.2", "-0.5", "nan"] {
+        let text =
+            simulation::PAPER.replacen("leg_reach = 0.0 ", &format!("leg_reach = {value} "), 1);
+        let e = Scenario::from_toml(&text, Path::new("bad.toml"))
+            .expect_err(value)
+            .to_string();
+        assert!(
+            e.contains("leg_reach") && e.contains("bad.toml"),
+            "{value}: {e}"
+        );
+    }
+}

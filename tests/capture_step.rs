@@ -36,19 +36,6 @@ fn push(start: f64, impulse: f64) -> String {
     )
 }
 
-/// The run's end is at rest in the paper's sense (sec. 6): the plant's ZMP (on the contact
-/// plant the centre of pressure of the floor forces) under the centre of mass and ω = 0.
-fn at_rest(rec: &[Record], what: &str) {
-    let last = rec.last().expect("records");
-    let rate = last.w.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    assert!(
-        (last.zmp_x - last.cm[0]).abs() < 1e-6 && rate < 1e-5,
-        "{what}: at {} s ZMP − CM {} m, max |ω| {rate} rad/s",
-        last.t,
-        last.zmp_x - last.cm[0]
-    );
-}
-
 /// The capture rules keep every limit, judged on the plant's bodies: both knees in front of
 /// their ankle–hip lines, every torque within T_max.
 fn within_limits(s: &Scenario, rec: &[Record]) {
@@ -435,7 +422,7 @@ fn a_standing_biped_pushed_steps_and_stands_again() {
             "{impulse} N s with capture steps"
         );
         assert!(capture_steps(&rec) >= 1, "{impulse} N s: no capture step");
-        at_rest(&rec, &format!("{impulse} N s"));
+        common::at_rest(&rec, &format!("{impulse} N s"));
     }
 }
 
@@ -459,7 +446,7 @@ fn the_walk_survives_a_20_n_s_push_with_capture_steps() {
         let s = scenario("scenarios/paper.toml", &[], &push(3.5, impulse)).unwrap();
         let (outcome, rec) = run(&s);
         assert_eq!(outcome, Outcome::Completed, "{impulse} N s");
-        at_rest(&rec, &format!("{impulse} N s"));
+        common::at_rest(&rec, &format!("{impulse} N s"));
         within_limits(&s, &rec);
         if impulse == 20.0 {
             assert!(capture_steps(&rec) >= 1, "{impulse} N s: no capture step");
@@ -509,7 +496,7 @@ fn a_long_slow_step_lands_before_its_centre_of_mass_runs_away() {
     );
     let (s, rec) = walked_at_speed(0.8, 0.4, 5.0);
     assert!(capture_steps(&rec) >= 1, "no landing brought forward");
-    at_rest(&rec, "after the long steps");
+    common::at_rest(&rec, "after the long steps");
     within_limits(&s, &rec);
 }
 
@@ -540,7 +527,7 @@ fn a_fast_start_lengthens_its_first_steps_to_the_pendulums_reach() {
     within_limits(&s, &rec);
     let first = rec.iter().find(|r| r.step == 1).expect("a second step");
     assert!(first.t > 0.5, "the first step lasted {} s", first.t);
-    at_rest(&rec, "after the fast steps");
+    common::at_rest(&rec, "after the fast steps");
     // the stop from 1.1 m/s takes capture steps; the stop after them holding the pelvis over
     // the ankle (the paper's target) pushes the capture point out again, step after step
     let paper_stop = one_phase(
@@ -572,7 +559,7 @@ fn a_fast_start_lengthens_its_first_steps_to_the_pendulums_reach() {
 fn a_stop_after_capture_steps_takes_the_pendulums_time() {
     let (outcome, rec) = run(&one_phase(0.3, 1.2, 5.0, &[]));
     assert_eq!(outcome, Outcome::Completed);
-    at_rest(&rec, "0.3 m at 1.2 m/s, stopped");
+    common::at_rest(&rec, "0.3 m at 1.2 m/s, stopped");
     let hurried = one_phase(
         0.3,
         1.2,
@@ -716,5 +703,5 @@ fn a_start_from_behind_the_ankle_walks_with_a_shortened_first_step() {
         rec.iter().any(|r| r.step == 0 && r.capture_step),
         "the first step kept"
     );
-    at_rest(&rec, "from behind the ankle");
+    common::at_rest(&rec, "from behind the ankle");
 }

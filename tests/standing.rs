@@ -58,12 +58,5 @@ fn the_papers_stiff_standing_law_rocks_a_stopped_biped_heel_to_toe() {
     let (outcome, rec) = short_fast_stop(0.1);
     assert_eq!(outcome, Outcome::Completed);
     assert_eq!(at_the_edges(&rec, 6.5), [0, 0]);
-    let last = rec.last().unwrap();
-    let rate = last.w.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    assert!(
-        (last.zmp_x - last.cm[0]).abs() < 1e-6 && rate < 1e-5,
-        "standing_horizon 0.1: at {} s ZMP − CM {} m, max |ω| {rate} rad/s",
-        last.t,
-        last.zmp_x - last.cm[0]
-    );
+    common::at_rest(&rec, "standing_horizon 0.1");
 }

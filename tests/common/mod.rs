@@ -216,3 +216,16 @@ pub fn one_phase_text(step: f64, speed: f64, walk: f64, stop: f64) -> String {
     )
     .replace("duration = 13.0", &format!("duration = {}", walk + stop))
 }
+
+/// The run's end is at rest in the paper's sense (sec. 6): the plant's ZMP (on the contact
+/// plant the centre of pressure of the floor forces) under the centre of mass and ω = 0.
+pub fn at_rest(rec: &[simulation::Record], what: &str) {
+    let last = rec.last().expect("records");
+    let rate = last.w.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    assert!(
+        (last.zmp_x - last.cm[0]).abs() < 1e-6 && rate < 1e-5,
+        "{what}: at {} s ZMP − CM {} m, max |ω| {rate} rad/s",
+        last.t,
+        last.zmp_x - last.cm[0]
+    );
+}

@@ -45,6 +45,18 @@ fn catch_up(
     }
 }
 
+/// A fresh controller for replaying `scenario`'s records, as the simulation started it.
+fn replay_controller(
+    scenario: &simulation::Scenario,
+) -> controller::Controller<'static, dyn controller::BipedModel> {
+    controller::Controller::new(
+        scenario.model,
+        scenario.controller,
+        scenario.task_at(0.0),
+        0.0,
+    )
+}
+
 /// paper.toml with `extra` appended, or with its phases replaced by one walking phase of
 /// `(step, speed)` for `walk` s and a stop for 5 s.
 fn paper_with(extra: &str, phase: Option<(f64, f64, f64)>) -> simulation::Scenario {
@@ -63,7 +75,6 @@ fn paper_with(extra: &str, phase: Option<(f64, f64, f64)>) -> simulation::Scenar
 /// reproduce the recorded torques.
 #[test]
 fn the_capture_rule_allocates_nothing() {
-    use controller::Controller;
     use simulation::{Recorded, simulate};
     let push = "[[push]]\nstart = 3.5\nduration = 0.1\nforce = [200.0, 0.0]";
     for scenario in [
@@ -77,12 +88,7 @@ fn the_capture_rule_allocates_nothing() {
             run.records.iter().any(|r| r.capture_step),
             "no capture step"
         );
-        let mut controller = Controller::new(
-            scenario.model,
-            scenario.controller,
-            scenario.task_at(0.0),
-            0.0,
-        );
+        let mut controller = replay_controller(&scenario);
         let mut step = 0;
         for r in &run.records {
             catch_up(&mut controller, &scenario, &mut step, r);
@@ -114,7 +120,6 @@ fn the_capture_rule_allocates_nothing() {
 
 #[test]
 fn the_control_tick_allocates_nothing() {
-    use controller::Controller;
     use simulation::{Recorded, Scenario, simulate};
     // the counter sees allocations (so that the check below can fail)
     let before = ALLOCATIONS.with(Cell::get);
@@ -123,20 +128,10 @@ fn the_control_tick_allocates_nothing() {
     let scenario = Scenario::paper();
     let mut run = Recorded::all();
     simulate(&scenario, &mut run);
-    let mut controller = Controller::new(
-        scenario.model,
-        scenario.controller,
-        scenario.task_at(0.0),
-        0.0,
-    );
+    let mut controller = replay_controller(&scenario);
     let mut projected = 0;
     let mut step = 0;
-    let mut sensed = Controller::new(
-        scenario.model,
-        scenario.controller,
-        scenario.task_at(0.0),
-        0.0,
-    );
+    let mut sensed = replay_controller(&scenario);
     let mut sensed_step = 0;
     for r in &run.records {
         catch_up(&mut controller, &scenario, &mut step, r);

@@ -29,7 +29,7 @@ pub const SPEED_TOLERANCE: f64 = 0.03;
 
 /// A run that did not fall is at rest at its end when its ZMP is within this of its centre of
 /// mass (m) and every joint rate below [`REST_RATE`]: the stop's criterion of sec. 6 with a
-/// tolerance (the runs that settle are within 1e-4 m and 3e-4 rad/s after the sweep's 3 s
+/// tolerance (the runs that settled were within 1e-4 m and 3e-4 rad/s after a fixed 3 s
 /// stop, those still stepping 2e-3 m and 1e-2 rad/s or more, measured on the default maps).
 pub const REST_ZMP: f64 = 1e-3;
 

@@ -59,17 +59,33 @@ fn replay_controller(
 
 /// paper.toml with `extra` appended, or with its phases replaced by one walking phase of
 /// `(step, speed)` for `walk` s and a stop for 5 s.
-fn paper_with(extra: &str, phase: Option<(f64, f64, f64)>) -> simulation::Scenario {
+fn paper_with(extra: &str, phase: Option<(f64, f64, f64)>) -> ScenarioText {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/paper.toml");
     let text = match phase {
         Some((step, speed, walk)) => common::one_phase_text(step, speed, walk, 5.0),
         None => std::fs::read_to_string(&path).unwrap(),
     };
-    simulation::Scenario::from_toml(&format!("{text}\n{extra}\n"), &path).unwrap()
+    ScenarioText(format!("{text}\n{extra}\n"), path)
+}
+
+/// A scenario's text and the path it is named by, parsed by [`ScenarioText::parse`].
+struct ScenarioText(String, std::path::PathBuf);
+
+impl ScenarioText {
+    /// The text with its first `find` replaced by `with`.
+    fn replace(self, find: &str, with: &str) -> ScenarioText {
+        assert!(self.0.contains(find), "{find:?}");
+        ScenarioText(self.0.replacen(find, with, 1), self.1)
+    }
+
+    fn parse(&self) -> simulation::Scenario {
+        simulation::Scenario::from_toml(&self.0, &self.1).unwrap()
+    }
 }
 
 /// The capture rules between ticks allocate nothing either: walks that take capture steps —
-/// pushed 20 N s forwards; 0.8 m steps at 0.4 m/s (early landings, the exchange speed);
+/// pushed 20 N s forwards; 0.8 m steps at 0.4 m/s without the posture horizon (early
+/// landings, the exchange speed);
 /// 0.5 m steps at 1.1 m/s from standing (steps lengthened to the pendulum's reach, a stop at
 /// the capture point) — replayed through a fresh controller, the rules and the tick counted,
 /// reproduce the recorded torques.
@@ -79,9 +95,11 @@ fn the_capture_rule_allocates_nothing() {
     let push = "[[push]]\nstart = 3.5\nduration = 0.1\nforce = [200.0, 0.0]";
     for scenario in [
         paper_with(push, None),
-        paper_with("", Some((0.8, 0.4, 5.0))),
+        paper_with("", Some((0.8, 0.4, 5.0)))
+            .replace("posture_horizon = 1.0", "posture_horizon = 0.0"),
         paper_with("", Some((0.5, 1.1, 8.0))),
     ] {
+        let scenario = scenario.parse();
         let mut run = Recorded::all();
         simulate(&scenario, &mut run);
         assert!(

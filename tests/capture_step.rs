@@ -22,11 +22,7 @@ fn scenario(file: &str, edits: &[(&str, &str)], extra: &str) -> Result<Scenario,
     Scenario::from_toml(&format!("{text}\n{extra}\n"), &path)
 }
 
-fn run(s: &Scenario) -> (Outcome, Vec<Record>) {
-    let mut rec = Recorded::all();
-    let r = simulate(s, &mut rec);
-    (r.outcome, rec.records)
-}
+use common::run;
 
 /// A push at the trunk from `start` for 0.1 s of `impulse` N s (+ forwards).
 fn push(start: f64, impulse: f64) -> String {
@@ -54,8 +50,20 @@ fn within_limits(s: &Scenario, rec: &[Record]) {
 
 /// [`one_phase`] of `step` m at `speed` m/s for `walk` s with the default rules: it completes
 /// and its steps planned for the speed average within 3 % of it; the scenario and the records.
-fn walked_at_speed(step: f64, speed: f64, walk: f64) -> (Scenario, Vec<Record>) {
-    let s = one_phase(step, speed, walk, &[]);
+/// The scenario edits that turn the dwell and the posture horizon off (eq. (5) over the step's
+/// time left, the paper's).
+const PAPER_TIME: [(&str, &str); 2] = [
+    ("dwell = true", "dwell = false"),
+    ("posture_horizon = 1.0", "posture_horizon = 0.0"),
+];
+
+fn walked_at_speed(
+    step: f64,
+    speed: f64,
+    walk: f64,
+    edits: &[(&str, &str)],
+) -> (Scenario, Vec<Record>) {
+    let s = one_phase(step, speed, walk, edits);
     let (mut rec, mut stats) = (Recorded::all(), Statistics::new(&s));
     let result = simulate(&s, &mut (&mut rec, &mut stats));
     assert_eq!(
@@ -458,12 +466,7 @@ fn the_walk_survives_a_20_n_s_push_with_capture_steps() {
 /// 5 s (a cell of `biped sweep`'s map, whose phase lasts 5 s and stop 3 s; here time to come
 /// to rest), with `edits`.
 fn one_phase(step: f64, speed: f64, walk: f64, edits: &[(&str, &str)]) -> Scenario {
-    let mut text = common::one_phase_text(step, speed, walk, 5.0);
-    for (find, replace) in edits {
-        assert!(text.contains(find), "{find:?}");
-        text = text.replacen(find, replace, 1);
-    }
-    Scenario::from_toml(&text, Path::new("one_phase.toml")).unwrap()
+    common::one_phase(step, speed, walk, 5.0, edits)
 }
 
 /// Long, slow steps: 0.8 m at 0.4 m/s (2 s a step). By the paper's rules the centre of mass
@@ -474,7 +477,10 @@ fn one_phase(step: f64, speed: f64, walk: f64, edits: &[(&str, &str)]) -> Scenar
 /// point runs ahead of the plan's) it walks at its speed (the steps planned for it average
 /// within 3 %), stops and stands at rest, every knee in front of its ankle–hip line and every
 /// torque within its limit. Measured on the map: with the early landing alone it completes
-/// off its speed, with the exchange speed alone it falls.
+/// off its speed, with the exchange speed alone it falls. The dwell and the posture horizon
+/// are off here: with the posture horizon (paper.toml's) the trunk and pelvis height are held
+/// through the 2 s steps and the same walk needs no landing brought forward
+/// (`tests/posture.rs`).
 #[test]
 fn a_long_slow_step_lands_before_its_centre_of_mass_runs_away() {
     let paper = one_phase(
@@ -487,6 +493,8 @@ fn a_long_slow_step_lands_before_its_centre_of_mass_runs_away() {
                 "capture_step = true ",
                 "capture_step = { early_landing = false } ",
             ),
+            PAPER_TIME[0],
+            PAPER_TIME[1],
         ],
     );
     let outcome = run(&paper).0;
@@ -494,7 +502,7 @@ fn a_long_slow_step_lands_before_its_centre_of_mass_runs_away() {
         matches!(outcome, Outcome::Fell { .. }),
         "the paper's rules: {outcome:?}"
     );
-    let (s, rec) = walked_at_speed(0.8, 0.4, 5.0);
+    let (s, rec) = walked_at_speed(0.8, 0.4, 5.0, &PAPER_TIME);
     assert!(capture_steps(&rec) >= 1, "no landing brought forward");
     common::at_rest(&rec, "after the long steps");
     within_limits(&s, &rec);
@@ -523,7 +531,7 @@ fn a_fast_start_lengthens_its_first_steps_to_the_pendulums_reach() {
         matches!(outcome, Outcome::Fell { t, .. } if t < 1.0),
         "without the reach rule: {outcome:?}"
     );
-    let (s, rec) = walked_at_speed(0.5, 1.1, 8.0);
+    let (s, rec) = walked_at_speed(0.5, 1.1, 8.0, &[]);
     within_limits(&s, &rec);
     let first = rec.iter().find(|r| r.step == 1).expect("a second step");
     assert!(first.t > 0.5, "the first step lasted {} s", first.t);
@@ -704,4 +712,24 @@ fn a_start_from_behind_the_ankle_walks_with_a_shortened_first_step() {
         "the first step kept"
     );
     common::at_rest(&rec, "from behind the ankle");
+}
+
+/// The stop after 0.7 m steps at 0.2 m/s keeps their 3.5 s duration; its capture point leaves
+/// the toe 0.7 s in. A capture step lasting the stop's time left (2.7 s) aimed its foot where
+/// the pendulum's ξ would be after e^(ω₀ 2.7) ≈ 7000 times its distance beyond the toe — cut to
+/// the longest step — and the centre of mass ran away before the foot arrived (tipping at
+/// 9.2 s). Cut to the capture step's duration (0.5 s) it lands in time: the walk stops and
+/// comes to rest, every knee in front of its ankle–hip line and every torque within its limit.
+#[test]
+fn a_stop_from_a_long_slow_step_captures_in_time() {
+    let s = common::one_phase(0.7, 0.2, 5.0, 10.0, &[]);
+    let (outcome, rec) = run(&s);
+    assert_eq!(outcome, Outcome::Completed);
+    let capture = rec.iter().filter(|r| r.capture_step).count();
+    assert!(
+        (1..=600).contains(&capture),
+        "{capture} ticks in capture steps"
+    );
+    within_limits(&s, &rec);
+    common::at_rest(&rec, "after the stop");
 }

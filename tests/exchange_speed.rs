@@ -12,14 +12,9 @@ mod common;
 
 use common::Rng;
 
-/// The CM (x, y) of the pose with the task coordinates `position`, m: the bodies' centres of
-/// mass from the test's own geometry (tests/common), not the generated centre of mass.
+/// The CM (x, y) of the pose with the task coordinates `position`, m ([`common::pose_cm`]).
 fn cm(position: &[f64; DOF]) -> Option<[f64; 2]> {
-    let q = task_pose(&Paper, position)?;
-    let bodies = common::bodies(Paper.parameters(), &q);
-    let mass: f64 = bodies.iter().map(|b| b.0).sum();
-    let moment = |i: usize| bodies.iter().map(|b| b.0 * b.2[i]).sum::<f64>() / mass;
-    Some([moment(0), moment(1)])
+    common::pose_cm(position)
 }
 
 /// ξ = x_cm + ẋ_cm/ω₀ at the end of `targets` with the pelvis moving at `speed` and every

@@ -3,7 +3,10 @@
 
 use std::path::Path;
 
-use simulation::{Outcome, Record, Recorded, Scenario, simulate};
+use simulation::{Outcome, Record, Scenario};
+
+mod common;
+use common::run;
 
 /// paper.toml with `leg_reach` and the plant's trunk mass factor set.
 fn experiment(reach: f64, trunk: f64) -> Scenario {
@@ -15,12 +18,6 @@ fn experiment(reach: f64, trunk: f64) -> Scenario {
         .replacen("leg_reach = 0.0 ", &format!("leg_reach = {reach} "), 1)
         .replacen("trunk_mass = 1.0 ", &format!("trunk_mass = {trunk} "), 1);
     Scenario::from_toml(&text, Path::new("leg_reach.toml")).unwrap()
-}
-
-fn run(s: &Scenario) -> (Outcome, Vec<Record>) {
-    let mut rec = Recorded::all();
-    let outcome = simulate(s, &mut rec).outcome;
-    (outcome, rec.records)
 }
 
 /// A trunk 20 % lighter than the controller's model: with the paper's pelvis height the
@@ -39,12 +36,7 @@ fn a_lighter_trunk_walks_the_long_steps_with_bent_knees() {
     );
     let (outcome, reached) = run(&experiment(0.96, 0.8));
     assert_eq!(outcome, Outcome::Completed);
-    for r in &reached {
-        assert!(r.knee_offset.iter().all(|k| *k > 0.0), "t = {}: knees", r.t);
-        assert!(r.fy_min > 0.0, "t = {}: F_y {}", r.t, r.fy_min);
-        let [lo, hi] = r.zmp_range;
-        assert!(lo >= -0.05 && hi <= 0.2, "t = {}: ZMP [{lo}, {hi}]", r.t);
-    }
+    common::physical(&reached);
     let before = |rec: &[Record]| rec.iter().take_while(|r| r.t < 5.0).count();
     let n = before(&paper);
     assert!(n > 4000 && n == before(&reached));

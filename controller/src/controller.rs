@@ -17,6 +17,7 @@ use crate::blocks::constraints::{
     constrained_ctrl,
 };
 use crate::blocks::ctrl::{DT_MIN, Horizon};
+use crate::blocks::dwell::{dwell_go, dwell_horizon, dwell_point, dwells};
 use crate::blocks::exchange_speed::exchange_speed;
 use crate::blocks::forward_kinematics::{TaskState, forward_kinematics};
 use crate::blocks::geometric_parameters::{
@@ -29,6 +30,10 @@ use crate::blocks::nonlinear_ctrl::{Projection, ZmpControl, nonlinear_ctrl};
 use crate::blocks::task_change::TaskChange;
 use crate::blocks::tracking::{TaskSample, tracking_law};
 use crate::model::{BipedModel, DOF, TickTerms, Trig, zmp};
+
+/// The task coordinates of the posture ([`ControllerConfig::posture_horizon`]): pelvis y,
+/// trunk θ3, swing foot θ6.
+const POSTURE: [usize; 3] = [1, 2, 5];
 
 /// The capture rule waits this long after a step begins, s ([`Controller::replan_capture`]).
 pub const CAPTURE_SETTLE: f64 = 0.05;
@@ -74,6 +79,16 @@ pub struct ControllerConfig {
     /// fraction of their length at the leg exchange ([`leg_reach_height`]; 0: the paper's
     /// commanded pelvis height whatever the step size).
     pub leg_reach: f64,
+    /// Walk a step whose pelvis cubic of eq. (5) would reverse by stop-and-go: the pelvis to
+    /// rest at the dwell point, held, and gone in time ([`dwell_point`], [`dwell_go`],
+    /// [`dwell_horizon`]; off: the step's time left, which on such a step drives the pelvis
+    /// backwards).
+    pub dwell: bool,
+    /// The longest time to go of eq. (5) for the posture — pelvis height, trunk and swing-foot
+    /// angles — in a step the reach rule did not lengthen, s (standing has
+    /// `standing_horizon`); 0: the step's time left, the paper's, with which a trunk disturbed
+    /// early in a 4 s step comes back by a PD of 6/16 /s² and 4/4 /s.
+    pub posture_horizon: f64,
 }
 
 impl Default for ControllerConfig {
@@ -91,6 +106,8 @@ impl Default for ControllerConfig {
             standing_horizon: 0.0,
             exchange_speed: false,
             leg_reach: 0.0,
+            dwell: false,
+            posture_horizon: 0.0,
         }
     }
 }
@@ -118,6 +135,13 @@ pub struct StepPlan {
     pub from_rest: bool,
     /// Whether the reach rule ([`CaptureStep::reachable`]) has checked this step.
     pub reach_checked: bool,
+    /// Whether the reach rule lengthened this step: its time is what the pendulum needs, and
+    /// neither the dwell ([`ControllerConfig::dwell`]) nor the posture horizon
+    /// ([`ControllerConfig::posture_horizon`]) shortens eq. (5)'s time to go in it.
+    pub lengthened: bool,
+    /// The dwell point when the pelvis x dwells in this step ([`ControllerConfig::dwell`],
+    /// [`dwells`], [`dwell_point`]), m relative to the stance ankle.
+    pub dwell: Option<f64>,
     /// Whether the step before was a capture step.
     pub after_capture: bool,
     /// The pelvis x (m, relative to the stance ankle) at which a stop after a capture step
@@ -198,6 +222,8 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
                 capture: None,
                 from_rest: true,
                 reach_checked: false,
+                lengthened: false,
+                dwell: None,
                 after_capture: false,
                 rest: None,
             },
@@ -407,7 +433,7 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
         } else if plan.standing {
             rule.duration
         } else {
-            left.max(0.5 * rule.duration)
+            left.clamp(0.5 * rule.duration, rule.duration)
         };
         let Some(mut targets) = rule.targets(&plan.targets, state, safe, duration) else {
             return;
@@ -490,6 +516,7 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
         plan.task = task;
         plan.targets = targets;
         plan.end = t + tau;
+        plan.lengthened = true;
     }
 
     fn plan_step(&mut self, t: f64, index: usize, previous_was_stop: bool) {
@@ -505,6 +532,7 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
         }
         let after_capture = self.plan.capture.is_some();
         let carried = if standing { self.plan.rest } else { None };
+        let from_rest = index == 0 || previous_was_stop;
         if let Some(x) = carried {
             targets.position[0] = x;
         }
@@ -516,11 +544,86 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
             targets,
             standing,
             capture: None,
-            from_rest: index == 0 || previous_was_stop,
+            from_rest,
             reach_checked: false,
+            lengthened: false,
+            dwell: self.dwell_point(&targets, task.step_size, from_rest),
             after_capture,
             rest: carried,
         };
+    }
+
+    /// The dwell point of a step with `targets` of size `step` (m), from rest or not, when the
+    /// dwell is on and the step's cubic reverses; the safe footprint's middle is its aim.
+    fn dwell_point(&self, targets: &GaitTargets, step: f64, from_rest: bool) -> Option<f64> {
+        let on = self.config.dwell && dwells(targets, step, from_rest);
+        let p = self.model.parameters();
+        let middle = 0.5 * (p.footprint_min + p.footprint_max);
+        on.then(|| dwell_point(self.model, targets, middle))
+            .flatten()
+            .filter(|&x| x < targets.position[0])
+    }
+
+    /// The pelvis x's target (m, m/s) and time to go (s) at `t` (s) from the state `task` when
+    /// the step dwells ([`StepPlan::dwell`]), unless the reach rule lengthened it: before the
+    /// go ([`dwell_go`]) rest at the dwell point — or where the pelvis is, if past it — over the
+    /// time to the go, at most as long as a cubic to rest takes without overshooting (3 D/v)
+    /// and at most the posture horizon; from the go the step's target over the dwell horizon
+    /// while shorter than the time left.
+    #[inline]
+    fn dwell(&self, t: f64, task: &TaskState) -> Option<(f64, f64, f64)> {
+        let p = &self.plan;
+        let at = p.dwell.filter(|_| !p.lengthened)?;
+        let (x, v) = (task.position[0], task.velocity[0]);
+        let go = dwell_go(&p.targets, p.end, at);
+        if t < go {
+            let rest = at.max(x);
+            let mut h = go - t;
+            if v > 0.0 && rest > x {
+                h = h.min(3.0 * (rest - x) / v);
+            }
+            if self.config.posture_horizon > 0.0 {
+                h = h.min(self.config.posture_horizon);
+            }
+            return Some((rest, 0.0, h));
+        }
+        let (x1, v1, dt) = p.targets.target(0, t, p.start, p.end);
+        dwell_horizon(x, v, x1, v1)
+            .filter(|&h| h < dt)
+            .map(|h| (x1, v1, h))
+    }
+
+    /// Eq. (5) at `t` (s) for the state `task` again where an addition shortens its time to go:
+    /// the pelvis x as it dwells, the posture over at most the posture horizon;
+    /// `task_acceleration` and `rhs` (its less the task bias of `terms`) rewritten there. Out of
+    /// line: a tick with both off pays one branch.
+    #[inline(never)]
+    fn retime(
+        &self,
+        t: f64,
+        task: &TaskState,
+        terms: &TickTerms,
+        task_acceleration: &mut [f64; DOF],
+        rhs: &mut [f64; DOF],
+    ) {
+        let (p, dt_min) = (&self.plan, self.config.dt_min);
+        let mut law = |i: usize, (x1, v1): (f64, f64), dt: f64| {
+            let horizon = Horizon::new(dt, dt_min);
+            task_acceleration[i] = horizon.law(task.position[i], task.velocity[i], x1, v1);
+            rhs[i] = task_acceleration[i] - terms.task_bias[i];
+        };
+        if let Some((x1, v1, h)) = self.dwell(t, task) {
+            law(0, (x1, v1), h);
+        }
+        let posture = self.config.posture_horizon;
+        if posture > 0.0 && !p.standing && !p.lengthened {
+            for i in POSTURE {
+                let (x1, v1, dt) = p.targets.target(i, t, p.start, p.end);
+                if dt > posture {
+                    law(i, (x1, v1), posture);
+                }
+            }
+        }
     }
 
     /// One control tick at time `t` (s) for joint angles `q` (rad) and rates `w` (rad/s).
@@ -565,6 +668,9 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
             };
             task_acceleration[i] = horizon.law(task.position[i], task.velocity[i], x1, v1);
             rhs[i] = task_acceleration[i] - terms.task_bias[i];
+        }
+        if self.plan.dwell.is_some() || self.config.posture_horizon > 0.0 && !self.plan.standing {
+            self.retime(t, &task, terms, &mut task_acceleration, &mut rhs);
         }
         self.command((q, w, trig), terms, &task, task_acceleration, &rhs)
     }

@@ -56,6 +56,7 @@ pub use blocks::constraints::{
     slacks,
 };
 pub use blocks::ctrl::{DT_MIN, Horizon, time_law};
+pub use blocks::dwell::{dwell_go, dwell_horizon, dwell_point, dwells};
 pub use blocks::exchange_speed::exchange_speed;
 pub use blocks::forward_kinematics::{TASK_COLUMNS, TaskState, forward_kinematics};
 pub use blocks::geometric_parameters::{

@@ -229,3 +229,49 @@ pub fn at_rest(rec: &[simulation::Record], what: &str) {
         last.zmp_x - last.cm[0]
     );
 }
+
+/// [`one_phase_text`] with its text edited by (find, replace) pairs, parsed.
+pub fn one_phase(
+    step: f64,
+    speed: f64,
+    walk: f64,
+    stop: f64,
+    edits: &[(&str, &str)],
+) -> simulation::Scenario {
+    let mut text = one_phase_text(step, speed, walk, stop);
+    for (find, replace) in edits {
+        assert!(text.contains(find), "{find:?}");
+        text = text.replacen(find, replace, 1);
+    }
+    simulation::Scenario::from_toml(&text, std::path::Path::new("one_phase.toml")).unwrap()
+}
+
+/// The run's outcome and every tick's record.
+pub fn run(s: &simulation::Scenario) -> (simulation::Outcome, Vec<simulation::Record>) {
+    let mut rec = simulation::Recorded::all();
+    let outcome = simulation::simulate(s, &mut rec).outcome;
+    (outcome, rec.records)
+}
+
+/// Every tick judged on the plant: both knees in front of their ankle–hip lines, the floor
+/// pushing from tick to tick (F_y > 0), the plant's ZMP inside the footprint between ticks.
+pub fn physical(rec: &[simulation::Record]) {
+    for r in rec {
+        assert!(r.knee_offset.iter().all(|k| *k > 0.0), "t = {}: knees", r.t);
+        assert!(r.fy_min > 0.0, "t = {}: F_y {}", r.t, r.fy_min);
+        let [lo, hi] = r.zmp_range;
+        assert!(lo >= -0.05 && hi <= 0.2, "t = {}: ZMP [{lo}, {hi}]", r.t);
+    }
+}
+
+/// The CM (x, y) of the paper model's pose with the task coordinates `position`, m: the
+/// bodies' centres of mass from the test's own geometry ([`bodies`]), not the generated centre
+/// of mass; `None` when a leg cannot reach.
+pub fn pose_cm(position: &[f64; DOF]) -> Option<[f64; 2]> {
+    use controller::models::paper::Paper;
+    let q = controller::task_pose(&Paper, position)?;
+    let bodies = bodies(Paper.parameters(), &q);
+    let mass: f64 = bodies.iter().map(|b| b.0).sum();
+    let moment = |i: usize| bodies.iter().map(|b| b.0 * b.2[i]).sum::<f64>() / mass;
+    Some([moment(0), moment(1)])
+}

@@ -36,7 +36,9 @@ use crate::blocks::geometric_parameters::GaitTargets;
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CaptureStep {
     /// Duration of a capture step from standing, s (> 0); one that replaces the rest of a
-    /// stop lasts the stop's time left, at least half of this.
+    /// stop lasts the stop's time left, at least half of this and at most this (the stop of a
+    /// 3.5 s step that takes 2.7 s to land aims its foot where ξ would be after e^(ω₀ 2.7) ≈
+    /// 7000 times its distance beyond the toe, and the CM runs away first).
     pub duration: f64,
     /// Largest capture step, forwards or backwards, m (> 0).
     pub max_step: f64,

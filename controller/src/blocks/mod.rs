@@ -1,6 +1,6 @@
 //! The blocks of the paper's Fig. 2, one file each, in the order the signal flows:
 //! task parameters → [`geometric_parameters`] (with [`leg_reach`] and [`exchange_speed`]) →
-//! [`ctrl`] (eq. 5) →
+//! [`ctrl`] (eq. 5, the pelvis's time to go shortened by [`dwell`]) →
 //! [`inverse_kinematics`] (accelerations) → [`nonlinear_ctrl`] (ZMP check and projection,
 //! sec. 4) → [`inverse_dynamics`] (eq. 1) → robot; [`forward_kinematics`] closes the loop. Along an
 //! existing trajectory [`tracking`] takes the place of the geometric parameters and ctrl.
@@ -10,6 +10,7 @@
 pub(crate) mod capture_step;
 pub(crate) mod constraints;
 pub(crate) mod ctrl;
+pub(crate) mod dwell;
 pub(crate) mod exchange_speed;
 pub(crate) mod forward_kinematics;
 pub(crate) mod geometric_parameters;

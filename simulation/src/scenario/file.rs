@@ -19,6 +19,8 @@ pub(crate) struct ScenarioFile {
     pub zmp_drift_guard: Option<bool>,
     pub exchange_speed: Option<bool>,
     pub leg_reach: Option<f64>,
+    pub dwell: Option<bool>,
+    pub posture_horizon: Option<f64>,
     pub capture_step: Option<toml::Value>,
     pub standing_horizon: Option<f64>,
     pub assume_no_tipping: Option<bool>,

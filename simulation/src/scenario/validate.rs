@@ -156,6 +156,14 @@ impl Check<'_> {
             constraints: self.constraints(raw.constraints.as_ref(), rate)?,
             drift_guard: raw.zmp_drift_guard.unwrap_or(false),
             exchange_speed: raw.exchange_speed.unwrap_or(false),
+            dwell: raw.dwell.unwrap_or(false),
+            posture_horizon: self.number(
+                "posture_horizon",
+                raw.posture_horizon.unwrap_or(defaults.posture_horizon),
+                0.0,
+                10.0,
+                "must be a time in s between 0 (the paper's rule: the step's time left) and 10",
+            )?,
             leg_reach: match raw.leg_reach {
                 None => defaults.leg_reach,
                 Some(0.0) => 0.0,

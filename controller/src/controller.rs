@@ -140,7 +140,8 @@ pub struct StepPlan {
     /// ([`ControllerConfig::posture_horizon`]) shortens eq. (5)'s time to go in it.
     pub lengthened: bool,
     /// The dwell point when the pelvis x dwells in this step ([`ControllerConfig::dwell`],
-    /// [`dwells`], [`dwell_point`]), m relative to the stance ankle.
+    /// [`dwells`], [`dwell_point`]), m relative to the stance ankle; an early landing
+    /// ([`CaptureStep::early_landing`]) ends the dwell.
     pub dwell: Option<f64>,
     /// Whether the step before was a capture step.
     pub after_capture: bool,
@@ -378,6 +379,8 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
             plan.targets.duration = plan.end - plan.start;
             [plan.targets.position[0], plan.targets.velocity[0]] = landing.pelvis;
             plan.capture.get_or_insert(CaptureKind::Walking);
+            // the pelvis now aims at the pendulum's CM at the new touch-down: no dwell
+            plan.dwell = None;
         }
         let left = plan.end - t;
         let xi = state.capture_point().unwrap_or(f64::NAN);

@@ -75,7 +75,9 @@ pub fn dwell_point(
 }
 
 /// The time the pelvis goes at (s) in a dwell step ending at `end` (s) with end-of-step
-/// `targets`, from rest at the dwell point `at` (m): 3 (x1 − x_d)/v1 before the end.
+/// `targets`, from rest at the dwell point `at` (m): 3 (x1 − x_d)/v1 before the end (v1 > 0 in
+/// a step that dwells; with v1 = 0 it is −∞ or NaN, no time comes before it, and the pelvis never
+/// rests).
 pub fn dwell_go(targets: &GaitTargets, end: f64, at: f64) -> f64 {
     end - 3.0 * (targets.position[0] - at) / targets.velocity[0]
 }

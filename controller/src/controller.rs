@@ -550,7 +550,7 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
             from_rest,
             reach_checked: false,
             lengthened: false,
-            dwell: self.dwell_point(&targets, task.step_size, from_rest),
+            dwell: self.plan_dwell(&targets, task.step_size, from_rest),
             after_capture,
             rest: carried,
         };
@@ -558,7 +558,7 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
 
     /// The dwell point of a step with `targets` of size `step` (m), from rest or not, when the
     /// dwell is on and the step's cubic reverses; the safe footprint's middle is its aim.
-    fn dwell_point(&self, targets: &GaitTargets, step: f64, from_rest: bool) -> Option<f64> {
+    fn plan_dwell(&self, targets: &GaitTargets, step: f64, from_rest: bool) -> Option<f64> {
         let on = self.config.dwell && dwells(targets, step, from_rest);
         let p = self.model.parameters();
         let middle = 0.5 * (p.footprint_min + p.footprint_max);

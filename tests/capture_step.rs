@@ -51,10 +51,11 @@ fn within_limits(s: &Scenario, rec: &[Record]) {
 /// [`one_phase`] of `step` m at `speed` m/s for `walk` s with the default rules: it completes
 /// and its steps planned for the speed average within 3 % of it; the scenario and the records.
 /// The scenario edits that turn the dwell and the posture horizon off (eq. (5) over the step's
-/// time left, the paper's).
-const PAPER_TIME: [(&str, &str); 2] = [
+/// time left, the paper's) and the leg reach (the paper's pelvis height).
+const PAPER_TIME: [(&str, &str); 3] = [
     ("dwell = true", "dwell = false"),
     ("posture_horizon = 1.0", "posture_horizon = 0.0"),
+    ("leg_reach = 0.96", "leg_reach = 0.0"),
 ];
 
 fn walked_at_speed(
@@ -477,8 +478,8 @@ fn one_phase(step: f64, speed: f64, walk: f64, edits: &[(&str, &str)]) -> Scenar
 /// point runs ahead of the plan's) it walks at its speed (the steps planned for it average
 /// within 3 %), stops and stands at rest, every knee in front of its ankle–hip line and every
 /// torque within its limit. Measured on the map: with the early landing alone it completes
-/// off its speed, with the exchange speed alone it falls. The dwell and the posture horizon
-/// are off here: with the posture horizon (paper.toml's) the trunk and pelvis height are held
+/// off its speed, with the exchange speed alone it falls. The dwell, the posture horizon and
+/// the leg reach are off here: with the posture horizon (paper.toml's) the trunk and pelvis height are held
 /// through the 2 s steps and the same walk needs no landing brought forward
 /// (`tests/posture.rs`).
 #[test]
@@ -495,6 +496,7 @@ fn a_long_slow_step_lands_before_its_centre_of_mass_runs_away() {
             ),
             PAPER_TIME[0],
             PAPER_TIME[1],
+            PAPER_TIME[2],
         ],
     );
     let outcome = run(&paper).0;

@@ -12,10 +12,13 @@ fn at_250_hz(guard: bool) -> Scenario {
         "substeps = 1 ",
         "barrier_rate = 200.0 ",
         "zmp_drift_guard = false ",
+        "leg_reach = 0.96 ",
     ] {
         assert!(simulation::PAPER.contains(key), "{key}");
     }
+    // the paper's pelvis height: with the leg reach the walk completes at 250 Hz unguarded
     let text = simulation::PAPER
+        .replace("leg_reach = 0.96 ", "leg_reach = 0.0 ")
         .replace("rate = 1000.0 ", "rate = 250.0 ")
         .replace("substeps = 1 ", "substeps = 2 ")
         .replace("barrier_rate = 200.0 ", "barrier_rate = 125.0 ")

@@ -11,11 +11,11 @@ use common::run;
 /// paper.toml with `leg_reach` and the plant's trunk mass factor set.
 fn experiment(reach: f64, trunk: f64) -> Scenario {
     let text = simulation::PAPER;
-    for key in ["leg_reach = 0.0 ", "trunk_mass = 1.0 "] {
+    for key in ["leg_reach = 0.96 ", "trunk_mass = 1.0 "] {
         assert!(text.contains(key), "{key:?} not in paper.toml");
     }
     let text = text
-        .replacen("leg_reach = 0.0 ", &format!("leg_reach = {reach} "), 1)
+        .replacen("leg_reach = 0.96 ", &format!("leg_reach = {reach} "), 1)
         .replacen("trunk_mass = 1.0 ", &format!("trunk_mass = {trunk} "), 1);
     Scenario::from_toml(&text, Path::new("leg_reach.toml")).unwrap()
 }
@@ -44,12 +44,47 @@ fn a_lighter_trunk_walks_the_long_steps_with_bent_knees() {
     assert!(paper[n..].iter().zip(&reached[n..]).any(|(a, b)| a != b));
 }
 
+/// A trunk 15 % heavier than the model: with the legs' reach alone (ρ = 0.96: 0.873 m for the
+/// 0.8 m steps) the stance leg at the exchange bends its ankle by 0.71 rad, past the model's
+/// 0.70, its barrier row takes the ankle's share of the support and the plant tips over in the
+/// 0.8 m/s steps; held to the ankle's range (0.876 m) it completes, judged on the plant as
+/// above, and the pelvis end height of a 0.8 m step is the one at which the test's own triangle
+/// of shank, thigh and ankle–hip line leans the stance shank by the ankle's largest
+/// dorsiflexion.
+#[test]
+fn a_heavier_trunk_walks_with_the_stance_ankle_inside_its_range() {
+    let scenario = experiment(0.96, 1.15);
+    let (outcome, rec) = run(&scenario);
+    assert_eq!(outcome, Outcome::Completed);
+    common::physical(&rec);
+    // the end height of the first 0.8 m step: the pelvis at its planned end, from the record
+    let p = scenario.model.parameters();
+    let (b, a) = (p.shank.length, p.thigh.length);
+    let lean = |step: f64, h: f64| {
+        let d = (0.25 * step * step + h * h).sqrt();
+        (0.5 * step / h).atan() + ((b * b + d * d - a * a) / (2.0 * b * d)).acos()
+    };
+    let h = controller::ankle_reach_height(0.8, b, a, p.limits.ankle.angle[1]).unwrap();
+    assert!((lean(0.8, h) - p.limits.ankle.angle[1]).abs() < 1e-9);
+    let reach = controller::leg_reach_height(0.9, 0.8, a + b, 0.96);
+    assert!(
+        lean(0.8, reach) > p.limits.ankle.angle[1] && h > reach,
+        "the reach alone is inside the range: {reach} vs {h}"
+    );
+    let first = rec.iter().rfind(|r| r.step == 5).unwrap();
+    assert!(
+        (first.pelvis[1] - h).abs() < 0.01,
+        "pelvis {:?}",
+        first.pelvis
+    );
+}
+
 /// A reach outside (0.5, 1] (other than 0, the paper's rule) is refused naming the field.
 #[test]
 fn a_bad_leg_reach_is_refused_with_the_field() {
     for value in ["0.3", "1.2", "-0.5", "nan"] {
         let text =
-            simulation::PAPER.replacen("leg_reach = 0.0 ", &format!("leg_reach = {value} "), 1);
+            simulation::PAPER.replacen("leg_reach = 0.96 ", &format!("leg_reach = {value} "), 1);
         let e = Scenario::from_toml(&text, Path::new("bad.toml"))
             .expect_err(value)
             .to_string();

@@ -11,6 +11,8 @@ use common::run;
 
 /// The posture horizon off: eq. (5) over the step's time left (the paper's).
 const OFF: (&str, &str) = ("posture_horizon = 1.0", "posture_horizon = 0.0");
+/// The scenario edit to the paper's pelvis height (the leg reach off).
+const PAPER_HEIGHT: (&str, &str) = ("leg_reach = 0.96", "leg_reach = 0.0");
 
 /// The trunk's largest distance from its end angle (rad) after the first step.
 fn trunk_error(s: &Scenario, rec: &[Record]) -> f64 {
@@ -63,15 +65,17 @@ fn a_heavier_trunk_on_the_contact_floor_walks_with_the_posture_held() {
     assert!(rec.iter().all(|r| r.knee_offset.iter().all(|k| *k > 0.0)));
 }
 
-/// 0.8 m steps at 0.4 m/s (2 s a step): without the posture horizon they need the early
-/// landing (tests/capture_step.rs); with it they walk with no capture step at all.
+/// 0.8 m steps at 0.4 m/s (2 s a step) at the paper's pelvis height: without the posture
+/// horizon they need the early landing (tests/capture_step.rs); with it they walk with no
+/// capture step at all. (With the leg reach, paper.toml's, their landings are brought forward
+/// either way.)
 #[test]
 fn long_steps_with_the_posture_held_need_no_capture_step() {
-    let (outcome, rec) = run(&common::one_phase(0.8, 0.4, 5.0, 5.0, &[]));
+    let (outcome, rec) = run(&common::one_phase(0.8, 0.4, 5.0, 5.0, &[PAPER_HEIGHT]));
     assert_eq!(outcome, Outcome::Completed);
     assert!(rec.iter().all(|r| !r.capture_step), "a capture step");
     common::physical(&rec);
-    let (_, rec) = run(&common::one_phase(0.8, 0.4, 5.0, 5.0, &[OFF]));
+    let (_, rec) = run(&common::one_phase(0.8, 0.4, 5.0, 5.0, &[OFF, PAPER_HEIGHT]));
     assert!(
         rec.iter().any(|r| r.capture_step),
         "no capture step without it"

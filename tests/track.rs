@@ -422,13 +422,25 @@ fn bad_references_name_the_file_line_and_column() {
 
 /// A reference sampled at 100 Hz (`walk --record-every 10`: the stance changes between its
 /// rows, at their `stance_since`) is followed to the end: every stance change taken, the
-/// errors of the quintic between samples a few millimetres.
+/// errors of the quintic between samples a few millimetres. The walk at the paper's pelvis
+/// height (`leg_reach = 0`): with the leg reach the long steps end with the ZMP block changing
+/// the motion most, and the errors there are larger (README, "Tracking").
 #[test]
 fn a_reference_sampled_at_100_hz_is_followed() {
     let dir = std::env::temp_dir().join(format!("biped-track-100hz-{}", std::process::id()));
     let (walk, tracked) = (dir.join("walk"), dir.join("track"));
+    std::fs::create_dir_all(&dir).unwrap();
+    let paper_height = dir.join("paper_height.toml");
+    assert!(simulation::PAPER.contains("leg_reach = 0.96 "));
+    std::fs::write(
+        &paper_height,
+        simulation::PAPER.replacen("leg_reach = 0.96 ", "leg_reach = 0.0 ", 1),
+    )
+    .unwrap();
     let (ok, _, err) = biped(&[
         "walk",
+        "--scenario",
+        paper_height.to_str().unwrap(),
         "--record-every",
         "10",
         "--out",

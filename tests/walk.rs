@@ -147,37 +147,57 @@ fn the_limits_hold_on_the_bodies(scenario: &Scenario, rec: &Recorded) {
 }
 
 /// The swing foot never goes below the floor while it swings: its lowest sole point (heel or
-/// toe, from the plant's geometry) stays above the floor to 1e-7 m from 50 ms after each leg
-/// exchange on, and before that no deeper than the landing foot's height at the exchange
-/// (plus 1 µm). The exchange puts the landed foot level on the floor, which moves the old
-/// stance foot down by the landing's height and tilt (measured: 4.5 µm below after a landing
-/// at 4.8 µm, lifted out by the sole barrier within about 20 ms; the contact plant,
-/// `plant_type = "contact"`, has no relabelling).
+/// toe, from the plant's geometry) is no deeper than the landing foot's height at the exchange
+/// (plus 1 µm) within 50 ms of each leg exchange, and after that no deeper than 2 µm, a depth
+/// that is the sole barrier's discretisation: it halves when the tick halves. The exchange puts
+/// the landed foot level on the floor, which moves the old stance foot down by the landing's
+/// height and tilt (measured: 4.5 µm below after a landing at 4.8 µm, lifted out by the sole
+/// barrier within about 20 ms; the contact plant, `plant_type = "contact"`, has no
+/// relabelling). The barrier holds ḧ ≥ −2λ ḣ − λ² h at each tick while the torques are held
+/// over it, so a sole sliding on the floor (the stop step's swing height 0) settles below it by
+/// the tick's change of its acceleration over λ² (measured with the leg reach: 1.10 / 0.55 /
+/// 0.27 µm at 1 / 2 / 4 kHz).
 #[test]
 fn the_swing_foot_stays_above_the_floor() {
-    let (run, rec) = recorded(&Scenario::paper());
+    let at = |rate: f64| {
+        let text = simulation::PAPER.replacen("rate = 1000.0 ", &format!("rate = {rate} "), 1);
+        assert!(text != simulation::PAPER);
+        lowest_sole(&Scenario::from_toml(&text, std::path::Path::new("rate.toml")).unwrap())
+    };
+    let (fine, coarse) = (at(2000.0), at(1000.0));
+    eprintln!(
+        "lowest swing sole point: {:e} m within 50 ms of an exchange, {:e} m after (2 kHz: {:e})",
+        coarse[0], coarse[1], fine[1]
+    );
+    assert!(coarse[1] >= -2e-6, "{coarse:?}");
+    assert!(
+        fine[1] >= 0.6 * coarse[1] - 1e-8,
+        "not a discretisation error: {fine:?} at 2 kHz, {coarse:?} at 1 kHz"
+    );
+}
+
+/// The lowest swing sole point of a run within 50 ms of a leg exchange and after it, m,
+/// asserting the first: no deeper than the landing foot's height at the exchange plus 1 µm.
+fn lowest_sole(s: &Scenario) -> [f64; 2] {
+    let (run, rec) = recorded(s);
+    assert_eq!(run.outcome, simulation::Outcome::Completed);
     let mut worst = [0.0f64; 2];
     for r in &rec.records {
         let last = run.touch_downs.iter().rev().find(|td| td.t <= r.t + 1e-9);
         let since = last.map_or(f64::INFINITY, |td| r.t - td.t);
         let settled = since >= 0.050;
-        let floor = match last {
-            Some(td) if !settled => -(td.sole_height.abs() + 1e-6),
-            _ => -1e-7,
-        };
-        assert!(
-            r.swing_sole >= floor,
-            "t = {}: swing sole {} m ({since} s after the exchange)",
-            r.t,
-            r.swing_sole
-        );
+        if let Some(td) = last.filter(|_| !settled) {
+            assert!(
+                r.swing_sole >= -(td.sole_height.abs() + 1e-6),
+                "t = {}: swing sole {} m ({since} s after the exchange)",
+                r.t,
+                r.swing_sole
+            );
+        }
         let w = &mut worst[settled as usize];
         *w = w.min(r.swing_sole);
     }
-    eprintln!(
-        "lowest swing sole point: {:e} m within 50 ms of an exchange, {:e} m after",
-        worst[0], worst[1]
-    );
+    worst
 }
 
 /// Sec. 5's study: with the projection off (and the robot assumed not to tip) the ZMP leaves

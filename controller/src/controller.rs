@@ -25,7 +25,7 @@ use crate::blocks::geometric_parameters::{
 };
 use crate::blocks::inverse_dynamics::inverse_dynamics;
 use crate::blocks::inverse_kinematics::{EPSILON, joint_accelerations};
-use crate::blocks::leg_reach::leg_reach_height;
+use crate::blocks::leg_reach::{ankle_reach_height, leg_reach_height};
 use crate::blocks::nonlinear_ctrl::{Projection, ZmpControl, nonlinear_ctrl};
 use crate::blocks::task_change::TaskChange;
 use crate::blocks::tracking::{TaskSample, tracking_law};
@@ -455,19 +455,19 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
     }
 
     /// Sec. 5's targets of a step of `task` (the last step's duration `last` s), the pelvis
-    /// end height held to the legs' reach when that rule is on ([`leg_reach_height`]).
+    /// end height held to the legs' reach when that rule is on ([`leg_reach_height`]), no lower
+    /// than leaves the stance ankle inside its range ([`ankle_reach_height`]).
     fn reachable_targets(&self, task: &TaskParameters, last: f64) -> GaitTargets {
         let trunk = self.trunk_angle(task.pelvis_height);
         let mut targets = geometric_parameters(task, trunk, last);
         if self.config.leg_reach > 0.0 {
             let p = self.model.parameters();
-            let leg = p.shank.length + p.thigh.length;
-            targets.position[1] = leg_reach_height(
-                targets.position[1],
-                task.step_size,
-                leg,
-                self.config.leg_reach,
-            );
+            let commanded = targets.position[1];
+            let s = task.step_size;
+            let reach = leg_reach_height(commanded, s, p.leg_length(), self.config.leg_reach);
+            let dorsiflexion = p.limits.ankle.angle[1];
+            let ankle = ankle_reach_height(s, p.shank.length, p.thigh.length, dorsiflexion);
+            targets.position[1] = reach.max(ankle.unwrap_or(reach)).min(commanded);
         }
         targets
     }

@@ -98,6 +98,19 @@ fn ending(s: &Scenario) -> Option<String> {
     }
 }
 
+/// Sets `key` of the section `section` of `doc` to `value`, the section's other fields kept
+/// (the base's foot force sensors and seed, its other mass factors); the section made if
+/// missing.
+fn set(doc: &mut toml::Table, section: &str, key: &str, value: toml::Value) {
+    if let Some(t) = doc
+        .entry(section)
+        .or_insert_with(|| table(&[]))
+        .as_table_mut()
+    {
+        t.insert(key.into(), value);
+    }
+}
+
 fn table(pairs: &[(&str, toml::Value)]) -> toml::Value {
     toml::Value::Table(
         pairs
@@ -162,10 +175,7 @@ pub fn run(args: &RobustnessArgs) -> Result<(), CliError> {
         })
         .collect();
     let sensed = |key: &str, v: toml::Value| {
-        derived(&text, &file, |doc| {
-            doc.insert("sensor".into(), table(&[(key, v)]));
-        })
-        .is_some_and(|s| walks(&s))
+        derived(&text, &file, |doc| set(doc, "sensor", key, v)).is_some_and(|s| walks(&s))
     };
     let delays: Vec<bool> = (0..=10usize)
         .into_par_iter()
@@ -175,7 +185,7 @@ pub fn run(args: &RobustnessArgs) -> Result<(), CliError> {
         .par_iter()
         .map(|&f| {
             let s = derived(&text, &file, |doc| {
-                doc.insert("plant_error".into(), table(&[("trunk_mass", f.into())]));
+                set(doc, "plant_error", "trunk_mass", f.into());
             });
             (f, s.is_some_and(|s| walks(&s)))
         })

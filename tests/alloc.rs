@@ -57,6 +57,18 @@ fn replay_controller(
     )
 }
 
+/// The foot loads the rigid-foot simulation passed before record `r`'s tick (`prev` the
+/// record before it): the welded stance foot's vertical reaction over the last tick, none at
+/// the first tick and after a leg exchange; none without the scenario's foot force sensors.
+fn measured_loads(
+    scenario: &simulation::Scenario,
+    prev: Option<&simulation::Record>,
+    r: &simulation::Record,
+) -> Option<[f64; 2]> {
+    prev.filter(|p| scenario.sensor.foot_force && p.step == r.step)
+        .map(|p| [p.fy, 0.0])
+}
+
 /// paper.toml with `extra` appended, or with its phases replaced by one walking phase of
 /// `(step, speed)` for `walk` s and a stop for 5 s.
 fn paper_with(extra: &str, phase: Option<(f64, f64, f64)>) -> ScenarioText {
@@ -108,9 +120,12 @@ fn the_capture_rule_allocates_nothing() {
         );
         let mut controller = replay_controller(&scenario);
         let mut step = 0;
+        let mut prev = None;
         for r in &run.records {
             catch_up(&mut controller, &scenario, &mut step, r);
             controller.set_task(scenario.task_at(r.t));
+            controller.set_foot_loads(measured_loads(&scenario, prev, r));
+            prev = Some(r);
             let trig = controller::Trig::new(&r.q);
             let terms = scenario.model.tick_terms(&trig, &r.w);
             let before = ALLOCATIONS.with(Cell::get);
@@ -146,21 +161,26 @@ fn the_control_tick_allocates_nothing() {
     let scenario = Scenario::paper();
     let mut run = Recorded::all();
     simulate(&scenario, &mut run);
+    assert!(scenario.controller.model_observer > 0.0 && scenario.sensor.foot_force);
     let mut controller = replay_controller(&scenario);
     let mut projected = 0;
     let mut step = 0;
     let mut sensed = replay_controller(&scenario);
     let mut sensed_step = 0;
+    let mut prev = None;
     for r in &run.records {
         catch_up(&mut controller, &scenario, &mut step, r);
+        controller.set_foot_loads(measured_loads(&scenario, prev, r));
+        prev = Some(r);
         let before = ALLOCATIONS.with(Cell::get);
         let tick = controller.tick(r.t, &r.q, &r.w);
         let after = ALLOCATIONS.with(Cell::get);
         assert_eq!(after, before, "the tick at t = {} allocated", r.t);
         // and the tick along a reference (`biped track`): the recorded state as its own
-        // reference, commanding the recorded accelerations
+        // reference, commanding the recorded accelerations (at the same time: the observer's
+        // estimate as the tick left it)
         let before = ALLOCATIONS.with(Cell::get);
-        let along = controller.track(&r.q, &r.w, &r.task, controller::TRACKING_HORIZON);
+        let along = controller.track(r.t, &r.q, &r.w, &r.task, controller::TRACKING_HORIZON);
         let after = ALLOCATIONS.with(Cell::get);
         assert_eq!(after, before, "the tracking tick at t = {} allocated", r.t);
         // and with the feet's loads measured in double support (the stance ankle's bound), on

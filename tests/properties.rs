@@ -41,6 +41,28 @@ proptest! {
         prop_assert!(tick.zmp.dw.iter().all(|x| x.is_finite()));
     }
 
+    /// The model-error observer on: two ticks (the second differences the first's rates) on
+    /// meaningful states with measured foot loads, finite torques and a finite estimate.
+    #[test]
+    fn tick_with_the_observer_is_finite_on_meaningful_states(
+        q in prop::array::uniform6(-3.2f64..3.2),
+        w in prop::array::uniform6(-30.0f64..30.0),
+        w2 in prop::array::uniform6(-30.0f64..30.0),
+        load in 0.0f64..3000.0,
+        t in 0.0f64..3.0,
+        dt in 1e-4f64..0.02,
+    ) {
+        let config = ControllerConfig { model_observer: 0.05, ..ControllerConfig::default() };
+        let task = TaskParameters { step_size: 0.4, speed: 0.4, pelvis_height: 0.9, swing_height: 0.02 };
+        let mut c = Controller::new(models::ALL[0], config, task, 0.0);
+        c.set_foot_loads(Some([load, 0.0]));
+        let _ = c.tick(t, &q, &w);
+        let tick = c.tick(t + dt, &q, &w2);
+        prop_assert!(tick.torques.iter().all(|x| x.is_finite()), "{:?}", tick.torques);
+        let e = c.model_error();
+        prop_assert!(e.torque.iter().all(|x| x.is_finite()) && e.vertical.is_finite());
+    }
+
     #[test]
     fn tick_never_panics_on_any_finite_state(
         q in prop::array::uniform6(-1e6f64..1e6),
@@ -49,9 +71,11 @@ proptest! {
         op in projection(),
     ) {
         let task = TaskParameters { step_size: 0.4, speed: 0.4, pelvis_height: 0.9, swing_height: 0.05 };
-        let config = ControllerConfig { projection: op, ..ControllerConfig::default() };
-        let c = Controller::new(models::ALL[0], config, task, 0.0);
+        let config = ControllerConfig { projection: op, model_observer: 0.05, ..ControllerConfig::default() };
+        let mut c = Controller::new(models::ALL[0], config, task, 0.0);
+        c.set_foot_loads(Some([q[0], w[1]]));
         let _ = c.tick(t, &q, &w);
+        let _ = c.tick(t + 1e-3, &q, &w);
     }
 
     /// The capture rule (controller::CaptureStep) on any finite state, at any time, in a stop
@@ -107,7 +131,7 @@ proptest! {
         let task = TaskParameters { step_size: 0.4, speed: 0.4, pelvis_height: 0.9, swing_height: 0.0 };
         let c = Controller::new(models::ALL[0], config, task, 0.0);
         let r = controller::TaskSample { position, velocity, acceleration };
-        let tick = c.track(&q, &w, &r, horizon);
+        let tick = c.track(0.0, &q, &w, &r, horizon);
         prop_assert!(tick.torques.iter().all(|x| x.is_finite()), "{:?}", tick.torques);
     }
 
@@ -122,6 +146,6 @@ proptest! {
         let task = TaskParameters { step_size: 0.4, speed: 0.4, pelvis_height: 0.9, swing_height: 0.05 };
         let c = Controller::new(models::ALL[0], ControllerConfig::default(), task, 0.0);
         let r = controller::TaskSample { position, velocity: position, acceleration };
-        let _ = c.track(&q, &w, &r, horizon);
+        let _ = c.track(0.0, &q, &w, &r, horizon);
     }
 }

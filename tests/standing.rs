@@ -8,15 +8,23 @@ use simulation::{Outcome, Record, Recorded, Scenario, simulate};
 mod common;
 
 /// 0.1 m steps at 0.4 m/s for 5 s, stopped; the run ends 3 s after the stop step's planned end
-/// (`biped sweep`'s window), with `standing_horizon` set to `horizon` s.
-fn short_fast_stop(horizon: f64) -> (Outcome, Vec<Record>) {
+/// (`biped sweep`'s window), with `standing_horizon` set to `horizon` s; with paper.toml's
+/// foot force sensors and model-error observer (`sensed`) or without (the paper's controller:
+/// joint angles and rates measured, the model alone).
+fn short_fast_stop(horizon: f64, sensed: bool) -> (Outcome, Vec<Record>) {
     let text = common::one_phase_text(0.1, 0.4, 5.0, 3.5);
-    assert!(text.contains("standing_horizon = 0.1 "));
+    assert!(text.contains("standing_horizon = 0.1 ") && text.contains("model_observer = 0.05 "));
     let text = text.replacen(
         "standing_horizon = 0.1 ",
         &format!("standing_horizon = {horizon} "),
         1,
     );
+    let text = if sensed {
+        text
+    } else {
+        text.replacen("model_observer = 0.05 ", "model_observer = 0.0 ", 1)
+            .replacen("foot_force = true ", "foot_force = false ", 1)
+    };
     let s = Scenario::from_toml(&text, Path::new("short_fast_stop.toml")).unwrap();
     let mut rec = Recorded::all();
     let outcome = simulate(&s, &mut rec).outcome;
@@ -38,10 +46,14 @@ fn at_the_edges(rec: &[Record], from: f64) -> [usize; 2] {
 /// ZMP block's answer is bang-bang: stopped from 0.1 m steps at 0.4 m/s the biped rocks from
 /// heel to toe, its ZMP at both edges in the last two seconds, still moving 3 s after its stop
 /// step. Aimed 0.1 s ahead (paper.toml) the same stop stands still: the ZMP never reaches an
-/// edge after the first 1.5 s and the run ends at rest (ZMP under the CM, ω = 0).
+/// edge after the first 1.5 s and the run ends at rest (ZMP under the CM, ω = 0) — on the
+/// paper's controller (joint angles and rates measured, the model alone) and with paper.toml's
+/// foot force sensors and model-error observer (with which the paper's law does not rock this
+/// stop either: measured, 0 / 0 ticks at the edges; the sensors' stance-ankle bound alone
+/// stops it).
 #[test]
 fn the_papers_stiff_standing_law_rocks_a_stopped_biped_heel_to_toe() {
-    let (outcome, rec) = short_fast_stop(0.0);
+    let (outcome, rec) = short_fast_stop(0.0, false);
     assert_eq!(outcome, Outcome::Completed);
     let [heel, toe] = at_the_edges(&rec, 6.5);
     assert!(
@@ -55,8 +67,10 @@ fn the_papers_stiff_standing_law_rocks_a_stopped_biped_heel_to_toe() {
         last.zmp_x - last.cm[0]
     );
 
-    let (outcome, rec) = short_fast_stop(0.1);
-    assert_eq!(outcome, Outcome::Completed);
-    assert_eq!(at_the_edges(&rec, 6.5), [0, 0]);
-    common::at_rest(&rec, "standing_horizon 0.1");
+    for sensed in [false, true] {
+        let (outcome, rec) = short_fast_stop(0.1, sensed);
+        assert_eq!(outcome, Outcome::Completed);
+        assert_eq!(at_the_edges(&rec, 6.5), [0, 0], "sensed {sensed}");
+        common::at_rest(&rec, "standing_horizon 0.1");
+    }
 }

@@ -26,6 +26,7 @@ use crate::blocks::geometric_parameters::{
 use crate::blocks::inverse_dynamics::inverse_dynamics;
 use crate::blocks::inverse_kinematics::{EPSILON, joint_accelerations};
 use crate::blocks::leg_reach::{ankle_reach_height, leg_reach_height};
+use crate::blocks::model_observer::{ModelError, ModelObserver};
 use crate::blocks::nonlinear_ctrl::{Projection, ZmpControl, nonlinear_ctrl};
 use crate::blocks::task_change::TaskChange;
 use crate::blocks::tracking::{TaskSample, tracking_law};
@@ -89,6 +90,13 @@ pub struct ControllerConfig {
     /// `standing_horizon`); 0: the step's time left, the paper's, with which a trunk disturbed
     /// early in a 4 s step comes back by a PD of 6/16 /s² and 4/4 /s.
     pub posture_horizon: f64,
+    /// The model-error observer's time constant τ, s ([`ModelObserver`]: the generalised
+    /// force and the vertical ground reaction the model misses, estimated from the measured
+    /// rates and the feet's measured normal forces, [`Controller::set_foot_loads`], and
+    /// added to the model's terms in [`Controller::tick`] and [`Controller::track`]); 0: off,
+    /// the paper's inverse dynamics on the model alone. Without foot loads only the
+    /// generalised force is estimated.
+    pub model_observer: f64,
 }
 
 impl Default for ControllerConfig {
@@ -108,6 +116,7 @@ impl Default for ControllerConfig {
             leg_reach: 0.0,
             dwell: false,
             posture_horizon: 0.0,
+            model_observer: 0.0,
         }
     }
 }
@@ -200,6 +209,8 @@ pub struct Controller<'m, M: BipedModel + ?Sized> {
     gait: GaitMemory,
     /// The feet's measured normal forces, stance and other, N ([`Self::set_foot_loads`]).
     foot_loads: Option<[f64; 2]>,
+    /// The model-error observer ([`ControllerConfig::model_observer`]).
+    observer: core::cell::Cell<ModelObserver>,
 }
 
 impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
@@ -234,6 +245,7 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
             last_zmp: core::cell::Cell::new(None),
             gait: GaitMemory::default(),
             foot_loads: None,
+            observer: core::cell::Cell::new(ModelObserver::default()),
         };
         c.plan_step(t, 0, false);
         c
@@ -273,6 +285,11 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
         self.foot_loads = loads;
     }
 
+    /// What the model misses, as the model-error observer estimates it (0 when it is off).
+    pub fn model_error(&self) -> ModelError {
+        self.observer.get().error()
+    }
+
     /// The trunk end angle for pelvis height `h`: the equilibrium angle or the fixed one.
     pub fn trunk_angle(&self, pelvis_height: f64) -> f64 {
         self.config.trunk.angle(self.model, pelvis_height)
@@ -287,6 +304,9 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
     pub fn begin_step(&mut self, t: f64) {
         // the legs were relabelled: the last tick's accelerations mean other joints now
         self.last_zmp.set(None);
+        let mut observer = self.observer.get();
+        observer.relabel();
+        self.observer.set(observer);
         let stopped = self.plan.task.step_size == 0.0;
         let whole = self.plan.capture.is_none();
         self.plan_step(t, self.plan.index + 1, stopped);
@@ -650,6 +670,41 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
         terms: &TickTerms,
         w: &[f64; DOF],
     ) -> Tick {
+        if self.config.model_observer > 0.0 {
+            return self.observed(t, terms, w, |c| self.plan_tick(t, q, trig, c, w));
+        }
+        self.plan_tick(t, q, trig, terms, w)
+    }
+
+    /// `tick` on the model's terms corrected by the model-error observer: its estimate updated
+    /// at `t` (s) from the measured rates `w` and the foot loads, the command remembered.
+    #[inline(never)]
+    fn observed(
+        &self,
+        t: f64,
+        terms: &TickTerms,
+        w: &[f64; DOF],
+        tick: impl FnOnce(&TickTerms) -> Tick,
+    ) -> Tick {
+        let mut observer = self.observer.get();
+        let measured = self.foot_loads.map(|[stance, other]| stance + other);
+        observer.observe(t, w, &terms.mass, measured, self.config.model_observer);
+        let tick = tick(&observer.corrected(terms));
+        observer.commanded(t, w, &tick.zmp.dw, terms.zmp.vertical_at(&tick.zmp.dw));
+        self.observer.set(observer);
+        tick
+    }
+
+    /// Eq. (5) to the step plan's targets and the blocks after it, on `terms`.
+    #[inline(always)]
+    fn plan_tick(
+        &self,
+        t: f64,
+        q: &[f64; DOF],
+        trig: &Trig,
+        terms: &TickTerms,
+        w: &[f64; DOF],
+    ) -> Tick {
         let task = forward_kinematics(terms, w);
         let mut task_acceleration = [0.0; DOF];
         let mut rhs = [0.0; DOF];
@@ -679,11 +734,13 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
     }
 
     /// One tick along an existing trajectory (block [`crate::tracking_law`] in place of the
-    /// geometric parameters and eq. (5) to the step's end): joint angles `q` (rad), rates `w`
-    /// (rad/s), the reference's state now `reference`, eq. (5) aimed over `horizon` s. The
-    /// step plan is not used. Allocation-free, finite on finite input like [`Self::tick`].
+    /// geometric parameters and eq. (5) to the step's end) at time `t` (s, for the model-error
+    /// observer): joint angles `q` (rad), rates `w` (rad/s), the reference's state now
+    /// `reference`, eq. (5) aimed over `horizon` s. The step plan is not used. Allocation-free,
+    /// finite on finite input like [`Self::tick`].
     pub fn track(
         &self,
+        t: f64,
         q: &[f64; DOF],
         w: &[f64; DOF],
         reference: &TaskSample,
@@ -691,13 +748,15 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
     ) -> Tick {
         let trig = Trig::new(q);
         let terms = self.model.tick_terms(&trig, w);
-        self.track_with_terms(q, &trig, &terms, w, reference, horizon)
+        self.track_with_terms(t, q, &trig, &terms, w, reference, horizon)
     }
 
     /// [`Self::track`] with the model terms at (q, ω) already evaluated (as
     /// [`Self::tick_with_terms`]).
+    #[allow(clippy::too_many_arguments)]
     pub fn track_with_terms(
         &self,
+        t: f64,
         q: &[f64; DOF],
         trig: &Trig,
         terms: &TickTerms,
@@ -705,11 +764,18 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
         reference: &TaskSample,
         horizon: f64,
     ) -> Tick {
-        let task = forward_kinematics(terms, w);
-        let horizon = Horizon::new(horizon, self.config.dt_min);
-        let task_acceleration = tracking_law(&task, reference, &horizon);
-        let rhs: [f64; DOF] = core::array::from_fn(|i| task_acceleration[i] - terms.task_bias[i]);
-        self.command((q, w, trig), terms, &task, task_acceleration, &rhs)
+        let along = |terms: &TickTerms| {
+            let task = forward_kinematics(terms, w);
+            let horizon = Horizon::new(horizon, self.config.dt_min);
+            let task_acceleration = tracking_law(&task, reference, &horizon);
+            let rhs: [f64; DOF] =
+                core::array::from_fn(|i| task_acceleration[i] - terms.task_bias[i]);
+            self.command((q, w, trig), terms, &task, task_acceleration, &rhs)
+        };
+        if self.config.model_observer > 0.0 {
+            return self.observed(t, terms, w, along);
+        }
+        along(terms)
     }
 
     /// The blocks after eq. (5): the task accelerations `task_acceleration` at the actual

@@ -68,6 +68,7 @@ pub use blocks::inverse_kinematics::{
     EPSILON, JointAccelerations, TaskJacobianInverse, joint_accelerations, sigma_min,
 };
 pub use blocks::leg_reach::{ankle_reach_height, leg_reach_height};
+pub use blocks::model_observer::{ModelError, ModelObserver};
 pub use blocks::nonlinear_ctrl::{Projection, ZmpControl, nonlinear_ctrl};
 pub use blocks::task_change::TaskChange;
 pub use blocks::tracking::{TRACKING_HORIZON, TaskSample, tracking_law};

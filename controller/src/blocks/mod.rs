@@ -2,7 +2,8 @@
 //! task parameters → [`geometric_parameters`] (with [`leg_reach`] and [`exchange_speed`]) →
 //! [`ctrl`] (eq. 5, the pelvis's time to go shortened by [`dwell`]) →
 //! [`inverse_kinematics`] (accelerations) → [`nonlinear_ctrl`] (ZMP check and projection,
-//! sec. 4) → [`inverse_dynamics`] (eq. 1) → robot; [`forward_kinematics`] closes the loop. Along an
+//! sec. 4) → [`inverse_dynamics`] (eq. 1) → robot; [`forward_kinematics`] closes the loop, and
+//! [`model_observer`] corrects the model's terms for what the robot's rates and feet measure. Along an
 //! existing trajectory [`tracking`] takes the place of the geometric parameters and ctrl.
 //! Between ticks [`capture_step`] may move the step's targets (an addition to sec. 5), as
 //! [`task_change`] chooses the next step's task parameters.
@@ -17,6 +18,7 @@ pub(crate) mod geometric_parameters;
 pub(crate) mod inverse_dynamics;
 pub(crate) mod inverse_kinematics;
 pub(crate) mod leg_reach;
+pub(crate) mod model_observer;
 pub(crate) mod nonlinear_ctrl;
 pub(crate) mod task_change;
 pub(crate) mod tracking;

@@ -183,6 +183,9 @@ struct Simulation<'s> {
     same_model: bool,
     /// The sensors, unless the controller sees the state as it is.
     sensor: Option<Sensor>,
+    /// The stance foot's vertical reaction over the last tick, N (its force sensor, with
+    /// `sensor.foot_force`); none before the first tick and after a leg exchange.
+    foot_load: Option<f64>,
 }
 
 impl<'s> Simulation<'s> {
@@ -206,6 +209,7 @@ impl<'s> Simulation<'s> {
             // one generated model (a perturbed plant's masses differ from its file's)
             same_model: scenario.model.parameters() == scenario.plant.parameters(),
             sensor: (!scenario.sensor.is_perfect()).then(|| Sensor::new(scenario.sensor)),
+            foot_load: None,
         }
     }
 
@@ -232,6 +236,12 @@ impl<'s> Simulation<'s> {
         };
         if due {
             self.exchange_legs(t)?;
+            self.foot_load = None;
+        }
+        if self.scenario.sensor.foot_force {
+            // the welded foot's load cell: single support, the other foot carries nothing
+            self.controller
+                .set_foot_loads(self.foot_load.map(|f| [f, 0.0]));
         }
         // built in place (a returned struct of the terms and the factor was a 1 kB copy)
         let trig = Trig::new(&self.state.q);
@@ -273,6 +283,7 @@ impl<'s> Simulation<'s> {
             core::array::from_fn(|k| tick.torques[k] + q[k])
         });
         let response = self.plant_reaction(&plant, &applied, &tick.torques, push)?;
+        self.foot_load = Some(response.fy);
         // the ground reaction from this tick to the next, the tick's own included
         let mut between = StanceReaction::new(stance_moment(self.scenario.plant, tick.torques[0]));
         between.include(response.fy);
@@ -524,7 +535,7 @@ fn control(
         }
         Some(tracking) => {
             let r = tracking.reference.sample(controller.plan().index, t);
-            let tick = controller.track_with_terms(q, trig, terms, w, &r, tracking.horizon);
+            let tick = controller.track_with_terms(t, q, trig, terms, w, &r, tracking.horizon);
             (tick, Some(r))
         }
     }

@@ -24,9 +24,10 @@ pub struct SensorSettings {
     pub delay: usize,
     /// Seed of the noise.
     pub seed: u64,
-    /// Whether the feet's normal forces are measured (force sensors in the soles; the contact
-    /// plant passes them to [`controller::Controller::set_foot_loads`], the rigid-foot plant's
-    /// welded foot has none), exactly and without delay.
+    /// Whether the feet's normal forces are measured (force sensors in the soles), exactly and
+    /// without delay, and passed to [`controller::Controller::set_foot_loads`]: the contact
+    /// plant's at the tick, the rigid-foot plant's welded stance foot's vertical reaction over
+    /// the last tick (the other foot carries nothing; none right after a leg exchange).
     pub foot_force: bool,
 }
 

@@ -21,6 +21,7 @@ pub(crate) struct ScenarioFile {
     pub leg_reach: Option<f64>,
     pub dwell: Option<bool>,
     pub posture_horizon: Option<f64>,
+    pub model_observer: Option<f64>,
     pub capture_step: Option<toml::Value>,
     pub standing_horizon: Option<f64>,
     pub assume_no_tipping: Option<bool>,

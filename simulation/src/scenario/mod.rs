@@ -241,6 +241,17 @@ impl Scenario {
         let touch_down = check.touch_down(raw)?;
         let plant_type = check.plant_type(raw, plant, &controller, rate, duration)?;
         let sensor = check.sensor(raw.sensor.as_ref(), rate)?;
+        if controller.model_observer > 0.0 && !sensor.foot_force {
+            // measured: without the reaction a trunk 5 % lighter than the model tips at the
+            // start (the ZMP rows keep the model's ZMP, the robot's is further out)
+            return Err(check.invalid(
+                "model_observer",
+                controller.model_observer.to_string(),
+                "needs the feet's measured normal forces ([sensor] foot_force = true): the \
+                 observer corrects the ZMP rows by the vertical reaction the model misses"
+                    .into(),
+            ));
+        }
         let pushes = check.pushes(&raw.push, duration)?;
         if raw.phase.is_empty() {
             return Err(check.invalid(

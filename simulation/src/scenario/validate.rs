@@ -164,6 +164,14 @@ impl Check<'_> {
                 10.0,
                 "must be a time in s between 0 (the paper's rule: the step's time left) and 10",
             )?,
+            model_observer: self.number(
+                "model_observer",
+                raw.model_observer.unwrap_or(defaults.model_observer),
+                0.0,
+                10.0,
+                "must be a time constant in s between 0 (off: the paper's inverse dynamics on the \
+                 model alone) and 10",
+            )?,
             leg_reach: match raw.leg_reach {
                 None => defaults.leg_reach,
                 Some(0.0) => 0.0,

@@ -1,0 +1,198 @@
+//! The model-error observer — an addition to the inverse dynamics and the ZMP (constraint)
+//! block, not in the paper.
+//!
+//! The inverse dynamics T = M ω̇* − f realises ω̇* only on a robot whose masses the model knows.
+//! On a robot whose trunk is 20 % heavier or lighter than its model file the accelerations
+//! differ from ω̇*, and the ZMP the constraint block keeps in the footprint is the model's,
+//! not the robot's: the robot's vertical reaction is another. The observer estimates both from
+//! what the robot measures and corrects the model's terms before the blocks use them:
+//! - the generalised force the model misses, d̂ (N m, joints q1..q6): each tick the rates'
+//!   change over the last tick gives its mean acceleration ā, and
+//!   d̂ ← d̂ + k M (ā − ω̇*_last), k = Δt / (τ + Δt) — a first-order low-pass of time constant τ
+//!   of M (ā − ω̇*) + d̂, the generalised force that would have made the tick's acceleration
+//!   the commanded one. The corrected terms have f + d̂: T = M ω̇* − f − d̂, and the torque rows
+//!   see the torques the robot gets;
+//! - the vertical ground reaction the model misses, ΔF_y = F_meas − F_y(ω̇*_last) (N), from the
+//!   feet's measured normal forces (a sole force sensor), one tick old and not filtered (the
+//!   ZMP's error is the reaction's error times the ZMP over F_y: at the toe's 4 mm margin a
+//!   filtered estimate lags by more). The corrected F_y0 + ΔF_y enters the ZMP rows, the floor's
+//!   F_y ≥ F_min and the friction cone.
+//!
+//! The stance ankle's moment about O is its torque T_1 (and the foot's weight): the corrected
+//! M_O0 − d̂_1 keeps the ZMP rows on the torque the ankle applies. A leg exchange relabels the
+//! joints; d̂ is kept by position in the chain (stance ankle first), where the trunk's share
+//! is much the same in the mirrored pose, and the next rates are differenced from the
+//! exchange on (the landing's impact changes them at once).
+
+use crate::model::{DOF, TickTerms};
+
+/// The observer's estimate and its memory of the last tick (see the module docs). `Copy`,
+/// allocation-free; [`ModelObserver::default`] is the estimate 0 with no last tick.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ModelObserver {
+    /// d̂, N m, joints q1..q6.
+    torque: [f64; DOF],
+    /// ΔF_y, N.
+    vertical: f64,
+    /// The last tick's time (s), rates (rad/s), ω̇* (rad/s²) and the model's F_y of it (N).
+    last: Option<([f64; DOF], [f64; DOF], f64, f64)>,
+}
+
+/// What the model misses, as the observer estimates it.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ModelError {
+    /// The generalised force d̂ the model misses, N m, joints q1..q6 (added to f).
+    pub torque: [f64; DOF],
+    /// The vertical ground reaction ΔF_y the model misses, N (added to F_y).
+    pub vertical: f64,
+}
+
+impl ModelObserver {
+    /// The estimate.
+    pub fn error(&self) -> ModelError {
+        ModelError {
+            torque: self.torque,
+            vertical: self.vertical,
+        }
+    }
+
+    /// Updates the estimate at a tick at `t` (s) with the measured rates `w` (rad/s), the
+    /// model's mass matrix `mass` at this tick and the feet's measured total normal force
+    /// `measured` (N, none without the sensor), time constant `tau` (s). A tick at the last
+    /// tick's time or earlier, or non-finite input, leaves the estimate as it is.
+    pub fn observe(
+        &mut self,
+        t: f64,
+        w: &[f64; DOF],
+        mass: &[[f64; DOF]; DOF],
+        measured: Option<f64>,
+        tau: f64,
+    ) {
+        let Some((rate, acceleration, then, vertical)) = self.last else {
+            return;
+        };
+        let dt = t - then;
+        if !(dt > 0.0) {
+            return;
+        }
+        let k = dt / (tau + dt);
+        let miss: [f64; DOF] = core::array::from_fn(|i| (w[i] - rate[i]) / dt - acceleration[i]);
+        let mut torque = self.torque;
+        for (i, d) in torque.iter_mut().enumerate() {
+            let m = &mass[i];
+            *d += k * (0..DOF).map(|j| m[j] * miss[j]).sum::<f64>();
+        }
+        if torque.iter().all(|d| d.is_finite()) {
+            self.torque = torque;
+        }
+        if let Some(f) = measured.map(|f| f - vertical).filter(|f| f.is_finite()) {
+            self.vertical = f;
+        }
+    }
+
+    /// `terms` corrected by the estimate: f + d̂, M_O0 − d̂_1, F_y0 + ΔF_y.
+    pub fn corrected(&self, terms: &TickTerms) -> TickTerms {
+        let mut c = *terms;
+        for (f, d) in c.forces.iter_mut().zip(&self.torque) {
+            *f += d;
+        }
+        c.zmp.moment0 -= self.torque[0];
+        c.zmp.vertical0 += self.vertical;
+        c
+    }
+
+    /// Remembers the tick at `t` (s): the measured rates `w` (rad/s), the commanded ω̇* `dw`
+    /// (rad/s²) and the model's own F_y of it, uncorrected, `vertical` (N).
+    pub fn commanded(&mut self, t: f64, w: &[f64; DOF], dw: &[f64; DOF], vertical: f64) {
+        self.last = Some((*w, *dw, t, vertical));
+    }
+
+    /// After a leg exchange: the estimate kept by chain position, the next tick not
+    /// differenced across the relabelling.
+    pub fn relabel(&mut self) {
+        self.last = None;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A unit-mass system (M = I, f = 0) with a constant missing force d: commanded ω̇* = 0
+    /// and T = −d̂, the plant accelerates by d − d̂. The estimate follows the first-order
+    /// low-pass in closed form, d̂_n = d (1 − (1 − k)^n): one time constant in, 1 − 1/e of it.
+    #[test]
+    fn a_constant_missing_force_is_estimated_as_a_first_order_lag() {
+        let (dt, tau) = (1e-3, 0.05);
+        let d = [3.0, -1.0, 0.5, 0.0, 2.0, -4.0];
+        let mut m = [[0.0; DOF]; DOF];
+        for (i, row) in m.iter_mut().enumerate() {
+            row[i] = 1.0;
+        }
+        let mut o = ModelObserver::default();
+        let mut w = [0.0; DOF];
+        o.commanded(0.0, &w, &[0.0; DOF], 0.0);
+        let k = dt / (tau + dt);
+        for n in 1..=200 {
+            let a: [f64; DOF] = core::array::from_fn(|i| d[i] - o.error().torque[i]);
+            for i in 0..DOF {
+                w[i] += a[i] * dt;
+            }
+            let t = n as f64 * dt;
+            o.observe(t, &w, &m, None, tau);
+            o.commanded(t, &w, &[0.0; DOF], 0.0);
+            let share = 1.0 - (1.0 - k).powi(n);
+            for i in 0..DOF {
+                assert!(
+                    (o.error().torque[i] - d[i] * share).abs() < 1e-9,
+                    "tick {n}"
+                );
+            }
+        }
+        assert!((1.0 - (1.0 - k).powi(50) - (1.0 - (-1.0f64).exp())).abs() < 0.01);
+    }
+
+    /// The reaction's error is the measurement less the model's F_y of the last command, taken
+    /// whole; a tick at the same time, non-finite rates or a relabelling change nothing.
+    #[test]
+    fn the_vertical_error_is_the_measurement_less_the_last_prediction() {
+        let m = [[1.0; DOF]; DOF];
+        let mut o = ModelObserver::default();
+        o.observe(0.0, &[0.0; DOF], &m, Some(700.0), 0.05);
+        assert_eq!(o.error(), ModelError::default(), "no last tick");
+        o.commanded(0.0, &[0.0; DOF], &[0.0; DOF], 680.0);
+        o.observe(0.001, &[0.0; DOF], &m, Some(700.0), 0.05);
+        assert_eq!(o.error().vertical, 20.0);
+        let before = o.error();
+        o.commanded(0.001, &[0.0; DOF], &[0.0; DOF], 680.0);
+        o.observe(0.001, &[1.0; DOF], &m, Some(1.0), 0.05);
+        o.observe(0.002, &[f64::NAN; DOF], &m, Some(f64::NAN), 0.05);
+        assert_eq!(o.error(), before);
+        o.relabel();
+        o.observe(0.003, &[5.0; DOF], &m, Some(0.0), 0.05);
+        assert_eq!(o.error(), before);
+    }
+
+    /// The corrected terms: T = M ω̇ − f' is the model's torque less d̂, the ankle's moment
+    /// about O follows its torque, F_y rises by ΔF_y; M and the other terms unchanged.
+    #[test]
+    fn the_corrected_terms_apply_the_estimate() {
+        let mut terms = TickTerms {
+            forces: [1.0, 2.0, 3.0, 4.0, 5.0, 6.0],
+            ..TickTerms::default()
+        };
+        terms.zmp.moment0 = 10.0;
+        terms.zmp.vertical0 = 600.0;
+        let o = ModelObserver {
+            torque: [0.5, -1.0, 0.0, 2.0, 0.0, 1.0],
+            vertical: 25.0,
+            last: None,
+        };
+        let c = o.corrected(&terms);
+        assert_eq!(c.forces, [1.5, 1.0, 3.0, 6.0, 5.0, 7.0]);
+        assert_eq!(c.zmp.moment0, 9.5);
+        assert_eq!(c.zmp.vertical0, 625.0);
+        assert_eq!(c.mass, terms.mass);
+        assert_eq!(c.jacobian, terms.jacobian);
+    }
+}

@@ -1,0 +1,175 @@
+//! The model-error observer (`model_observer` in a scenario, controller::ModelObserver): what
+//! the model misses estimated from the measured rates and the feet's measured normal forces —
+//! judged against the test's own geometry and on the plant.
+
+use std::path::Path;
+
+use controller::{Controller, DOF, TaskParameters, Trig};
+use simulation::{Ldlt, Outcome, Scenario};
+
+mod common;
+use common::run;
+
+/// paper.toml with the plant's trunk mass factor and the observer's time constant set.
+fn experiment(trunk: f64, observer: f64) -> Scenario {
+    let text = simulation::PAPER;
+    for key in ["trunk_mass = 1.0 ", "model_observer = 0.05 "] {
+        assert!(text.contains(key), "{key:?} not in paper.toml");
+    }
+    let text = text
+        .replacen("trunk_mass = 1.0 ", &format!("trunk_mass = {trunk} "), 1)
+        .replacen(
+            "model_observer = 0.05 ",
+            &format!("model_observer = {observer} "),
+            1,
+        );
+    Scenario::from_toml(&text, Path::new("observer.toml")).unwrap()
+}
+
+/// The ZMP rows take the stance ankle's moment about O as M_O(ω̇) = T_1(ω̇) + m_foot g x_foot:
+/// the observer's M_O0 − d̂_1 rests on it. The generated ground-reaction coefficients against
+/// the generated M and f, on random states of both models: the moment less the torque is the
+/// foot's weight moment, whatever the state and the accelerations.
+#[test]
+fn the_stance_ankles_moment_about_o_is_its_torque() {
+    let mut seed = 7u64;
+    let mut next = move || {
+        seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+    };
+    for model in controller::models::ALL {
+        let p = model.parameters();
+        let weight = p.foot.mass * p.gravity * p.foot.com_x;
+        for _ in 0..200 {
+            let q: [f64; DOF] = core::array::from_fn(|_| 2.0 * next());
+            let w: [f64; DOF] = core::array::from_fn(|_| 5.0 * next());
+            let dw: [f64; DOF] = core::array::from_fn(|_| 50.0 * next());
+            let terms = model.tick_terms(&Trig::new(&q), &w);
+            let t1 = controller::inverse_dynamics(&terms.mass, &terms.forces, &dw)[0];
+            let moment = terms.zmp.moment_at(&dw);
+            assert!(
+                (moment - t1 - weight).abs() < 1e-9 * (1.0 + t1.abs()),
+                "{}: M_O {moment}, T_1 {t1}",
+                p.name
+            );
+        }
+    }
+}
+
+/// A biped standing up from the experiment's initial state with a trunk 30 % heavier than its
+/// model, simulated here tick by tick (the plant's own terms, the torques held over each 1 ms
+/// tick by semi-implicit Euler, its vertical reaction fed back as the sole sensor measures it):
+/// at rest after 3 s the estimate d̂ is the generalised force of the extra 15 kg's weight at the
+/// trunk's centre of mass, −Δm g ∂y/∂q from the test's own body geometry by central
+/// differences, and ΔF_y is that weight, Δm g, both to 1e-6. Without the observer the biped
+/// comes to rest too, held by eq. (5)'s feedback against accelerations the plant does not make
+/// (|ω̇*| 10.6 rad/s² at rest: the posture off its targets by ω̇* over the law's gain); with it
+/// the command at rest is rest.
+#[test]
+fn a_heavier_trunk_standing_is_estimated_as_its_extra_weight() {
+    let stand = |observer: f64| {
+        let s = experiment(1.3, observer);
+        let task = TaskParameters {
+            step_size: 0.0,
+            speed: 0.0,
+            ..s.task_at(0.0)
+        };
+        let mut c = Controller::new(s.model, s.controller, task, 0.0);
+        let (mut q, mut w) = (s.initial, [0.0; DOF]);
+        let mut load = None;
+        let dt = 1e-3;
+        let mut commanded = [0.0; DOF];
+        for k in 0..=3000 {
+            let t = k as f64 * dt;
+            c.set_foot_loads(load.map(|f| [f, 0.0]));
+            let tick = c.tick(t, &q, &w);
+            commanded = tick.zmp.dw;
+            let terms = s.plant.tick_terms(&Trig::new(&q), &w);
+            let force: [f64; DOF] = core::array::from_fn(|i| terms.forces[i] + tick.torques[i]);
+            let a = Ldlt::new(&terms.mass).unwrap().solve(&force).unwrap();
+            load = Some(terms.zmp.vertical_at(&a));
+            for i in 0..DOF {
+                w[i] += a[i] * dt;
+                q[i] += w[i] * dt;
+            }
+        }
+        assert!(w.iter().all(|v| v.abs() < 1e-6), "not at rest: {w:?}");
+        let largest = commanded.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        (c.model_error(), q, largest, s)
+    };
+    let (error, q, commanded, s) = stand(0.05);
+    let p = s.model.parameters();
+    let extra = 0.3 * p.trunk.mass;
+    let trunk_y = |q: &[f64; DOF]| common::bodies(p, q)[3].2[1];
+    for k in 0..DOF {
+        let h = 1e-6;
+        let (mut up, mut down) = (q, q);
+        up[k] += h;
+        down[k] -= h;
+        let weight = -extra * p.gravity * (trunk_y(&up) - trunk_y(&down)) / (2.0 * h);
+        assert!(
+            (error.torque[k] - weight).abs() < 1e-6 * weight.abs().max(1.0),
+            "joint {k}: d̂ {} N m, the extra weight's {weight} N m",
+            error.torque[k]
+        );
+    }
+    let weight = extra * p.gravity;
+    assert!(
+        (error.vertical - weight).abs() < 1e-6 * weight,
+        "ΔF_y {} N, Δm g {weight} N",
+        error.vertical
+    );
+    let (without, _, offset, _) = stand(0.0);
+    assert_eq!(without, controller::ModelError::default());
+    assert!(commanded < 1e-6, "with: |ω̇*| {commanded} rad/s² at rest");
+    assert!(offset > 1.0, "without: |ω̇*| {offset} rad/s² at rest");
+}
+
+/// The paper's experiment with the plant's trunk 30 % lighter and 50 % heavier than the model:
+/// with the observer both complete, judged on the plant (every knee in front of its ankle–hip
+/// line, F_y > 0 from tick to tick, the plant's ZMP inside the footprint between ticks);
+/// without it both fall.
+#[test]
+fn trunks_far_from_the_model_walk_the_experiment() {
+    for trunk in [0.7, 1.5] {
+        let (outcome, rec) = run(&experiment(trunk, 0.05));
+        assert_eq!(outcome, Outcome::Completed, "trunk ×{trunk}");
+        common::physical(&rec);
+        let (outcome, _) = run(&experiment(trunk, 0.0));
+        assert!(
+            matches!(outcome, Outcome::Fell { .. }),
+            "trunk ×{trunk} without: {outcome:?}"
+        );
+    }
+}
+
+/// The observer needs the vertical reaction: without `[sensor] foot_force` it is refused,
+/// naming the field and the file; so are negative, non-finite and over-long time constants.
+#[test]
+fn an_observer_without_its_sensor_or_with_a_bad_time_is_refused() {
+    let text = simulation::PAPER.replacen("foot_force = true ", "foot_force = false ", 1);
+    assert!(text != simulation::PAPER);
+    let e = Scenario::from_toml(&text, Path::new("nosensor.toml"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("model_observer") && e.contains("foot_force") && e.contains("nosensor.toml"),
+        "{e}"
+    );
+    for value in ["-0.1", "nan", "11.0", "inf"] {
+        let text = simulation::PAPER.replacen(
+            "model_observer = 0.05 ",
+            &format!("model_observer = {value} "),
+            1,
+        );
+        let e = Scenario::from_toml(&text, Path::new("bad.toml"))
+            .expect_err(value)
+            .to_string();
+        assert!(
+            e.contains("model_observer") && e.contains("bad.toml"),
+            "{value}: {e}"
+        );
+    }
+}

@@ -424,7 +424,7 @@ fn bad_references_name_the_file_line_and_column() {
 /// rows, at their `stance_since`) is followed to the end: every stance change taken, the
 /// errors of the quintic between samples a few millimetres. The walk at the paper's pelvis
 /// height (`leg_reach = 0`): with the leg reach the long steps end with the ZMP block changing
-/// the motion most, and the errors there are larger (README, "Tracking").
+/// the motion most, and the errors there are larger (README, "Local control").
 #[test]
 fn a_reference_sampled_at_100_hz_is_followed() {
     let dir = std::env::temp_dir().join(format!("biped-track-100hz-{}", std::process::id()));

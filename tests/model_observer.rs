@@ -13,13 +13,13 @@ use common::run;
 /// paper.toml with the plant's trunk mass factor and the observer's time constant set.
 fn experiment(trunk: f64, observer: f64) -> Scenario {
     let text = simulation::PAPER;
-    for key in ["trunk_mass = 1.0 ", "model_observer = 0.05 "] {
+    for key in ["trunk_mass = 1.0 ", "model_observer = 0.2 "] {
         assert!(text.contains(key), "{key:?} not in paper.toml");
     }
     let text = text
         .replacen("trunk_mass = 1.0 ", &format!("trunk_mass = {trunk} "), 1)
         .replacen(
-            "model_observer = 0.05 ",
+            "model_observer = 0.2 ",
             &format!("model_observer = {observer} "),
             1,
         );
@@ -128,13 +128,13 @@ fn a_heavier_trunk_standing_is_estimated_as_its_extra_weight() {
 }
 
 /// The paper's experiment with the plant's trunk 30 % lighter and 50 % heavier than the model:
-/// with the observer both complete, judged on the plant (every knee in front of its ankle–hip
+/// with the observer (paper.toml's 0.2 s) both complete, judged on the plant (every knee in front of its ankle–hip
 /// line, F_y > 0 from tick to tick, the plant's ZMP inside the footprint between ticks);
 /// without it both fall.
 #[test]
 fn trunks_far_from_the_model_walk_the_experiment() {
     for trunk in [0.7, 1.5] {
-        let (outcome, rec) = run(&experiment(trunk, 0.05));
+        let (outcome, rec) = run(&experiment(trunk, 0.2));
         assert_eq!(outcome, Outcome::Completed, "trunk ×{trunk}");
         common::physical(&rec);
         let (outcome, _) = run(&experiment(trunk, 0.0));
@@ -160,7 +160,7 @@ fn an_observer_without_its_sensor_or_with_a_bad_time_is_refused() {
     );
     for value in ["-0.1", "nan", "11.0", "inf"] {
         let text = simulation::PAPER.replacen(
-            "model_observer = 0.05 ",
+            "model_observer = 0.2 ",
             &format!("model_observer = {value} "),
             1,
         );

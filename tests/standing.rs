@@ -13,7 +13,7 @@ mod common;
 /// joint angles and rates measured, the model alone).
 fn short_fast_stop(horizon: f64, sensed: bool) -> (Outcome, Vec<Record>) {
     let text = common::one_phase_text(0.1, 0.4, 5.0, 3.5);
-    assert!(text.contains("standing_horizon = 0.1 ") && text.contains("model_observer = 0.05 "));
+    assert!(text.contains("standing_horizon = 0.1 ") && text.contains("model_observer = 0.2 "));
     let text = text.replacen(
         "standing_horizon = 0.1 ",
         &format!("standing_horizon = {horizon} "),
@@ -22,7 +22,7 @@ fn short_fast_stop(horizon: f64, sensed: bool) -> (Outcome, Vec<Record>) {
     let text = if sensed {
         text
     } else {
-        text.replacen("model_observer = 0.05 ", "model_observer = 0.0 ", 1)
+        text.replacen("model_observer = 0.2 ", "model_observer = 0.0 ", 1)
             .replacen("foot_force = true ", "foot_force = false ", 1)
     };
     let s = Scenario::from_toml(&text, Path::new("short_fast_stop.toml")).unwrap();

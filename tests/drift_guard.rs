@@ -13,12 +13,15 @@ fn at_250_hz(guard: bool) -> Scenario {
         "barrier_rate = 200.0 ",
         "zmp_drift_guard = false ",
         "leg_reach = 0.96 ",
+        "dt_min_ticks = 5 ",
     ] {
         assert!(simulation::PAPER.contains(key), "{key}");
     }
-    // the paper's pelvis height: with the leg reach the walk completes at 250 Hz unguarded
+    // the paper's pelvis height and floor: with the leg reach the walk completes at 250 Hz
+    // unguarded; with the floor in ticks (20 ms here) the guarded walk tips at 6.04 s
     let text = simulation::PAPER
         .replace("leg_reach = 0.96 ", "leg_reach = 0.0 ")
+        .replace("dt_min_ticks = 5 ", "dt_min_ticks = 0 ")
         .replace("rate = 1000.0 ", "rate = 250.0 ")
         .replace("substeps = 1 ", "substeps = 2 ")
         .replace("barrier_rate = 200.0 ", "barrier_rate = 125.0 ")

@@ -131,13 +131,26 @@ impl Check<'_> {
         let defaults = ControllerConfig::default();
         let config = ControllerConfig {
             projection: self.projection(raw.projection.as_deref())?,
-            dt_min: self.number(
-                "dt_min",
-                raw.dt_min.unwrap_or(defaults.dt_min),
-                1e-4,
-                1.0,
-                "must be a time in s between 1e-4 and 1",
-            )?,
+            // eq. (5)'s floor at least `dt_min_ticks` ticks: the floored law is a PD of natural
+            // frequency √6/Δt_min, which a torque held for a tick needs well below the rate
+            dt_min: self
+                .number(
+                    "dt_min",
+                    raw.dt_min.unwrap_or(defaults.dt_min),
+                    1e-4,
+                    1.0,
+                    "must be a time in s between 1e-4 and 1",
+                )?
+                .max(
+                    self.number(
+                        "dt_min_ticks",
+                        raw.dt_min_ticks.unwrap_or(0.0),
+                        0.0,
+                        100.0,
+                        "must be a number of controller ticks between 0 (the floor is dt_min \
+                         alone) and 100",
+                    )? / rate,
+                ),
             zmp_margin: self.number(
                 "zmp_margin",
                 raw.zmp_margin.unwrap_or(defaults.zmp_margin),

@@ -1,0 +1,69 @@
+//! Eq. (5)'s floor in controller ticks (`dt_min_ticks` in a scenario): at low controller rates
+//! the floored law is held for a tick — judged on the plant.
+
+use std::path::Path;
+
+use simulation::{Outcome, Scenario};
+
+mod common;
+use common::run;
+
+/// paper.toml at `rate` Hz (substeps keeping the integrator step ≤ 2 ms, the barrier at half
+/// the rate, as `biped sweep --x rate=…` sets them) with `dt_min_ticks` set.
+fn at(rate: f64, ticks: f64) -> Scenario {
+    let text = simulation::PAPER;
+    for key in [
+        "rate = 1000.0 ",
+        "substeps = 1 ",
+        "barrier_rate = 200.0 ",
+        "dt_min_ticks = 5 ",
+    ] {
+        assert!(text.contains(key), "{key:?} not in paper.toml");
+    }
+    let text = text
+        .replacen("rate = 1000.0 ", &format!("rate = {rate} "), 1)
+        .replacen(
+            "substeps = 1 ",
+            &format!("substeps = {} ", (500.0 / rate).ceil()),
+            1,
+        )
+        .replacen(
+            "barrier_rate = 200.0 ",
+            &format!("barrier_rate = {} ", 0.5 * rate),
+            1,
+        )
+        .replacen("dt_min_ticks = 5 ", &format!("dt_min_ticks = {ticks} "), 1);
+    Scenario::from_toml(&text, Path::new("low_rate.toml")).unwrap()
+}
+
+/// At 150 Hz the paper's floor (Δt_min = 0.01 s, 1.5 ticks: a PD of natural frequency
+/// √6/Δt_min = 245 rad/s against a 6.7 ms hold) tips the walk over in the 0.8 m/s phase; held to
+/// 5 ticks (33 ms) the experiment completes, judged on the plant (every knee in front of its
+/// ankle–hip line, F_y > 0 from tick to tick, the plant's ZMP inside the footprint between
+/// ticks). At 1 kHz 5 ticks are 5 ms, under dt_min: the floor is dt_min's and the run the same.
+#[test]
+fn a_floor_of_five_ticks_walks_the_experiment_at_150_hz() {
+    let (outcome, _) = run(&at(150.0, 0.0));
+    assert!(matches!(outcome, Outcome::Fell { .. }), "{outcome:?}");
+    let (outcome, rec) = run(&at(150.0, 5.0));
+    assert_eq!(outcome, Outcome::Completed);
+    common::physical(&rec);
+    assert_eq!(at(1000.0, 5.0).controller, at(1000.0, 0.0).controller);
+    assert_eq!(at(150.0, 5.0).controller.dt_min, 5.0 / 150.0);
+}
+
+/// A negative, non-finite or over-long floor is refused naming the field and the file.
+#[test]
+fn a_bad_floor_in_ticks_is_refused_with_the_field() {
+    for value in ["-1.0", "nan", "101.0"] {
+        let text =
+            simulation::PAPER.replacen("dt_min_ticks = 5 ", &format!("dt_min_ticks = {value} "), 1);
+        let e = Scenario::from_toml(&text, Path::new("bad.toml"))
+            .expect_err(value)
+            .to_string();
+        assert!(
+            e.contains("dt_min_ticks") && e.contains("bad.toml"),
+            "{value}: {e}"
+        );
+    }
+}

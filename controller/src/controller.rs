@@ -476,7 +476,8 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
 
     /// Sec. 5's targets of a step of `task` (the last step's duration `last` s), the pelvis
     /// end height held to the legs' reach when that rule is on ([`leg_reach_height`]), no lower
-    /// than leaves the stance ankle inside its range ([`ankle_reach_height`]).
+    /// than leaves the stance ankle inside its range ([`ankle_reach_height`]) and never above
+    /// the commanded height.
     fn reachable_targets(&self, task: &TaskParameters, last: f64) -> GaitTargets {
         let trunk = self.trunk_angle(task.pelvis_height);
         let mut targets = geometric_parameters(task, trunk, last);

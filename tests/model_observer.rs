@@ -26,38 +26,6 @@ fn experiment(trunk: f64, observer: f64) -> Scenario {
     Scenario::from_toml(&text, Path::new("observer.toml")).unwrap()
 }
 
-/// The ZMP rows take the stance ankle's moment about O as M_O(ω̇) = T_1(ω̇) + m_foot g x_foot:
-/// the observer's M_O0 − d̂_1 rests on it. The generated ground-reaction coefficients against
-/// the generated M and f, on random states of both models: the moment less the torque is the
-/// foot's weight moment, whatever the state and the accelerations.
-#[test]
-fn the_stance_ankles_moment_about_o_is_its_torque() {
-    let mut seed = 7u64;
-    let mut next = move || {
-        seed = seed
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-    };
-    for model in controller::models::ALL {
-        let p = model.parameters();
-        let weight = p.foot.mass * p.gravity * p.foot.com_x;
-        for _ in 0..200 {
-            let q: [f64; DOF] = core::array::from_fn(|_| 2.0 * next());
-            let w: [f64; DOF] = core::array::from_fn(|_| 5.0 * next());
-            let dw: [f64; DOF] = core::array::from_fn(|_| 50.0 * next());
-            let terms = model.tick_terms(&Trig::new(&q), &w);
-            let t1 = controller::inverse_dynamics(&terms.mass, &terms.forces, &dw)[0];
-            let moment = terms.zmp.moment_at(&dw);
-            assert!(
-                (moment - t1 - weight).abs() < 1e-9 * (1.0 + t1.abs()),
-                "{}: M_O {moment}, T_1 {t1}",
-                p.name
-            );
-        }
-    }
-}
-
 /// A biped standing up from the experiment's initial state with a trunk 30 % heavier than its
 /// model, simulated here tick by tick (the plant's own terms, the torques held over each 1 ms
 /// tick by semi-implicit Euler, its vertical reaction fed back as the sole sensor measures it):

@@ -18,8 +18,9 @@
 //!   filtered estimate lags by more). The corrected F_y0 + ΔF_y enters the ZMP rows, the floor's
 //!   F_y ≥ F_min and the friction cone.
 //!
-//! The stance ankle's moment about O is its torque T_1 (and the foot's weight): the corrected
-//! M_O0 − d̂_1 keeps the ZMP rows on the torque the ankle applies. A leg exchange relabels the
+//! The stance ankle's moment about O is its torque T_1 and the foot's weight (the welded foot's
+//! moment balance, checked against a body-by-body Newton–Euler in `tests/dynamics.rs`): the
+//! corrected M_O0 − d̂_1 keeps the ZMP rows on the torque the ankle applies. A leg exchange relabels the
 //! joints; d̂ is kept by position in the chain (stance ankle first), where the trunk's share
 //! is much the same in the mirrored pose, and the next rates are differenced from the
 //! exchange on (the landing's impact changes them at once).

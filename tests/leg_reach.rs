@@ -82,15 +82,5 @@ fn a_heavier_trunk_walks_with_the_stance_ankle_inside_its_range() {
 /// A reach outside (0.5, 1] (other than 0, the paper's rule) is refused naming the field.
 #[test]
 fn a_bad_leg_reach_is_refused_with_the_field() {
-    for value in ["0.3", "1.2", "-0.5", "nan"] {
-        let text =
-            simulation::PAPER.replacen("leg_reach = 0.96 ", &format!("leg_reach = {value} "), 1);
-        let e = Scenario::from_toml(&text, Path::new("bad.toml"))
-            .expect_err(value)
-            .to_string();
-        assert!(
-            e.contains("leg_reach") && e.contains("bad.toml"),
-            "{value}: {e}"
-        );
-    }
+    common::refused("leg_reach", "0.96", &["0.3", "1.2", "-0.5", "nan"]);
 }

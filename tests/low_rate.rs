@@ -55,15 +55,5 @@ fn a_floor_of_five_ticks_walks_the_experiment_at_150_hz() {
 /// A negative, non-finite or over-long floor is refused naming the field and the file.
 #[test]
 fn a_bad_floor_in_ticks_is_refused_with_the_field() {
-    for value in ["-1.0", "nan", "101.0"] {
-        let text =
-            simulation::PAPER.replacen("dt_min_ticks = 5 ", &format!("dt_min_ticks = {value} "), 1);
-        let e = Scenario::from_toml(&text, Path::new("bad.toml"))
-            .expect_err(value)
-            .to_string();
-        assert!(
-            e.contains("dt_min_ticks") && e.contains("bad.toml"),
-            "{value}: {e}"
-        );
-    }
+    common::refused("dt_min_ticks", "5", &["-1.0", "nan", "101.0"]);
 }

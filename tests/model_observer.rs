@@ -126,18 +126,5 @@ fn an_observer_without_its_sensor_or_with_a_bad_time_is_refused() {
         e.contains("model_observer") && e.contains("foot_force") && e.contains("nosensor.toml"),
         "{e}"
     );
-    for value in ["-0.1", "nan", "11.0", "inf"] {
-        let text = simulation::PAPER.replacen(
-            "model_observer = 0.2 ",
-            &format!("model_observer = {value} "),
-            1,
-        );
-        let e = Scenario::from_toml(&text, Path::new("bad.toml"))
-            .expect_err(value)
-            .to_string();
-        assert!(
-            e.contains("model_observer") && e.contains("bad.toml"),
-            "{value}: {e}"
-        );
-    }
+    common::refused("model_observer", "0.2", &["-0.1", "nan", "11.0", "inf"]);
 }

@@ -101,20 +101,7 @@ fn the_posture_horizon_leaves_the_papers_experiment_alone() {
 /// A horizon outside [0, 10] s is refused naming the field and the file.
 #[test]
 fn a_bad_posture_horizon_is_refused_with_the_field() {
-    for value in ["-1.0", "11.0", "nan"] {
-        let text = simulation::PAPER.replacen(
-            "posture_horizon = 1.0",
-            &format!("posture_horizon = {value}"),
-            1,
-        );
-        let e = Scenario::from_toml(&text, Path::new("bad.toml"))
-            .expect_err(value)
-            .to_string();
-        assert!(
-            e.contains("posture_horizon") && e.contains("bad.toml"),
-            "{value}: {e}"
-        );
-    }
+    common::refused("posture_horizon", "1.0", &["-1.0", "11.0", "nan"]);
 }
 
 /// 0.7 m steps at 1.2 m/s from standing: the reach rule lengthens the first steps to what the

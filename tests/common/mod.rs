@@ -275,3 +275,20 @@ pub fn pose_cm(position: &[f64; DOF]) -> Option<[f64; 2]> {
     let moment = |i: usize| bodies.iter().map(|b| b.0 * b.2[i]).sum::<f64>() / mass;
     Some([moment(0), moment(1)])
 }
+
+/// paper.toml with its line `field = default ` set to each of `values` is refused, the error
+/// naming the field and the file.
+pub fn refused(field: &str, default: &str, values: &[&str]) {
+    let line = format!("{field} = {default} ");
+    assert!(
+        simulation::PAPER.contains(&line),
+        "{line:?} not in paper.toml"
+    );
+    for value in values {
+        let text = simulation::PAPER.replacen(&line, &format!("{field} = {value} "), 1);
+        let e = simulation::Scenario::from_toml(&text, std::path::Path::new("bad.toml"))
+            .expect_err(value)
+            .to_string();
+        assert!(e.contains(field) && e.contains("bad.toml"), "{value}: {e}");
+    }
+}

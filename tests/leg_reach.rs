@@ -1,8 +1,6 @@
 //! The leg reach (`leg_reach` in a scenario, controller::leg_reach_height): the pelvis end
 //! height held to what leaves both legs bent at the leg exchange — judged on the plant.
 
-use std::path::Path;
-
 use simulation::{Outcome, Record, Scenario};
 
 mod common;
@@ -10,14 +8,10 @@ use common::run;
 
 /// paper.toml with `leg_reach` and the plant's trunk mass factor set.
 fn experiment(reach: f64, trunk: f64) -> Scenario {
-    let text = simulation::PAPER;
-    for key in ["leg_reach = 0.96 ", "trunk_mass = 1.0 "] {
-        assert!(text.contains(key), "{key:?} not in paper.toml");
-    }
-    let text = text
-        .replacen("leg_reach = 0.96 ", &format!("leg_reach = {reach} "), 1)
-        .replacen("trunk_mass = 1.0 ", &format!("trunk_mass = {trunk} "), 1);
-    Scenario::from_toml(&text, Path::new("leg_reach.toml")).unwrap()
+    common::paper_with(
+        &[("leg_reach", reach), ("trunk_mass", trunk)],
+        "leg_reach.toml",
+    )
 }
 
 /// A trunk 20 % lighter than the controller's model: with the paper's pelvis height the

@@ -1,8 +1,6 @@
 //! Eq. (5)'s floor in controller ticks (`dt_min_ticks` in a scenario): at low controller rates
 //! the floored law is held for a tick — judged on the plant.
 
-use std::path::Path;
-
 use simulation::{Outcome, Scenario};
 
 mod common;
@@ -11,29 +9,15 @@ use common::run;
 /// paper.toml at `rate` Hz (substeps keeping the integrator step ≤ 2 ms, the barrier at half
 /// the rate, as `biped sweep --x rate=…` sets them) with `dt_min_ticks` set.
 fn at(rate: f64, ticks: f64) -> Scenario {
-    let text = simulation::PAPER;
-    for key in [
-        "rate = 1000.0 ",
-        "substeps = 1 ",
-        "barrier_rate = 200.0 ",
-        "dt_min_ticks = 5 ",
-    ] {
-        assert!(text.contains(key), "{key:?} not in paper.toml");
-    }
-    let text = text
-        .replacen("rate = 1000.0 ", &format!("rate = {rate} "), 1)
-        .replacen(
-            "substeps = 1 ",
-            &format!("substeps = {} ", (500.0 / rate).ceil()),
-            1,
-        )
-        .replacen(
-            "barrier_rate = 200.0 ",
-            &format!("barrier_rate = {} ", 0.5 * rate),
-            1,
-        )
-        .replacen("dt_min_ticks = 5 ", &format!("dt_min_ticks = {ticks} "), 1);
-    Scenario::from_toml(&text, Path::new("low_rate.toml")).unwrap()
+    common::paper_with(
+        &[
+            ("rate", rate),
+            ("substeps", (500.0 / rate).ceil()),
+            ("barrier_rate", 0.5 * rate),
+            ("dt_min_ticks", ticks),
+        ],
+        "low_rate.toml",
+    )
 }
 
 /// At 150 Hz the paper's floor (Δt_min = 0.01 s, 1.5 ticks: a PD of natural frequency

@@ -12,18 +12,10 @@ use common::run;
 
 /// paper.toml with the plant's trunk mass factor and the observer's time constant set.
 fn experiment(trunk: f64, observer: f64) -> Scenario {
-    let text = simulation::PAPER;
-    for key in ["trunk_mass = 1.0 ", "model_observer = 0.2 "] {
-        assert!(text.contains(key), "{key:?} not in paper.toml");
-    }
-    let text = text
-        .replacen("trunk_mass = 1.0 ", &format!("trunk_mass = {trunk} "), 1)
-        .replacen(
-            "model_observer = 0.2 ",
-            &format!("model_observer = {observer} "),
-            1,
-        );
-    Scenario::from_toml(&text, Path::new("observer.toml")).unwrap()
+    common::paper_with(
+        &[("trunk_mass", trunk), ("model_observer", observer)],
+        "observer.toml",
+    )
 }
 
 /// A biped standing up from the experiment's initial state with a trunk 30 % heavier than its

@@ -292,3 +292,22 @@ pub fn refused(field: &str, default: &str, values: &[&str]) {
         assert!(e.contains(field) && e.contains("bad.toml"), "{value}: {e}");
     }
 }
+
+/// paper.toml with each `(field, value)` written over its line `field = …` (the first one),
+/// parsed as `file`; a field paper.toml does not have fails the test.
+pub fn paper_with(fields: &[(&str, f64)], file: &str) -> simulation::Scenario {
+    let mut text = simulation::PAPER.to_string();
+    for (field, value) in fields {
+        let start = text
+            .find(&format!("\n{field} = "))
+            .unwrap_or_else(|| panic!("{field} not in paper.toml"))
+            + 1;
+        let value_start = start + field.len() + 3;
+        let end = value_start
+            + text[value_start..]
+                .find(' ')
+                .expect("a comment after the value");
+        text.replace_range(value_start..end, &value.to_string());
+    }
+    simulation::Scenario::from_toml(&text, std::path::Path::new(file)).unwrap()
+}

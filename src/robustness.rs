@@ -159,7 +159,8 @@ pub fn run(args: &RobustnessArgs) -> Result<(), CliError> {
     let rates: Vec<(f64, bool)> = [1000.0, 500.0, 250.0, 200.0, 100.0, 50.0]
         .par_iter()
         .map(|&rate| {
-            // substeps and barrier rate as validation asks, as `biped sweep --x rate=…` does
+            // substeps (and a continuous barrier's rate) as validation asks, as `biped sweep --x
+            // rate=…` does
             let s = derived(&text, &file, |doc| {
                 crate::sweep::Axis::Rate.apply(doc, rate, args.push_at)
             });

@@ -4,8 +4,8 @@
 
 use simulation::{Fall, Outcome, Recorded, Scenario, simulate};
 
-/// paper.toml at 250 Hz (two plant steps a tick, the barrier at half the rate, as validation
-/// asks), with or without the guard.
+/// paper.toml at 250 Hz (two plant steps a tick, the continuous barrier at half the rate),
+/// with or without the guard.
 fn at_250_hz(guard: bool) -> Scenario {
     for key in [
         "rate = 1000.0 ",
@@ -14,12 +14,15 @@ fn at_250_hz(guard: bool) -> Scenario {
         "zmp_drift_guard = false ",
         "leg_reach = 0.96 ",
         "dt_min_ticks = 5 ",
+        "sampled_barriers = true ",
     ] {
         assert!(simulation::PAPER.contains(key), "{key}");
     }
-    // the paper's pelvis height and floor: with the leg reach the walk completes at 250 Hz
-    // unguarded; with the floor in ticks (20 ms here) the guarded walk tips at 6.04 s
+    // the paper's pelvis height and floor and the continuous barrier: with the leg reach the
+    // walk completes at 250 Hz unguarded; with the floor in ticks (20 ms here) the guarded walk
+    // tips at 6.04 s; with the sampled barrier gains both tip at 7.0 s
     let text = simulation::PAPER
+        .replace("sampled_barriers = true ", "sampled_barriers = false ")
         .replace("leg_reach = 0.96 ", "leg_reach = 0.0 ")
         .replace("dt_min_ticks = 5 ", "dt_min_ticks = 0 ")
         .replace("rate = 1000.0 ", "rate = 250.0 ")

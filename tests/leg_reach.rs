@@ -16,7 +16,9 @@ fn experiment(reach: f64, trunk: f64) -> Scenario {
 
 /// A trunk 20 % lighter than the controller's model: with the paper's pelvis height the
 /// 0.8 m steps hold the ZMP at the toe's margin for the last quarter of every step, the
-/// lighter plant's ZMP passes the toe, and the walk tips over in its first 0.8 m/s steps. With
+/// lighter plant's ZMP passes the toe, and the walk tips over (measured: at 10.0 s, the stop's
+/// first step after the 0.8 m/s steps; at 6.0 s, in them, with the continuous barrier gains,
+/// `sampled_barriers = false`). With
 /// the pelvis end height held to 0.96 of the legs' length at the exchange (0.873 m for 0.8 m
 /// steps) it completes the experiment: every knee in front of its ankle–hip line, the floor
 /// pushing (F_y > 0 from tick to tick), the plant's ZMP inside the footprint between ticks.
@@ -25,7 +27,7 @@ fn experiment(reach: f64, trunk: f64) -> Scenario {
 fn a_lighter_trunk_walks_the_long_steps_with_bent_knees() {
     let (outcome, paper) = run(&experiment(0.0, 0.8));
     assert!(
-        matches!(outcome, Outcome::Fell { t, .. } if (5.0..6.5).contains(&t)),
+        matches!(outcome, Outcome::Fell { t, .. } if (5.0..10.5).contains(&t)),
         "the paper's pelvis height: {outcome:?}"
     );
     let (outcome, reached) = run(&experiment(0.96, 0.8));

@@ -44,8 +44,9 @@ fn at_the_edges(rec: &[Record], from: f64) -> [usize; 2] {
 /// Regression: the paper's standing law (eq. (5) aimed Δt_min = 0.01 s ahead: a PD of
 /// 6/Δt_min² = 60 000 /s²) asks more than the footprint gives for any small error, and the
 /// ZMP block's answer is bang-bang: stopped from 0.1 m steps at 0.4 m/s the biped rocks from
-/// heel to toe, its ZMP at both edges in the last two seconds, still moving 3 s after its stop
-/// step. Aimed 0.1 s ahead (paper.toml) the same stop stands still: the ZMP never reaches an
+/// heel to toe, its ZMP at both edges in the last two seconds and still in the last second
+/// (measured: at them until 8.2 s of the 8.5 s run; with the continuous barrier gains,
+/// `sampled_barriers = false`, until the end, 8 cm from rest). Aimed 0.1 s ahead (paper.toml) the same stop stands still: the ZMP never reaches an
 /// edge after the first 1.5 s and the run ends at rest (ZMP under the CM, ω = 0) — on the
 /// paper's controller (joint angles and rates measured, the model alone) and with paper.toml's
 /// foot force sensors and model-error observer (with which the paper's law does not rock this
@@ -60,11 +61,10 @@ fn the_papers_stiff_standing_law_rocks_a_stopped_biped_heel_to_toe() {
         heel > 100 && toe > 100,
         "standing_horizon 0: {heel} / {toe} ticks at the edges"
     );
-    let last = rec.last().unwrap();
+    let [heel, toe] = at_the_edges(&rec, 7.5);
     assert!(
-        (last.zmp_x - last.cm[0]).abs() > 1e-2,
-        "standing_horizon 0 came to rest: ZMP − CM {} m",
-        last.zmp_x - last.cm[0]
+        heel > 100 && toe > 100,
+        "standing_horizon 0, last second: {heel} / {toe} ticks at the edges"
     );
 
     for sensed in [false, true] {

@@ -232,7 +232,7 @@ fn projection_keeps_the_zmp_inside_where_the_free_gait_leaves_it() {
 /// The paper's own configuration: the perpendicular projection (Fig. 3's point B, no limits),
 /// the legs exchanged at the planned end of the step (no landing rule) and no swing-foot apex.
 /// It walks the experiment with the ZMP inside the footprint between ticks too; its
-/// touch-downs are faster than with the constraint block and landing rule: measured 0.049 m/s
+/// touch-downs are faster than with the constraint block and landing rule: measured 0.041 m/s
 /// at most (README), asserted between 0.02 and 0.06 m/s. Its knees pass straight (measured on
 /// the bodies), which the constraint block prevents.
 #[test]
@@ -243,7 +243,7 @@ fn the_papers_configuration_walks_and_lands_faster() {
                 "projection = \"constrained\"",
                 "projection = \"perpendicular\"",
             ),
-            ("touch_down_max_delay = 0.05", "touch_down_max_delay = 0.0"),
+            ("touch_down_max_delay = 0.01", "touch_down_max_delay = 0.0"),
             ("swing_height = 0.02", "swing_height = 0.0"),
         ],
         "paper-configuration.toml",

@@ -44,7 +44,8 @@ pub use run::{
     SensorSettings, TouchDownEvent, initial_state, measured, simulate,
 };
 pub use scenario::{
-    ContactPlant, MAX_INTEGRATOR_STEPS, Overrides, PAPER, Phase, PlantType, Scenario, TouchDownRule,
+    AIRBORNE_WAIT, ContactPlant, MAX_INTEGRATOR_STEPS, Overrides, PAPER, Phase, PlantType,
+    Scenario, TouchDownRule,
 };
 pub use summary::{
     DEVIATION, FallSummary, FeetSummary, Last, LimitSummary, LimitTicks, MAX_DEVIATIONS,

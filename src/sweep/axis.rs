@@ -10,7 +10,8 @@ pub enum Axis {
     Step,
     /// Speed of the walking phase, m/s.
     Speed,
-    /// Controller rate, Hz (the plant's substeps keep h ≤ 2 ms, the barrier rate ≤ rate / 2).
+    /// Controller rate, Hz (the plant's substeps keep h ≤ 2 ms; continuous barriers, with
+    /// `sampled_barriers = false`, λ ≤ rate / 2).
     Rate,
     /// Impulse of a 0.1 s push at the trunk's centre of mass, N s (+: forwards).
     Push,
@@ -87,10 +88,12 @@ impl Axis {
                 if value > 0.0 && value.is_finite() {
                     doc.insert("substeps".into(), ((500.0 / value).ceil() as i64).into());
                 }
-                let constraints = doc
-                    .entry("constraints")
-                    .or_insert_with(|| toml::Value::Table(toml::Table::new()));
-                if let Some(t) = constraints.as_table_mut() {
+                // continuous barriers (sampled_barriers = false) need λ ≤ rate / 2
+                if let Some(t) = doc
+                    .get_mut("constraints")
+                    .and_then(toml::Value::as_table_mut)
+                    && t.get("sampled_barriers").and_then(toml::Value::as_bool) == Some(false)
+                {
                     let barrier = t
                         .get("barrier_rate")
                         .and_then(toml::Value::as_float)

@@ -296,6 +296,13 @@ pub fn refused(field: &str, default: &str, values: &[&str]) {
 /// paper.toml with each `(field, value)` written over its line `field = …` (the first one),
 /// parsed as `file`; a field paper.toml does not have fails the test.
 pub fn paper_with(fields: &[(&str, f64)], file: &str) -> simulation::Scenario {
+    let fields: Vec<(&str, String)> = fields.iter().map(|(f, v)| (*f, v.to_string())).collect();
+    let fields: Vec<(&str, &str)> = fields.iter().map(|(f, v)| (*f, v.as_str())).collect();
+    paper_set(&fields, file)
+}
+
+/// [`paper_with`] for values written as TOML text (`"false"`, `"\"joint\""`).
+pub fn paper_set(fields: &[(&str, &str)], file: &str) -> simulation::Scenario {
     let mut text = simulation::PAPER.to_string();
     for (field, value) in fields {
         let start = text
@@ -307,7 +314,7 @@ pub fn paper_with(fields: &[(&str, f64)], file: &str) -> simulation::Scenario {
             + text[value_start..]
                 .find(' ')
                 .expect("a comment after the value");
-        text.replace_range(value_start..end, &value.to_string());
+        text.replace_range(value_start..end, value);
     }
     simulation::Scenario::from_toml(&text, std::path::Path::new(file)).unwrap()
 }

@@ -21,7 +21,10 @@
 //! - 17 + 2k, 18 + 2k — joint-angle limits of joint k as second-order barriers on the anatomical
 //!   angle a = s_k q_k ([`JointLimits::ANATOMICAL_SIGN`]): ä ≥ −2λ ȧ − λ² (a − a_min) and
 //!   ä ≤ −2λ ȧ + λ² (a_max − a). Under them a − a_min decays no faster than a critically
-//!   damped spring of rate λ, so a joint starting inside its range does not cross its limit;
+//!   damped spring of rate λ, so a joint starting inside its range does not cross its limit
+//!   (the gains 2λ and λ² are those of continuous time; with [`ConstraintConfig::barrier_hold`]
+//!   the gains of [`BarrierGains::sampled`], whose double pole an answer held over a tick
+//!   keeps);
 //! - 29, 30 — the swing foot's heel and toe stay above the floor, the same barrier on their
 //!   heights h: ḧ ≥ −2λ ḣ − λ² h (h and its derivatives from the task coordinates, the swing
 //!   ankle and foot angle: h = y_a + x_p sin θ6, ḧ = ÿ_a + x_p (cos θ6 θ̈6 − sin θ6 θ̇6²)).
@@ -36,6 +39,7 @@
 //! actuator saturates whatever is asked. If even the contact rows cannot hold, ω̇ is left as
 //! the paper's perpendicular projection would leave it and `infeasible` is set. Never NaN.
 
+use crate::blocks::barrier::BarrierGains;
 use crate::blocks::forward_kinematics::TASK_COLUMNS;
 use crate::blocks::inverse_kinematics::TaskJacobianInverse;
 use crate::model::{DOF, JointLimits, ModelParameters, TickTerms, dot};
@@ -102,8 +106,14 @@ pub struct ConstraintConfig {
     pub min_vertical: f64,
     /// Foot–floor friction coefficient μ (≥ 0; `f64::INFINITY` drops the friction rows).
     pub friction: f64,
-    /// Barrier rate λ of the joint-angle rows, 1/s.
+    /// Barrier rate λ of the joint-angle and swing-sole rows, 1/s.
     pub barrier_rate: f64,
+    /// The time T a tick's answer is held (the controller period), s: > 0 gives the barriers
+    /// the gains whose closed loop, sampled with the acceleration held over T, has the double
+    /// pole max(0, 1 − λT) ([`BarrierGains::sampled`]: k_p = λ², k_v = 2λ − λ²T/2 up to
+    /// λT = 1, dead-beat beyond); 0 the continuous gains 2λ and λ², which held over T are
+    /// unstable from λT = 1 on.
+    pub barrier_hold: f64,
     /// The joint-angle rows keep this much inside the model's ranges, rad (the drift while a
     /// torque is held between ticks).
     pub angle_margin: f64,
@@ -118,15 +128,19 @@ pub struct ConstraintConfig {
 }
 
 impl Default for ConstraintConfig {
-    /// F_y ≥ 0.1 m g, μ = 0.6, λ = 200 /s (the barriers act within about |ȧ|/λ of a limit;
-    /// keep λ Δt ≤ 0.5 for a controller period Δt), 0.01 rad inside the ranges, all rows on;
+    /// F_y ≥ 0.2 m g (the ZMP of a held answer moves by x ΔF_y/F_y between ticks: at 0.1 m g
+    /// a 2 % change of F_y over one 1 ms tick took it 4.5 mm from the toe margin past the toe),
+    /// μ = 0.6, λ = 200 /s (the barriers act within about |ȧ|/λ of a limit),
+    /// continuous barrier gains (`barrier_hold` 0: set it to the controller period, or keep
+    /// λ Δt ≤ 0.5 for a controller period Δt), 0.01 rad inside the ranges, all rows on;
     /// W in task space with weights 1 (pelvis x, y), 1 (trunk), 10 (swing ankle x, y),
     /// 10 (swing foot): the balancing change taken from the pelvis and trunk first.
     fn default() -> Self {
         ConstraintConfig {
-            min_vertical: 0.1,
+            min_vertical: 0.2,
             friction: 0.6,
             barrier_rate: 200.0,
+            barrier_hold: 0.0,
             angle_margin: 0.01,
             torques: true,
             joint_angles: true,
@@ -245,8 +259,10 @@ pub struct ConstraintSet {
     torque: [[f64; 2]; DOF],
     /// Anatomical ranges with the margin taken off, [a_min, a_max] per joint, rad.
     range: [[f64; 2]; DOF],
+    /// The barriers' gains (of `barrier_rate` and `barrier_hold`).
+    barrier: BarrierGains,
     /// The barrier terms of the joint-angle rows in the joint angles q (the anatomical sign
-    /// folded in): λ² q_min,k and λ² q_max,k, rad/s².
+    /// folded in): k_p q_min,k and k_p q_max,k, rad/s².
     joint_bounds: [[f64; 2]; DOF],
     /// The swing sole's heel and toe in the foot frame, m.
     sole: [f64; 2],
@@ -258,7 +274,8 @@ impl ConstraintSet {
     /// The rows of `config` for the model of `model`.
     pub fn new(config: &ConstraintConfig, model: &ModelParameters) -> ConstraintSet {
         let limits = &model.limits;
-        let lambda2 = config.barrier_rate * config.barrier_rate;
+        let barrier = BarrierGains::new(config.barrier_rate, config.barrier_hold);
+        let k_p = barrier.stiffness;
         let range: [[f64; 2]; DOF] = core::array::from_fn(|k| {
             let [lo, hi] = limits.joint(k).angle;
             [lo + config.angle_margin, hi - config.angle_margin]
@@ -271,13 +288,14 @@ impl ConstraintSet {
                 [-t_max, t_max]
             }),
             range,
+            barrier,
             joint_bounds: core::array::from_fn(|k| {
                 let [lo, hi] = range[k];
                 // a = s q: a ≥ a_min is q ≥ a_min for s = 1 and q ≤ −a_min for s = −1
                 if JointLimits::anatomical_sign(k) > 0.0 {
-                    [lambda2 * lo, lambda2 * hi]
+                    [k_p * lo, k_p * hi]
                 } else {
-                    [-lambda2 * hi, -lambda2 * lo]
+                    [-k_p * hi, -k_p * lo]
                 }
             }),
             sole: [model.footprint_min, model.footprint_max],
@@ -473,16 +491,16 @@ impl<'i, 'a> TickRows<'i, 'a> {
                 f(6 + 2 * k, hi - t);
             }
         }
-        let lambda = config.barrier_rate;
+        let gains = set.barrier;
         if !has(RowClass::Kinematics) {
             return;
         }
         if config.joint_angles {
-            let (rate2, lambda2) = (2.0 * lambda, lambda * lambda);
+            let (k_v, k_p) = (gains.rate, gains.stiffness);
             for k in 0..DOF {
                 // q̈ + 2λ q̇ + λ² q ≥ λ² q_min and ≤ λ² q_max; the anatomical lower bound is
                 // q's lower bound where s = 1, its upper where s = −1
-                let b = dw[k] + (rate2 * inputs.w[k] + lambda2 * inputs.q[k]);
+                let b = dw[k] + (k_v * inputs.w[k] + k_p * inputs.q[k]);
                 let [lo, hi] = set.joint_bounds[k];
                 let (above, below) = (b - lo, hi - b);
                 if JointLimits::anatomical_sign(k) > 0.0 {
@@ -496,7 +514,7 @@ impl<'i, 'a> TickRows<'i, 'a> {
         }
         if config.floor_clearance {
             // ḧ + 2λ ḣ + λ² h is affine in the sole point x: heel and toe from one pair
-            let [at_ankle, per_metre] = SoleKinematics::new(inputs, self.foot, dw).slack(lambda);
+            let [at_ankle, per_metre] = SoleKinematics::new(inputs, self.foot, dw).slack(gains);
             f(29, at_ankle + set.sole[0] * per_metre);
             f(30, at_ankle + set.sole[1] * per_metre);
         }
@@ -536,7 +554,7 @@ impl<'i, 'a> TickRows<'i, 'a> {
             core::array::from_fn(|k| a * u[k] + b * v[k])
         };
         let (x_min, x_max) = (inputs.footprint[0], inputs.footprint[1]);
-        let lambda = config.barrier_rate;
+        let gains = set.barrier;
         match i {
             // 0, 1: x_min F_y ≤ M_O ≤ x_max F_y
             0 => (
@@ -579,10 +597,10 @@ impl<'i, 'a> TickRows<'i, 'a> {
                 let mut e = [0.0; DOF];
                 if (i - 17).is_multiple_of(2) {
                     e[k] = s; // ä = s ω̇_k
-                    (e, -2.0 * lambda * rate - lambda * lambda * (a - lo))
+                    (e, -gains.rate * rate - gains.stiffness * (a - lo))
                 } else {
                     e[k] = -s;
-                    (e, 2.0 * lambda * rate - lambda * lambda * (hi - a))
+                    (e, gains.rate * rate - gains.stiffness * (hi - a))
                 }
             }
             // 29, 30: heel and toe heights h ≥ 0
@@ -591,10 +609,10 @@ impl<'i, 'a> TickRows<'i, 'a> {
         }
     }
 
-    /// The barrier row ḧ ≥ −2λ ḣ − λ² h of the swing-foot sole point at `x` (foot frame, m).
+    /// The barrier row ḧ ≥ −k_v ḣ − k_p h of the swing-foot sole point at `x` (foot frame, m).
     fn sole_row(&self, x: f64) -> ([f64; DOF], f64) {
         let inputs = self.inputs;
-        let lambda = self.set.config.barrier_rate;
+        let gains = self.set.barrier;
         let (p, v) = (&inputs.task.position, &inputs.task.velocity);
         let (s, c) = self.foot;
         let h = p[4] + x * s;
@@ -604,7 +622,7 @@ impl<'i, 'a> TickRows<'i, 'a> {
         let row = core::array::from_fn(|k| j[4][k] + x * c * j[5][k]);
         let offset =
             inputs.terms.task_bias[4] + x * c * inputs.terms.task_bias[5] - x * s * v[5] * v[5];
-        (row, -2.0 * lambda * h_rate - lambda * lambda * h - offset)
+        (row, -gains.rate * h_rate - gains.stiffness * h - offset)
     }
 }
 
@@ -634,16 +652,16 @@ impl SoleKinematics {
         }
     }
 
-    /// ḧ + 2λ ḣ + λ² h of the sole point at x (foot frame, m) as [its value at the ankle, its
+    /// ḧ + k_v ḣ + k_p h of the sole point at x (foot frame, m) as [its value at the ankle, its
     /// change per metre of x]: h = y_a + x sin θ6, ḣ = ẏ_a + x cos θ6 θ̇6,
     /// ḧ = ÿ_a + x (cos θ6 θ̈6 − sin θ6 θ̇6²).
     #[inline(always)]
-    fn slack(&self, lambda: f64) -> [f64; 2] {
+    fn slack(&self, gains: BarrierGains) -> [f64; 2] {
         let (y, a) = (&self.y, &self.angle);
-        let at_ankle = y[2] + 2.0 * lambda * y[1] + lambda * lambda * y[0];
-        let per_metre = (self.cos * a[1] - self.sin * a[0] * a[0])
-            + 2.0 * lambda * (self.cos * a[0])
-            + lambda * lambda * self.sin;
+        let (k_v, k_p) = (gains.rate, gains.stiffness);
+        let at_ankle = y[2] + k_v * y[1] + k_p * y[0];
+        let per_metre =
+            (self.cos * a[1] - self.sin * a[0] * a[0]) + k_v * (self.cos * a[0]) + k_p * self.sin;
         [at_ankle, per_metre]
     }
 }

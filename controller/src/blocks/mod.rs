@@ -8,6 +8,7 @@
 //! Between ticks [`capture_step`] may move the step's targets (an addition to sec. 5), as
 //! [`task_change`] chooses the next step's task parameters.
 
+pub(crate) mod barrier;
 pub(crate) mod capture_step;
 pub(crate) mod constraints;
 pub(crate) mod ctrl;

@@ -24,7 +24,7 @@ use controller::{BipedModel, Controller, DOF, TaskSample, Tick, TickTerms, Trig,
 use crate::robot::ldlt::Ldlt;
 use crate::robot::plant::{JointState, StanceReaction, rkn_step, rkn_step_from, stance_moment};
 use crate::robot::touch_down::{TouchDown, touch_down};
-use crate::scenario::{PlantType, Scenario, TouchDownRule};
+use crate::scenario::{AIRBORNE_WAIT, PlantType, Scenario, TouchDownRule};
 
 /// A touch-down, with its time and step.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -229,7 +229,7 @@ impl<'s> Simulation<'s> {
                     && landing(
                         self.scenario.plant,
                         &self.state,
-                        t - self.controller.plan().end,
+                        (t, self.controller.plan().end, 1.0 / self.scenario.rate),
                         &self.scenario.touch_down,
                     )
             }
@@ -616,20 +616,25 @@ fn swing_sole(model: &(impl BipedModel + ?Sized), trig: &Trig) -> f64 {
     points[5][1].min(points[6][1])
 }
 
-/// Whether the swing foot lands now, `late` s after the planned end of its step (see
-/// [`TouchDownRule`]).
+/// Whether the due swing foot lands now, at the tick `t` of a step planned to end at `end`, the
+/// next tick `period` s away (see [`TouchDownRule`]): on the floor, if slow or if the next tick
+/// would be later than the rule allows.
 fn landing(
     model: &(impl BipedModel + ?Sized),
     state: &JointState,
-    late: f64,
+    (t, end, period): (f64, f64, f64),
     rule: &TouchDownRule,
 ) -> bool {
-    if late >= rule.max_delay {
-        return true;
-    }
-    let j = model.task_jacobian(&Trig::new(&state.q));
+    let trig = Trig::new(&state.q);
+    let j = model.task_jacobian(&trig);
     let vx = dot(&j[3], &state.w);
     let vy = dot(&j[4], &state.w);
+    if swing_sole(model, &trig) > rule.height {
+        return t - end + period > rule.max_delay + AIRBORNE_WAIT;
+    }
+    if t - end + period > rule.max_delay {
+        return true;
+    }
     vx.hypot(vy) < rule.speed
 }
 

@@ -76,18 +76,28 @@ pub struct Phase {
 }
 
 /// When the legs are exchanged. The paper exchanges them at the planned end of the step; a real
-/// foot lands when it reaches the floor at rest. A step therefore ends at its planned end time
-/// if the swing ankle is slower than `speed` then, or as soon as it is, but no later than
-/// `max_delay` after the planned end (meanwhile eq. (5), floored at Δt_min, holds every task
-/// coordinate on its end state, extrapolated along its end velocity). `max_delay = 0` is the
-/// paper's rule.
+/// foot lands when it reaches the floor at rest. A step therefore ends once the swing foot's
+/// lowest sole point is within `height` of the floor, at its planned end time if the swing
+/// ankle is slower than `speed` then, or as soon as it is, but no later than `max_delay` after
+/// the planned end: at the last controller tick not later than that (meanwhile eq. (5),
+/// floored at Δt_min, holds every task coordinate on its end state, extrapolated along its
+/// end velocity, and the pelvis runs on). A foot still above the floor then lands when it
+/// reaches it, at most [`AIRBORNE_WAIT`] later (then wherever it is: the touch-down's sole
+/// height is recorded). `max_delay = 0`, or one shorter than a tick, is the paper's rule for
+/// a foot on the floor: the first tick at or after the planned end.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TouchDownRule {
     /// Largest swing-ankle speed at which the foot lands, m/s.
     pub speed: f64,
-    /// Longest extension of a step past its planned end, s.
+    /// Longest extension of a step past its planned end, s (the foot lands at the last tick
+    /// not later).
     pub max_delay: f64,
+    /// Highest the swing foot's lowest sole point may be above the floor to land, m.
+    pub height: f64,
 }
+
+/// How long past `max_delay` a swing foot still above the floor may take to reach it, s.
+pub const AIRBORNE_WAIT: f64 = 0.1;
 
 /// The simulated robot's body–floor interface.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -18,6 +18,10 @@ use crate::robot::contact::{ContactModel, FrictionLaw};
 use crate::robot::perturbed::{BodyFactors, MAX_PERTURBED_MODELS, MassError, PerturbedModel};
 use crate::run::{MAX_DELAY, Push, PushPoint, SensorSettings};
 
+/// The stiffest barrier rate a scenario may ask for, 1/s (sampled barriers tend to the
+/// dead-beat gains 1/T², 3/(2T) as λT grows; 1e4 /s is within 1e-4 of them at 1 kHz).
+const MAX_BARRIER_RATE: f64 = 1e4;
+
 /// The most integrator steps (duration × rate × substeps) one run may take: about a minute of
 /// computation on this project's machine (see README), and a bound on any input.
 pub const MAX_INTEGRATOR_STEPS: f64 = 2e8;
@@ -247,16 +251,25 @@ impl Check<'_> {
     }
 
     /// The `[constraints]` section; every field optional, defaults of [`ConstraintConfig`]
-    /// (the barrier rate 200 /s, lowered to half the controller rate below 400 Hz: a barrier
-    /// stiffer than 0.5 per tick overshoots between ticks).
+    /// (the barrier rate 200 /s; the barriers sampled at the controller rate, T = 1 / rate,
+    /// unless `sampled_barriers = false`, which keeps the continuous gains and then lowers the
+    /// rate to half the controller rate below 400 Hz: held over a tick they are unstable beyond
+    /// λT = 1).
     fn constraints(
         &self,
         raw: Option<&ConstraintsFile>,
         rate: f64,
     ) -> Result<ConstraintConfig, ScenarioError> {
+        let sampled = raw.and_then(|r| r.sampled_barriers).unwrap_or(true);
+        let default = ConstraintConfig::default();
         let d = ConstraintConfig {
-            barrier_rate: ConstraintConfig::default().barrier_rate.min(0.5 * rate),
-            ..ConstraintConfig::default()
+            barrier_hold: if sampled { 1.0 / rate } else { 0.0 },
+            barrier_rate: if sampled {
+                default.barrier_rate
+            } else {
+                default.barrier_rate.min(0.5 * rate)
+            },
+            ..default
         };
         let Some(raw) = raw else { return Ok(d) };
         let friction = match raw.friction {
@@ -276,17 +289,28 @@ impl Check<'_> {
             1.0,
             "must be a fraction of the weight m g between 0 and 1",
         )?;
-        let barrier_rate = self.number(
-            "constraints.barrier_rate",
-            raw.barrier_rate.unwrap_or(d.barrier_rate),
-            0.1,
-            0.5 * rate,
-            &format!(
-                "must be a rate in 1/s between 0.1 and half the controller rate ({} /s at \
-                 {rate} Hz): a stiffer barrier overshoots between ticks",
-                0.5 * rate
-            ),
-        )?;
+        let barrier_rate = if sampled {
+            self.number(
+                "constraints.barrier_rate",
+                raw.barrier_rate.unwrap_or(d.barrier_rate),
+                0.1,
+                MAX_BARRIER_RATE,
+                &format!("must be a rate in 1/s between 0.1 and {MAX_BARRIER_RATE}"),
+            )?
+        } else {
+            self.number(
+                "constraints.barrier_rate",
+                raw.barrier_rate.unwrap_or(d.barrier_rate),
+                0.1,
+                0.5 * rate,
+                &format!(
+                    "must be a rate in 1/s between 0.1 and half the controller rate ({} /s at \
+                     {rate} Hz) with sampled_barriers = false: the continuous barrier held over \
+                     a tick is unstable from the controller rate on",
+                    0.5 * rate
+                ),
+            )?
+        };
         let angle_margin = self.number(
             "constraints.angle_margin",
             raw.angle_margin.unwrap_or(d.angle_margin),
@@ -328,6 +352,7 @@ impl Check<'_> {
             friction,
             min_vertical,
             barrier_rate,
+            barrier_hold: d.barrier_hold,
             angle_margin,
             torques: raw.torques.unwrap_or(d.torques),
             joint_angles: raw.joint_angles.unwrap_or(d.joint_angles),
@@ -452,6 +477,13 @@ impl Check<'_> {
                 0.0,
                 0.5,
                 "must be a time in s between 0 (the paper's rule) and 0.5",
+            )?,
+            height: self.number(
+                "touch_down_height",
+                raw.touch_down_height.unwrap_or(0.001),
+                0.0,
+                0.1,
+                "must be a height in m between 0 and 0.1",
             )?,
         })
     }

@@ -109,10 +109,10 @@ pub struct ConstraintConfig {
     /// Barrier rate λ of the joint-angle and swing-sole rows, 1/s.
     pub barrier_rate: f64,
     /// The time T a tick's answer is held (the controller period), s: > 0 gives the barriers
-    /// the gains whose closed loop, sampled with the acceleration held over T, has the double
-    /// pole max(0, 1 − λT) ([`BarrierGains::sampled`]: k_p = λ², k_v = 2λ − λ²T/2 up to
-    /// λT = 1, dead-beat beyond); 0 the continuous gains 2λ and λ², which held over T are
-    /// unstable from λT = 1 on.
+    /// the gains whose closed loop, sampled with the acceleration held over T, has the
+    /// continuous barrier's double pole sampled, e^(−λT) ([`BarrierGains::sampled`]: 0.82 λ²
+    /// and 0.87 · 2λ at λT = 0.2, dead-beat as λT grows); 0 the continuous gains 2λ and λ²,
+    /// which held over T are unstable from λT = 1 on.
     pub barrier_hold: f64,
     /// The joint-angle rows keep this much inside the model's ranges, rad (the drift while a
     /// torque is held between ticks).
@@ -498,7 +498,7 @@ impl<'i, 'a> TickRows<'i, 'a> {
         if config.joint_angles {
             let (k_v, k_p) = (gains.rate, gains.stiffness);
             for k in 0..DOF {
-                // q̈ + 2λ q̇ + λ² q ≥ λ² q_min and ≤ λ² q_max; the anatomical lower bound is
+                // q̈ + k_v q̇ + k_p q ≥ k_p q_min and ≤ k_p q_max; the anatomical lower bound is
                 // q's lower bound where s = 1, its upper where s = −1
                 let b = dw[k] + (k_v * inputs.w[k] + k_p * inputs.q[k]);
                 let [lo, hi] = set.joint_bounds[k];
@@ -513,7 +513,7 @@ impl<'i, 'a> TickRows<'i, 'a> {
             }
         }
         if config.floor_clearance {
-            // ḧ + 2λ ḣ + λ² h is affine in the sole point x: heel and toe from one pair
+            // ḧ + k_v ḣ + k_p h is affine in the sole point x: heel and toe from one pair
             let [at_ankle, per_metre] = SoleKinematics::new(inputs, self.foot, dw).slack(gains);
             f(29, at_ankle + set.sole[0] * per_metre);
             f(30, at_ankle + set.sole[1] * per_metre);

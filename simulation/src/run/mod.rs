@@ -626,15 +626,15 @@ fn landing(
     rule: &TouchDownRule,
 ) -> bool {
     let trig = Trig::new(&state.q);
-    let j = model.task_jacobian(&trig);
-    let vx = dot(&j[3], &state.w);
-    let vy = dot(&j[4], &state.w);
     if swing_sole(model, &trig) > rule.height {
         return t - end + period > rule.max_delay + AIRBORNE_WAIT;
     }
     if t - end + period > rule.max_delay {
         return true;
     }
+    let j = model.task_jacobian(&trig);
+    let vx = dot(&j[3], &state.w);
+    let vy = dot(&j[4], &state.w);
     vx.hypot(vy) < rule.speed
 }
 

@@ -21,7 +21,7 @@ fn at(rate: f64, edits: &[(&str, &str)]) -> Scenario {
 /// of the two rules it needs taken out, it tips over: the continuous barrier gains 2λ, λ²
 /// (which held over 10 ms are stable only to λ = 100 /s: here 50, half the rate) tip it at
 /// 10.15 s; the landing allowed 50 ms past the step's end (the foot waits for 5 mm/s while the
-/// pelvis runs on, up to three ticks a step) at 9.9 s.
+/// pelvis runs on, up to three ticks a step) at 10.8 s.
 #[test]
 fn the_experiment_walks_at_100_hz() {
     let (outcome, rec) = run(&at(100.0, &[]));

@@ -28,13 +28,10 @@ fn the_experiment_walks_at_100_hz() {
     assert_eq!(outcome, Outcome::Completed);
     common::physical(&rec);
     for edits in [
-        [("sampled_barriers", "false"), ("barrier_rate", "50.0")],
-        [
-            ("touch_down_max_delay", "0.05"),
-            ("touch_down_height", "0.001"),
-        ],
+        &[("sampled_barriers", "false"), ("barrier_rate", "50.0")][..],
+        &[("touch_down_max_delay", "0.05")],
     ] {
-        let (outcome, _) = run(&at(100.0, &edits));
+        let (outcome, _) = run(&at(100.0, edits));
         assert!(
             matches!(outcome, Outcome::Fell { t, .. } if t > 5.0),
             "{edits:?}: {outcome:?}"

@@ -1,9 +1,10 @@
 //! The rigid-foot plant's landing rule (`touch_down_height`, `touch_down_max_delay`,
 //! simulation::TouchDownRule): a foot lands only on the floor — judged on the plant's bodies.
 
-use simulation::{Outcome, Recorded, Run, Scenario, simulate};
+use simulation::{Outcome, Scenario};
 
 mod common;
+use common::recorded;
 
 /// 0.6 m steps at 1.2 m/s for 5 s, then a stop (as `biped sweep` runs them), with
 /// `touch_down_height` set.
@@ -16,12 +17,6 @@ fn fast_steps(height: f64) -> Scenario {
         4.0,
         &[("touch_down_height = 0.001 ", edit.as_str())],
     )
-}
-
-fn recorded(s: &Scenario) -> (Run, Recorded) {
-    let mut rec = Recorded::all();
-    let run = simulate(s, &mut rec);
-    (run, rec)
 }
 
 /// Regression: the capture rules bring a step's end forward while its swing foot is still
@@ -40,7 +35,6 @@ fn a_foot_lands_only_on_the_floor() {
         .map(|t| t.sole_height)
         .fold(0.0, f64::max);
     let deepest = rec
-        .records
         .iter()
         .map(|r| r.swing_sole)
         .fold(f64::INFINITY, f64::min);
@@ -51,7 +45,7 @@ fn a_foot_lands_only_on_the_floor() {
 
     let (run, rec) = recorded(&fast_steps(0.001));
     assert_eq!(run.outcome, Outcome::Completed, "{:?}", run.outcome);
-    common::physical(&rec.records);
+    common::physical(&rec);
     for td in &run.touch_downs {
         assert!(
             td.sole_height <= 1e-3,
@@ -61,7 +55,7 @@ fn a_foot_lands_only_on_the_floor() {
         );
     }
     // re-rooted at a foot up to 1 mm above the floor, the other foot is that far into it
-    for r in &rec.records {
+    for r in &rec {
         assert!(
             r.swing_sole >= -1.01e-3,
             "t = {}: sole {} m",

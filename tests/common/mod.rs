@@ -246,11 +246,17 @@ pub fn one_phase(
     simulation::Scenario::from_toml(&text, std::path::Path::new("one_phase.toml")).unwrap()
 }
 
+/// The run (its outcome, touch-downs, …) and every tick's record.
+pub fn recorded(s: &simulation::Scenario) -> (simulation::Run, Vec<simulation::Record>) {
+    let mut rec = simulation::Recorded::all();
+    let run = simulation::simulate(s, &mut rec);
+    (run, rec.records)
+}
+
 /// The run's outcome and every tick's record.
 pub fn run(s: &simulation::Scenario) -> (simulation::Outcome, Vec<simulation::Record>) {
-    let mut rec = simulation::Recorded::all();
-    let outcome = simulation::simulate(s, &mut rec).outcome;
-    (outcome, rec.records)
+    let (run, records) = recorded(s);
+    (run.outcome, records)
 }
 
 /// Every tick judged on the plant: both knees in front of their ankle–hip lines, the floor

@@ -289,28 +289,24 @@ impl Check<'_> {
             1.0,
             "must be a fraction of the weight m g between 0 and 1",
         )?;
-        let barrier_rate = if sampled {
-            self.number(
-                "constraints.barrier_rate",
-                raw.barrier_rate.unwrap_or(d.barrier_rate),
-                0.1,
-                MAX_BARRIER_RATE,
-                &format!("must be a rate in 1/s between 0.1 and {MAX_BARRIER_RATE}"),
-            )?
+        let (most, why) = if sampled {
+            (MAX_BARRIER_RATE, String::new())
         } else {
-            self.number(
-                "constraints.barrier_rate",
-                raw.barrier_rate.unwrap_or(d.barrier_rate),
-                0.1,
+            (
                 0.5 * rate,
-                &format!(
-                    "must be a rate in 1/s between 0.1 and half the controller rate ({} /s at \
-                     {rate} Hz) with sampled_barriers = false: the continuous barrier held over \
-                     a tick is unstable from the controller rate on",
-                    0.5 * rate
+                format!(
+                    " (half the controller rate, {rate} Hz, with sampled_barriers = false: the \
+                     continuous barrier held over a tick is unstable from the controller rate on)"
                 ),
-            )?
+            )
         };
+        let barrier_rate = self.number(
+            "constraints.barrier_rate",
+            raw.barrier_rate.unwrap_or(d.barrier_rate),
+            0.1,
+            most,
+            &format!("must be a rate in 1/s between 0.1 and {most}{why}"),
+        )?;
         let angle_margin = self.number(
             "constraints.angle_margin",
             raw.angle_margin.unwrap_or(d.angle_margin),

@@ -77,7 +77,7 @@ pub use controller::{CAPTURE_SETTLE, CaptureKind, Controller, ControllerConfig, 
 pub use model::{
     BipedModel, CentreOfMass, DOF, Energy, FLOATING_DOF, FootParameters, JointLimit, JointLimits,
     ModelParameters, SegmentParameters, TickTerms, Trig, VerticalReaction, ZmpCoefficients,
-    absolute, dot, relative, zmp,
+    absolute, all_finite, dot, relative, zmp,
 };
 pub use qp::{
     Inequalities, InverseFactor, MAX_ROWS, QpError, QpSolution, Weight, solve_on_active_set,

@@ -187,6 +187,21 @@ pub fn dot(a: &[f64; DOF], b: &[f64; DOF]) -> f64 {
     s
 }
 
+/// Whether every entry of `x` is finite, with one comparison: x − x is 0 for finite x and NaN
+/// for ±∞ and NaN, so the differences sum to 0 exactly when every entry is finite. No branch
+/// per entry, unlike `x.iter().all(|v| v.is_finite())` (measured in benches/README.md).
+#[inline]
+pub fn all_finite<const N: usize>(x: &[f64; N]) -> bool {
+    let mut s = 0.0;
+    for v in x {
+        #[allow(clippy::eq_op)] // v − v is the probe: 0 or NaN
+        {
+            s += v - v;
+        }
+    }
+    s == 0.0
+}
+
 /// Centre of mass of the seven bodies relative to O.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct CentreOfMass {
@@ -392,5 +407,24 @@ pub trait BipedModel: Sync {
 impl core::fmt::Debug for dyn BipedModel {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
         write!(f, "BipedModel({})", self.parameters().name)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::all_finite;
+
+    #[test]
+    fn all_finite_is_false_for_any_nan_or_infinity_and_true_otherwise() {
+        let finite = [0.0, -0.0, f64::MAX, f64::MIN, f64::MIN_POSITIVE * 0.5, -1e300];
+        assert!(all_finite(&finite));
+        assert!(all_finite::<0>(&[]));
+        for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            for k in 0..finite.len() {
+                let mut x = finite;
+                x[k] = bad;
+                assert!(!all_finite(&x), "{x:?}");
+            }
+        }
     }
 }

@@ -25,7 +25,7 @@
 //! is much the same in the mirrored pose, and the next rates are differenced from the
 //! exchange on (the landing's impact changes them at once).
 
-use crate::model::{DOF, TickTerms};
+use crate::model::{DOF, TickTerms, all_finite, dot};
 
 /// The observer's estimate and its memory of the last tick (see the module docs). `Copy`,
 /// allocation-free; [`ModelObserver::default`] is the estimate 0 with no last tick.
@@ -78,12 +78,9 @@ impl ModelObserver {
         }
         let k = dt / (tau + dt);
         let miss: [f64; DOF] = core::array::from_fn(|i| (w[i] - rate[i]) / dt - acceleration[i]);
-        let mut torque = self.torque;
-        for (i, d) in torque.iter_mut().enumerate() {
-            let m = &mass[i];
-            *d += k * (0..DOF).map(|j| m[j] * miss[j]).sum::<f64>();
-        }
-        if torque.iter().all(|d| d.is_finite()) {
+        let torque: [f64; DOF] =
+            core::array::from_fn(|i| self.torque[i] + k * dot(&mass[i], &miss));
+        if all_finite(&torque) {
             self.torque = torque;
         }
         if let Some(f) = measured.map(|f| f - vertical).filter(|f| f.is_finite()) {
@@ -92,6 +89,7 @@ impl ModelObserver {
     }
 
     /// `terms` corrected by the estimate: f + d̂, M_O0 − d̂_1, F_y0 + ΔF_y.
+    #[inline(always)]
     pub fn corrected(&self, terms: &TickTerms) -> TickTerms {
         let mut c = *terms;
         for (f, d) in c.forces.iter_mut().zip(&self.torque) {

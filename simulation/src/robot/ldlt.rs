@@ -51,7 +51,7 @@ impl<const N: usize> Ldlt<N> {
     #[inline]
     pub fn solve(&self, b: &[f64; N]) -> Option<[f64; N]> {
         let x = self.solve_unchecked(b);
-        x.iter().all(|v| v.is_finite()).then_some(x)
+        controller::all_finite(&x).then_some(x)
     }
 
     /// [`Self::solve`] without the finiteness check: a non-finite b or a numerically singular M

@@ -2,7 +2,7 @@
 //! integrated by a fourth-order Runge–Kutta–Nyström method ([`rkn_step`]) with the torques held
 //! constant over the step (a zero-order hold, as a real controller's output).
 
-use controller::{BipedModel, DOF, Trig, relative, zmp};
+use controller::{BipedModel, DOF, Trig, all_finite, relative, zmp};
 
 use super::ldlt::Ldlt;
 
@@ -18,7 +18,7 @@ pub struct JointState {
 impl JointState {
     /// Whether every component is finite.
     pub fn is_finite(&self) -> bool {
-        self.q.iter().chain(&self.w).all(|x| x.is_finite())
+        all_finite(&self.q) & all_finite(&self.w)
     }
 }
 
@@ -50,7 +50,7 @@ pub fn forward_dynamics_at(
         &model.absolute_forces(trig, w),
         torques,
     ));
-    dw.iter().all(|v| v.is_finite()).then_some(dw)
+    all_finite(&dw).then_some(dw)
 }
 
 /// θ̈ = M_θ⁻¹ (f_θ + T_θ) from the factorised M_θ, f_θ and the joint torques T, with

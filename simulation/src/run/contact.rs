@@ -182,15 +182,17 @@ impl<'s> ContactSimulation<'s> {
             let rate: [f64; DOF + 1] = core::array::from_fn(|k| self.state.u[2 + k]);
             sensor.measure(self.stance, &angle, &rate)
         });
-        let (mut tick, reference) = super::control_measured(
+        let mut reference = None;
+        let mut tick = super::control_measured(
             self.scenario,
             &mut self.controller,
             t,
             sensed.as_ref().map(|(q, w)| (q, w)),
             (&q, &w, &trig),
             self.same_model.then_some(&terms),
+            &mut reference,
         );
-        if !tick.torques.iter().all(|x| x.is_finite()) {
+        if !controller::all_finite(&tick.torques) {
             return Err(Fall::NonFiniteTorques);
         }
         if self.scenario.saturate_torques {

@@ -258,15 +258,17 @@ impl<'s> Simulation<'s> {
             let (angle, rate) = (with_foot(&self.state.q), with_foot(&self.state.w));
             sensor.measure(self.stance, &angle, &rate)
         });
-        let (mut tick, reference) = control_measured(
+        let mut reference = None;
+        let mut tick = control_measured(
             self.scenario,
             &mut self.controller,
             t,
             sensed.as_ref().map(|(q, w)| (q, w)),
             (&self.state.q, &self.state.w, &trig),
             self.same_model.then_some(&terms),
+            &mut reference,
         );
-        if !tick.torques.iter().all(|x| x.is_finite()) {
+        if !controller::all_finite(&tick.torques) {
             return Err(Fall::NonFiniteTorques);
         }
         if self.scenario.saturate_torques {
@@ -493,9 +495,6 @@ impl<'s> Simulation<'s> {
     }
 }
 
-/// The controller's tick at `t` on the measured state (q, ω) with the controller's model
-/// terms there: the walk's, or along the scenario's reference (then also the reference
-/// followed).
 /// [`control`] on what the controller sees: the sensor's measurement `sensed` (q, ω) if there
 /// is a sensor, else the plant's state `(q, ω, trig)`; the controller's model terms at it — the
 /// plant's own `plant_terms` when the plant is the controller's model and nothing is sensed.
@@ -506,37 +505,42 @@ fn control_measured(
     sensed: Option<(&[f64; DOF], &[f64; DOF])>,
     (q, w, trig): (&[f64; DOF], &[f64; DOF], &Trig),
     plant_terms: Option<&TickTerms>,
-) -> (Tick, Option<TaskSample>) {
+    reference: &mut Option<TaskSample>,
+) -> Tick {
     match (sensed, plant_terms) {
         (Some((q, w)), _) => {
             let trig = Trig::new(q);
             let model = scenario.model.tick_terms(&trig, w);
-            control(scenario, controller, t, (q, w), (&trig, &model))
+            control(scenario, controller, t, (q, w), (&trig, &model), reference)
         }
-        (None, Some(terms)) => control(scenario, controller, t, (q, w), (trig, terms)),
+        (None, Some(terms)) => control(scenario, controller, t, (q, w), (trig, terms), reference),
         (None, None) => {
             let model = scenario.model.tick_terms(trig, w);
-            control(scenario, controller, t, (q, w), (trig, &model))
+            control(scenario, controller, t, (q, w), (trig, &model), reference)
         }
     }
 }
 
+/// The controller's tick at `t` on the measured state (q, ω) with the controller's model
+/// terms there: the walk's, or along the scenario's reference (then the reference followed is
+/// written to `reference`; returned in place, not in a tuple: a 0.5 kB copy a tick).
 fn control(
     scenario: &Scenario,
     controller: &mut Controller<'static, dyn BipedModel>,
     t: f64,
     (q, w): (&[f64; DOF], &[f64; DOF]),
     (trig, terms): (&Trig, &TickTerms),
-) -> (Tick, Option<TaskSample>) {
+    reference: &mut Option<TaskSample>,
+) -> Tick {
     match &scenario.tracking {
         None => {
             controller.replan_capture_with_terms(t, trig, terms, w);
-            (controller.tick_with_terms(t, q, trig, terms, w), None)
+            controller.tick_with_terms(t, q, trig, terms, w)
         }
         Some(tracking) => {
             let r = tracking.reference.sample(controller.plan().index, t);
-            let tick = controller.track_with_terms(t, q, trig, terms, w, &r, tracking.horizon);
-            (tick, Some(r))
+            *reference = Some(r);
+            controller.track_with_terms(t, q, trig, terms, w, &r, tracking.horizon)
         }
     }
 }

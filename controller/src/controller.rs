@@ -881,15 +881,19 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
         };
         let c = constrained_ctrl(&inputs, &self.constraints, dw, self.last_active.get());
         self.last_active.set(c.active);
-        let out = zmp(c.loads.moment, c.loads.vertical);
+        // with no row violated ω̇* is the request and so is its ZMP (NaN: none)
+        let out = if c.violated == 0 {
+            c.requested_zmp
+        } else {
+            zmp(c.loads.moment, c.loads.vertical).unwrap_or(f64::NAN)
+        };
         let zmp = ZmpControl {
             dw: c.dw,
             zmp_requested: c.requested_zmp,
-            zmp: out.unwrap_or(f64::NAN),
+            zmp: out,
             vertical: c.loads.vertical,
             active: (c.violated != 0).then_some(Projection::Constrained),
-            infeasible: c.infeasible
-                || !out.is_some_and(|x| x >= footprint[0] - 1e-9 && x <= footprint[1] + 1e-9),
+            infeasible: c.infeasible || !(out >= footprint[0] - 1e-9 && out <= footprint[1] + 1e-9),
         };
         (zmp, c)
     }

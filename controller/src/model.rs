@@ -416,7 +416,14 @@ mod tests {
 
     #[test]
     fn all_finite_is_false_for_any_nan_or_infinity_and_true_otherwise() {
-        let finite = [0.0, -0.0, f64::MAX, f64::MIN, f64::MIN_POSITIVE * 0.5, -1e300];
+        let finite = [
+            0.0,
+            -0.0,
+            f64::MAX,
+            f64::MIN,
+            f64::MIN_POSITIVE * 0.5,
+            -1e300,
+        ];
         assert!(all_finite(&finite));
         assert!(all_finite::<0>(&[]));
         for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {

@@ -799,42 +799,49 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
             p.footprint_min + self.config.zmp_margin + (-drift).max(0.0),
             p.footprint_max - self.config.zmp_margin - drift.max(0.0),
         ];
-        // each branch builds its tick whole: the constraint block computed T = M ω̇* − f and
-        // F_x already, the paper's operators leave them to the inverse dynamics
-        let (zmp, constraints, torques, horizontal) =
-            if self.config.projection == Projection::Constrained {
-                let foot = [trig.sin[5], trig.cos[5]];
-                let (zmp, c) = self.constrained((q, w, foot), terms, task, footprint, &ik.dw);
-                let (torques, horizontal) = (c.loads.torques, c.loads.horizontal);
-                (zmp, c, torques, horizontal)
-            } else {
-                let zmp = nonlinear_ctrl(
-                    &terms.zmp,
-                    &ik.dw,
-                    footprint[0],
-                    footprint[1],
-                    self.config.projection,
-                    &terms.jacobian,
-                );
-                let torques = inverse_dynamics(&terms.mass, &terms.forces, &zmp.dw);
-                let horizontal = terms.zmp.horizontal_at(&zmp.dw);
-                (zmp, ConstrainedControl::default(), torques, horizontal)
-            };
+        // each branch builds its tick whole, in place: the constraint block computed
+        // T = M ω̇* − f and F_x already, the paper's operators leave them to the inverse dynamics
+        let tick = if self.config.projection == Projection::Constrained {
+            let foot = [trig.sin[5], trig.cos[5]];
+            let c = self.constrained((q, w, foot), terms, task, footprint, &ik.dw);
+            Tick {
+                torques: c.loads.torques,
+                task: *task,
+                task_acceleration,
+                horizontal: c.loads.horizontal,
+                requested: ik.dw,
+                zmp: constrained_zmp(&c, footprint),
+                constraints: c,
+                ik_damped: ik.damped,
+                leg_blocks: ik.blocks,
+            }
+        } else {
+            let zmp = nonlinear_ctrl(
+                &terms.zmp,
+                &ik.dw,
+                footprint[0],
+                footprint[1],
+                self.config.projection,
+                &terms.jacobian,
+            );
+            Tick {
+                torques: inverse_dynamics(&terms.mass, &terms.forces, &zmp.dw),
+                task: *task,
+                task_acceleration,
+                horizontal: terms.zmp.horizontal_at(&zmp.dw),
+                requested: ik.dw,
+                zmp,
+                constraints: ConstrainedControl::default(),
+                ik_damped: ik.damped,
+                leg_blocks: ik.blocks,
+            }
+        };
         if self.config.drift_guard {
+            let zmp = &tick.zmp;
             self.last_zmp
                 .set(zmp.zmp.is_finite().then_some((zmp.dw, zmp.zmp)));
         }
-        Tick {
-            torques,
-            task: *task,
-            task_acceleration,
-            horizontal,
-            requested: ik.dw,
-            constraints,
-            zmp,
-            ik_damped: ik.damped,
-            leg_blocks: ik.blocks,
-        }
+        tick
     }
 
     /// The drift guard's ZMP drift over the last tick, m (0 when off or unknown), at most 2 cm
@@ -851,7 +858,7 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
             .map_or(0.0, |now| (now - then).clamp(-0.02, 0.02))
     }
 
-    /// The constraint block on the requested ω̇ `dw`, reported as the ZMP block's result too.
+    /// The constraint block on the requested ω̇ `dw`; its active set kept for the next tick.
     fn constrained(
         &self,
         (q, w, foot): (&[f64; DOF], &[f64; DOF], [f64; 2]),
@@ -859,7 +866,7 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
         task: &TaskState,
         footprint: [f64; 2],
         dw: &[f64; DOF],
-    ) -> (ZmpControl, ConstrainedControl) {
+    ) -> ConstrainedControl {
         let inputs = ConstraintInputs {
             q,
             w,
@@ -881,21 +888,27 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
         };
         let c = constrained_ctrl(&inputs, &self.constraints, dw, self.last_active.get());
         self.last_active.set(c.active);
-        // with no row violated ω̇* is the request and so is its ZMP (NaN: none)
-        let out = if c.violated == 0 {
-            c.requested_zmp
-        } else {
-            zmp(c.loads.moment, c.loads.vertical).unwrap_or(f64::NAN)
-        };
-        let zmp = ZmpControl {
-            dw: c.dw,
-            zmp_requested: c.requested_zmp,
-            zmp: out,
-            vertical: c.loads.vertical,
-            active: (c.violated != 0).then_some(Projection::Constrained),
-            infeasible: c.infeasible || !(out >= footprint[0] - 1e-9 && out <= footprint[1] + 1e-9),
-        };
-        (zmp, c)
+        c
+    }
+}
+
+/// The constraint block's result `c` as the ZMP block's, for the footprint `footprint` (m)
+/// it kept.
+#[inline(always)]
+fn constrained_zmp(c: &ConstrainedControl, footprint: [f64; 2]) -> ZmpControl {
+    // with no row violated ω̇* is the request and so is its ZMP (NaN: none)
+    let out = if c.violated == 0 {
+        c.requested_zmp
+    } else {
+        zmp(c.loads.moment, c.loads.vertical).unwrap_or(f64::NAN)
+    };
+    ZmpControl {
+        dw: c.dw,
+        zmp_requested: c.requested_zmp,
+        zmp: out,
+        vertical: c.loads.vertical,
+        active: (c.violated != 0).then_some(Projection::Constrained),
+        infeasible: c.infeasible || !(out >= footprint[0] - 1e-9 && out <= footprint[1] + 1e-9),
     }
 }
 

@@ -136,7 +136,7 @@ fn the_experiment_walks_on_the_contact_plant() {
         "the stance foot turned {turned:?} rad"
     );
     // at rest after the stop (sec. 6): the floor forces' zero-moment point under the centre of
-    // mass, ω = 0 — measured 2.7e-11 m and 7.9e-12 rad/s (a capture step at the stop, then
+    // mass, ω = 0 — measured 4.1e-11 m and 1.2e-12 rad/s (a capture step at the stop, then
     // standing, eq. (5) aimed 0.1 s ahead; without the capture step the biped topples forwards
     // over its toe from 12 s)
     let last = rec.last().unwrap();

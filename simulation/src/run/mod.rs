@@ -523,7 +523,7 @@ fn control_measured(
 
 /// The controller's tick at `t` on the measured state (q, ω) with the controller's model
 /// terms there: the walk's, or along the scenario's reference (then the reference followed is
-/// written to `reference`; returned in place, not in a tuple: a 0.5 kB copy a tick).
+/// written to `reference`: the tick is returned alone, see benches/README.md).
 fn control(
     scenario: &Scenario,
     controller: &mut Controller<'static, dyn BipedModel>,

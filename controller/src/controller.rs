@@ -28,6 +28,7 @@ use crate::blocks::inverse_kinematics::{EPSILON, joint_accelerations};
 use crate::blocks::leg_reach::{ankle_reach_height, leg_reach_height};
 use crate::blocks::model_observer::{ModelError, ModelObserver};
 use crate::blocks::nonlinear_ctrl::{Projection, ZmpControl, nonlinear_ctrl};
+use crate::blocks::push_off::{HANDOVER_TICKS, push_off_torque};
 use crate::blocks::task_change::TaskChange;
 use crate::blocks::tracking::{TaskSample, tracking_law};
 use crate::model::{BipedModel, DOF, TickTerms, Trig, zmp};
@@ -97,6 +98,19 @@ pub struct ControllerConfig {
     /// the paper's inverse dynamics on the model alone. Without foot loads only the
     /// generalised force is estimated.
     pub model_observer: f64,
+    /// The swing ankle's downward speed at the planned end of a walking step that lifts its
+    /// foot (step size > 0, swing height > 0), m/s: eq. (5)'s end velocity of the swing
+    /// ankle's height (task coordinate 4) is −`landing_speed`, so that the foot meets the floor
+    /// at a defined time and speed; 0: the paper's end at rest, with which the foot approaches
+    /// the floor ever slower (a floor 1 mm lower or higher than the model's moves the first
+    /// touch by tens of ms, the foot still moving forward).
+    pub landing_speed: f64,
+    /// Keep the trailing foot's push-off while it still carries load after a leg exchange
+    /// ([`push_off_torque`]: the swing ankle's torque blended with −T₁ of the step's last
+    /// tick by the trailing foot's share of the measured normal forces,
+    /// [`Controller::set_foot_loads`]); off, or without foot loads: the model's torque, the
+    /// paper's instantaneous exchange.
+    pub push_off_handover: bool,
 }
 
 impl Default for ControllerConfig {
@@ -117,6 +131,8 @@ impl Default for ControllerConfig {
             dwell: false,
             posture_horizon: 0.0,
             model_observer: 0.0,
+            landing_speed: 0.0,
+            push_off_handover: false,
         }
     }
 }
@@ -171,7 +187,9 @@ pub enum CaptureKind {
 /// What one tick computed.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Tick {
-    /// Joint torques T, N m, q1..q6.
+    /// Joint torques T, N m, q1..q6 (with [`ControllerConfig::push_off_handover`] the swing
+    /// ankle's T₆ blended with the push-off after an exchange; `constraints.loads` keeps the
+    /// constraint block's).
     pub torques: [f64; DOF],
     /// Actual task coordinates and rates (block *forward kinematics*).
     pub task: TaskState,
@@ -211,6 +229,11 @@ pub struct Controller<'m, M: BipedModel + ?Sized> {
     foot_loads: Option<[f64; 2]>,
     /// The model-error observer ([`ControllerConfig::model_observer`]).
     observer: core::cell::Cell<ModelObserver>,
+    /// The stance ankle's torque T₁ of the last tick, N m ([`ControllerConfig::push_off_handover`]).
+    last_ankle: core::cell::Cell<f64>,
+    /// The push-off −T₁ the swing ankle keeps while the trailing foot is loaded (N m) and the
+    /// ticks the hand-over may still last; `None`: no hand-over under way.
+    push_off: core::cell::Cell<Option<(f64, u32)>>,
 }
 
 impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
@@ -246,6 +269,8 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
             gait: GaitMemory::default(),
             foot_loads: None,
             observer: core::cell::Cell::new(ModelObserver::default()),
+            last_ankle: core::cell::Cell::new(0.0),
+            push_off: core::cell::Cell::new(None),
         };
         c.plan_step(t, 0, false);
         c
@@ -312,6 +337,11 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
         self.plan_step(t, self.plan.index + 1, stopped);
         let p = &self.plan;
         self.gait.begin(p.task.step_size, p.end - p.start, whole);
+        // the chain reversed: the old stance ankle's T₁ acts as −T₆ on the new swing ankle
+        self.push_off.set(
+            (self.config.push_off_handover && self.foot_loads.is_some())
+                .then(|| (-self.last_ankle.get(), HANDOVER_TICKS)),
+        );
     }
 
     /// The capture rule of [`ControllerConfig::capture`] ([`CaptureStep`]), applied to the
@@ -489,6 +519,9 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
             let dorsiflexion = p.limits.ankle.angle[1];
             let ankle = ankle_reach_height(s, p.shank.length, p.thigh.length, dorsiflexion);
             targets.position[1] = reach.max(ankle.unwrap_or(reach)).min(commanded);
+        }
+        if task.step_size > 0.0 && task.swing_height > 0.0 {
+            targets.velocity[4] = -self.config.landing_speed;
         }
         targets
     }
@@ -731,7 +764,7 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
         if self.plan.dwell.is_some() || self.config.posture_horizon > 0.0 && !self.plan.standing {
             self.retime(t, &task, terms, &mut task_acceleration, &mut rhs);
         }
-        self.command((q, w, trig), terms, &task, task_acceleration, &rhs)
+        self.command_tick((q, w, trig), terms, &task, task_acceleration, &rhs)
     }
 
     /// One tick along an existing trajectory (block [`crate::tracking_law`] in place of the
@@ -771,7 +804,7 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
             let task_acceleration = tracking_law(&task, reference, &horizon);
             let rhs: [f64; DOF] =
                 core::array::from_fn(|i| task_acceleration[i] - terms.task_bias[i]);
-            self.command((q, w, trig), terms, &task, task_acceleration, &rhs)
+            self.command_tick((q, w, trig), terms, &task, task_acceleration, &rhs)
         };
         if self.config.model_observer > 0.0 {
             return self.observed(t, terms, w, along);
@@ -842,6 +875,63 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
                 .set(zmp.zmp.is_finite().then_some((zmp.dw, zmp.zmp)));
         }
         tick
+    }
+
+    /// [`Self::command`], through the push-off hand-over when it is on
+    /// ([`Self::command_handing_over`]: out of line, so that the paper's tick stays built in
+    /// place, one branch dearer).
+    #[inline(always)]
+    fn command_tick(
+        &self,
+        state: (&[f64; DOF], &[f64; DOF], &Trig),
+        terms: &TickTerms,
+        task: &TaskState,
+        task_acceleration: [f64; DOF],
+        rhs: &[f64; DOF],
+    ) -> Tick {
+        if self.config.push_off_handover {
+            return self.command_handing_over(state, terms, task, task_acceleration, rhs);
+        }
+        self.command(state, terms, task, task_acceleration, rhs)
+    }
+
+    /// [`Self::command`] with its torques through [`Self::hand_over`].
+    #[inline(never)]
+    fn command_handing_over(
+        &self,
+        state: (&[f64; DOF], &[f64; DOF], &Trig),
+        terms: &TickTerms,
+        task: &TaskState,
+        task_acceleration: [f64; DOF],
+        rhs: &[f64; DOF],
+    ) -> Tick {
+        let mut tick = self.command(state, terms, task, task_acceleration, rhs);
+        tick.torques = self.hand_over(tick.torques);
+        tick
+    }
+
+    /// The push-off hand-over ([`ControllerConfig::push_off_handover`]) on a tick's
+    /// `torques`: the stance ankle's T₁ remembered for the next exchange, the swing ankle's T₆
+    /// blended while a hand-over is under way ([`push_off_torque`]; ended when the trailing
+    /// foot has lifted, after [`HANDOVER_TICKS`] ticks, or without foot loads).
+    fn hand_over(&self, mut torques: [f64; DOF]) -> [f64; DOF] {
+        self.last_ankle.set(torques[0]);
+        let Some((push, left)) = self.push_off.get() else {
+            return torques;
+        };
+        let swing = &mut torques[DOF - 1];
+        match self
+            .foot_loads
+            .filter(|_| left > 0)
+            .and_then(|loads| push_off_torque(push, *swing, loads))
+        {
+            Some(torque) => {
+                *swing = torque;
+                self.push_off.set(Some((push, left - 1)));
+            }
+            None => self.push_off.set(None),
+        }
+        torques
     }
 
     /// The drift guard's ZMP drift over the last tick, m (0 when off or unknown), at most 2 cm

@@ -71,6 +71,7 @@ pub use blocks::inverse_kinematics::{
 pub use blocks::leg_reach::{ankle_reach_height, leg_reach_height};
 pub use blocks::model_observer::{ModelError, ModelObserver};
 pub use blocks::nonlinear_ctrl::{Projection, ZmpControl, nonlinear_ctrl};
+pub use blocks::push_off::{HANDOVER_END, HANDOVER_TICKS, push_off_torque};
 pub use blocks::task_change::TaskChange;
 pub use blocks::tracking::{TRACKING_HORIZON, TaskSample, tracking_law};
 pub use controller::{CAPTURE_SETTLE, CaptureKind, Controller, ControllerConfig, StepPlan, Tick};

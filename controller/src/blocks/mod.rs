@@ -3,7 +3,8 @@
 //! [`ctrl`] (eq. 5, the pelvis's time to go shortened by [`dwell`]) →
 //! [`inverse_kinematics`] (accelerations) → [`nonlinear_ctrl`] (ZMP check and projection,
 //! sec. 4) → [`inverse_dynamics`] (eq. 1) → robot; [`forward_kinematics`] closes the loop, and
-//! [`model_observer`] corrects the model's terms for what the robot's rates and feet measure. Along an
+//! [`model_observer`] corrects the model's terms for what the robot's rates and feet measure;
+//! at a leg exchange [`push_off`] hands the trailing ankle's torque over as its foot unloads. Along an
 //! existing trajectory [`tracking`] takes the place of the geometric parameters and ctrl.
 //! Between ticks [`capture_step`] may move the step's targets (an addition to sec. 5), as
 //! [`task_change`] chooses the next step's task parameters.
@@ -21,5 +22,6 @@ pub(crate) mod inverse_kinematics;
 pub(crate) mod leg_reach;
 pub(crate) mod model_observer;
 pub(crate) mod nonlinear_ctrl;
+pub(crate) mod push_off;
 pub(crate) mod task_change;
 pub(crate) mod tracking;

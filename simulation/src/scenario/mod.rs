@@ -262,6 +262,15 @@ impl Scenario {
                     .into(),
             ));
         }
+        if controller.push_off_handover && !sensor.foot_force {
+            return Err(check.invalid(
+                "push_off_handover",
+                "true".into(),
+                "needs the feet's measured normal forces ([sensor] foot_force = true): the \
+                 trailing ankle keeps its push-off in proportion to the load its foot carries"
+                    .into(),
+            ));
+        }
         let pushes = check.pushes(&raw.push, duration)?;
         if raw.phase.is_empty() {
             return Err(check.invalid(

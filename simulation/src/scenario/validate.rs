@@ -189,6 +189,15 @@ impl Check<'_> {
                 "must be a time constant in s between 0 (off: the paper's inverse dynamics on the \
                  model alone) and 10",
             )?,
+            landing_speed: self.number(
+                "landing_speed",
+                raw.landing_speed.unwrap_or(defaults.landing_speed),
+                0.0,
+                0.5,
+                "must be a speed in m/s between 0 (the paper's rule: the swing ankle at rest at \
+                 the step's end) and 0.5",
+            )?,
+            push_off_handover: raw.push_off_handover.unwrap_or(defaults.push_off_handover),
             leg_reach: match raw.leg_reach {
                 None => defaults.leg_reach,
                 Some(0.0) => 0.0,

@@ -1,0 +1,226 @@
+//! The two landing rules of the controller (`ControllerConfig::landing_speed`,
+//! `ControllerConfig::push_off_handover`), on the contact plant (scenarios/contact_landing.toml,
+//! scenarios/contact.toml with both on): judged on the plant's touch-downs, not on the
+//! controller's bookkeeping.
+
+use std::path::Path;
+
+mod common;
+
+use controller::models::paper::Paper;
+use controller::{Controller, ControllerConfig, DOF, TaskParameters, push_off_torque};
+use simulation::{Outcome, Record, Recorded, Run, Scenario, simulate};
+
+/// The text of `scenarios/<name>`, with `edits` (find, replace) applied.
+fn scenario_text(name: &str, edits: &[(&str, &str)]) -> (String, std::path::PathBuf) {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("scenarios")
+        .join(name);
+    let mut text = std::fs::read_to_string(&path).expect("scenario file");
+    for (find, replace) in edits {
+        assert!(text.contains(find), "{find:?} not in {name}");
+        text = text.replace(find, replace);
+    }
+    (text, path)
+}
+
+fn scenario(name: &str, edits: &[(&str, &str)]) -> Scenario {
+    let (text, path) = scenario_text(name, edits);
+    Scenario::from_toml(&text, &path).expect("valid scenario")
+}
+
+fn recorded(s: &Scenario) -> (Run, Vec<Record>) {
+    let mut rec = Recorded::all();
+    let run = simulate(s, &mut rec);
+    (run, rec.records)
+}
+
+/// A walking step that lifts its foot ends with the swing ankle moving down at the landing
+/// speed (eq. (5)'s end velocity of task coordinate 4); a step without clearance, a stop and
+/// the default (the paper's rule) end at rest.
+#[test]
+fn the_landing_speed_is_the_swing_ankles_end_velocity() {
+    let walk = TaskParameters {
+        step_size: 0.4,
+        speed: 0.4,
+        pelvis_height: 0.9,
+        swing_height: 0.02,
+    };
+    let end_velocity = |landing_speed: f64, task: TaskParameters| {
+        let config = ControllerConfig {
+            landing_speed,
+            ..ControllerConfig::default()
+        };
+        let mut c = Controller::new(&Paper, config, task, 0.0);
+        c.begin_step(c.plan().end);
+        c.plan().targets.velocity[4]
+    };
+    assert_eq!(end_velocity(0.1, walk), -0.1);
+    assert_eq!(end_velocity(0.0, walk), 0.0);
+    let sliding = TaskParameters {
+        swing_height: 0.0,
+        ..walk
+    };
+    assert_eq!(end_velocity(0.1, sliding), 0.0);
+    let stop = TaskParameters {
+        step_size: 0.0,
+        speed: 0.0,
+        ..walk
+    };
+    assert_eq!(end_velocity(0.1, stop), 0.0);
+}
+
+/// The hand-over in the controller's tick: after a leg exchange with the trailing foot loaded,
+/// the swing ankle's torque is the blend of −T₁ of the last tick before the exchange and the
+/// torque the same controller without the hand-over commands; once the trailing foot has
+/// unloaded, exactly the latter.
+#[test]
+fn the_trailing_ankle_keeps_its_push_off_while_loaded() {
+    let task = TaskParameters {
+        step_size: 0.4,
+        speed: 0.4,
+        pelvis_height: 0.9,
+        swing_height: 0.02,
+    };
+    let s = scenario("paper.toml", &[]);
+    let controller = |push_off_handover: bool| {
+        let config = ControllerConfig {
+            push_off_handover,
+            ..s.controller
+        };
+        let mut c = Controller::new(&Paper, config, task, 0.0);
+        c.set_foot_loads(Some([700.0, 0.0]));
+        c
+    };
+    let (mut on, mut off) = (controller(true), controller(false));
+    let (q, w) = (s.initial, [0.1, -0.2, 0.05, 0.3, -0.1, 0.2]);
+    let before = on.tick(0.5, &q, &w);
+    assert_eq!(
+        before.torques,
+        off.tick(0.5, &q, &w).torques,
+        "no exchange yet"
+    );
+    let push = -before.torques[0];
+    assert!(push.abs() > 1.0, "a push-off to hand over: {push} N m");
+    for c in [&mut on, &mut off] {
+        c.begin_step(1.0);
+    }
+    for (t, loads) in [(1.001, [175.0, 525.0]), (1.002, [350.0, 350.0])] {
+        for c in [&mut on, &mut off] {
+            c.set_foot_loads(Some(loads));
+        }
+        let (with, without) = (on.tick(t, &q, &w), off.tick(t, &q, &w));
+        let share = loads[1] / (loads[0] + loads[1]);
+        let expected = share * push + (1.0 - share) * without.torques[DOF - 1];
+        assert!(
+            (with.torques[DOF - 1] - expected).abs() < 1e-9,
+            "t = {t}: T6 {} against {expected}",
+            with.torques[DOF - 1]
+        );
+        assert_eq!(with.torques[..DOF - 1], without.torques[..DOF - 1]);
+        assert_eq!(
+            push_off_torque(push, without.torques[DOF - 1], loads),
+            Some(with.torques[DOF - 1])
+        );
+    }
+    // unloaded: over, and it stays over when the foot is loaded again in the same step
+    for loads in [[700.0, 0.0], [350.0, 350.0]] {
+        for c in [&mut on, &mut off] {
+            c.set_foot_loads(Some(loads));
+        }
+        assert_eq!(
+            on.tick(1.003, &q, &w).torques,
+            off.tick(1.003, &q, &w).torques
+        );
+    }
+}
+
+/// The experiment on the contact plant with both rules: every walking step after the first
+/// lands within 5 ms of its planned end (measured 3 ms; both phases' steps last 1 s, and the
+/// gait keeps its clock) with the pelvis within 3 % of the paper's exchange speed 1.5 × the
+/// walking speed (measured 0.60 and 1.21 m/s). The cause, on contact.toml (both rules off):
+/// its feet touch down up to 44 ms early, the pelvis at 0.40 and 1.09 m/s.
+#[test]
+fn the_contact_plants_steps_end_as_planned_with_the_landing_rules() {
+    let timing = |name: &str| {
+        let s = scenario(name, &[]);
+        let (run, rec) = recorded(&s);
+        assert_eq!(run.outcome, Outcome::Completed, "{name}: {:?}", run.outcome);
+        let mut worst = (0.0f64, 0.0f64);
+        for td in run
+            .touch_downs
+            .iter()
+            .filter(|td| td.step >= 1 && td.t < 10.5)
+        {
+            let early = td.t.round() - td.t;
+            let last = rec
+                .iter()
+                .rev()
+                .find(|r| r.t < td.t)
+                .expect("a tick before");
+            let speed = if td.t < 5.0 { 0.4 } else { 0.8 };
+            let miss = (last.pelvis[2] / (1.5 * speed) - 1.0).abs();
+            eprintln!(
+                "{name}: step {} lands {:.1} ms early, pelvis at {:.3} m/s",
+                td.step,
+                early * 1e3,
+                last.pelvis[2]
+            );
+            worst = (worst.0.max(early.abs()), worst.1.max(miss));
+        }
+        worst
+    };
+    let (early, miss) = timing("contact_landing.toml");
+    assert!(early <= 0.005, "a landing {early} s from its plan");
+    assert!(miss <= 0.03, "an exchange speed {miss} off the plan's");
+    let (early, miss) = timing("contact.toml");
+    assert!(
+        early > 0.02 && miss > 0.05,
+        "contact.toml: {early} s, {miss}"
+    );
+}
+
+/// One cell of the contact plant's map, 0.6 m steps at 0.8 m/s for 5 s then a stop, walks with
+/// both rules and falls with either alone (measured: without the hand-over it topples at
+/// 2.5 s, without the landing speed the stance foot slips at 2.0 s, as on contact.toml).
+#[test]
+fn the_landing_rules_walk_a_long_step_that_each_alone_falls() {
+    let cell = |edits: &[(&str, &str)]| {
+        let mut edits = edits.to_vec();
+        // the map's cell: one walking phase, the stop at 5 s
+        edits.extend([
+            ("step = 0.4\nspeed = 0.4", "step = 0.6\nspeed = 0.8"),
+            (
+                "start = 5.0\nstep = 0.8\nspeed = 0.8\npelvis_height = 0.9\nswing_height = 0.02",
+                "start = 5.0\nstep = 0.0\nspeed = 0.0\npelvis_height = 0.9\nswing_height = 0.0",
+            ),
+        ]);
+        let s = scenario("contact_landing.toml", &edits);
+        simulate(&s, &mut simulation::Recorded::every(1000)).outcome
+    };
+    assert_eq!(cell(&[]), Outcome::Completed);
+    for off in [
+        ("push_off_handover = true", "push_off_handover = false"),
+        ("landing_speed = 0.1 ", "landing_speed = 0.0 "),
+    ] {
+        assert!(matches!(cell(&[off]), Outcome::Fell { .. }), "{off:?}");
+    }
+}
+
+/// The settings are checked: a landing speed outside [0, 0.5] m/s or not finite is refused, and
+/// the hand-over without the soles' force sensors it reads, naming the field and the file.
+#[test]
+fn bad_landing_settings_are_refused() {
+    common::refused("landing_speed", "0.0", &["-0.1", "nan", "0.6", "inf"]);
+    let text = simulation::PAPER
+        .replacen("push_off_handover = false ", "push_off_handover = true ", 1)
+        .replacen("foot_force = true ", "foot_force = false ", 1)
+        .replacen("model_observer = 0.2 ", "model_observer = 0.0 ", 1);
+    let e = Scenario::from_toml(&text, Path::new("nosensor.toml"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("push_off_handover") && e.contains("foot_force") && e.contains("nosensor.toml"),
+        "{e}"
+    );
+}

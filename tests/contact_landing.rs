@@ -214,13 +214,6 @@ fn bad_landing_settings_are_refused() {
     common::refused("landing_speed", "0.0", &["-0.1", "nan", "0.6", "inf"]);
     let text = simulation::PAPER
         .replacen("push_off_handover = false ", "push_off_handover = true ", 1)
-        .replacen("foot_force = true ", "foot_force = false ", 1)
         .replacen("model_observer = 0.2 ", "model_observer = 0.0 ", 1);
-    let e = Scenario::from_toml(&text, Path::new("nosensor.toml"))
-        .unwrap_err()
-        .to_string();
-    assert!(
-        e.contains("push_off_handover") && e.contains("foot_force") && e.contains("nosensor.toml"),
-        "{e}"
-    );
+    common::refused_without_foot_force(&text, "push_off_handover");
 }

@@ -2,8 +2,6 @@
 //! the model misses estimated from the measured rates and the feet's measured normal forces —
 //! judged against the test's own geometry and on the plant.
 
-use std::path::Path;
-
 use controller::{Controller, DOF, TaskParameters, Trig};
 use simulation::{Ldlt, Outcome, Scenario};
 
@@ -109,14 +107,6 @@ fn trunks_far_from_the_model_walk_the_experiment() {
 /// naming the field and the file; so are negative, non-finite and over-long time constants.
 #[test]
 fn an_observer_without_its_sensor_or_with_a_bad_time_is_refused() {
-    let text = simulation::PAPER.replacen("foot_force = true ", "foot_force = false ", 1);
-    assert!(text != simulation::PAPER);
-    let e = Scenario::from_toml(&text, Path::new("nosensor.toml"))
-        .unwrap_err()
-        .to_string();
-    assert!(
-        e.contains("model_observer") && e.contains("foot_force") && e.contains("nosensor.toml"),
-        "{e}"
-    );
+    common::refused_without_foot_force(simulation::PAPER, "model_observer");
     common::refused("model_observer", "0.2", &["-0.1", "nan", "11.0", "inf"]);
 }

@@ -878,8 +878,8 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
     }
 
     /// [`Self::command`], through the push-off hand-over when it is on
-    /// ([`Self::command_handing_over`]: out of line, so that the paper's tick stays built in
-    /// place, one branch dearer).
+    /// ([`Self::handed_over`]: out of line, so that the paper's tick stays built in place, one
+    /// branch dearer).
     #[inline(always)]
     fn command_tick(
         &self,
@@ -890,22 +890,14 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
         rhs: &[f64; DOF],
     ) -> Tick {
         if self.config.push_off_handover {
-            return self.command_handing_over(state, terms, task, task_acceleration, rhs);
+            return self.handed_over(self.command(state, terms, task, task_acceleration, rhs));
         }
         self.command(state, terms, task, task_acceleration, rhs)
     }
 
-    /// [`Self::command`] with its torques through [`Self::hand_over`].
+    /// `tick` with its torques through [`Self::hand_over`].
     #[inline(never)]
-    fn command_handing_over(
-        &self,
-        state: (&[f64; DOF], &[f64; DOF], &Trig),
-        terms: &TickTerms,
-        task: &TaskState,
-        task_acceleration: [f64; DOF],
-        rhs: &[f64; DOF],
-    ) -> Tick {
-        let mut tick = self.command(state, terms, task, task_acceleration, rhs);
+    fn handed_over(&self, mut tick: Tick) -> Tick {
         tick.torques = self.hand_over(tick.torques);
         tick
     }

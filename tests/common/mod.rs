@@ -307,6 +307,20 @@ pub fn paper_with(fields: &[(&str, f64)], file: &str) -> simulation::Scenario {
     paper_set(&fields, file)
 }
 
+/// `text` (paper.toml with a setting that reads the soles' force sensors) with the sensors
+/// off is refused, the error naming `field`, `foot_force` and the file.
+pub fn refused_without_foot_force(text: &str, field: &str) {
+    let text = text.replacen("foot_force = true ", "foot_force = false ", 1);
+    assert!(text.contains("foot_force = false "), "no foot_force line");
+    let e = simulation::Scenario::from_toml(&text, std::path::Path::new("nosensor.toml"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains(field) && e.contains("foot_force") && e.contains("nosensor.toml"),
+        "{e}"
+    );
+}
+
 /// [`paper_with`] for values written as TOML text (`"false"`, `"\"joint\""`).
 pub fn paper_set(fields: &[(&str, &str)], file: &str) -> simulation::Scenario {
     let mut text = simulation::PAPER.to_string();

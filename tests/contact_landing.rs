@@ -70,29 +70,32 @@ fn the_landing_speed_is_the_swing_ankles_end_velocity() {
     assert_eq!(end_velocity(0.1, stop), 0.0);
 }
 
-/// The hand-over in the controller's tick: after a leg exchange with the trailing foot loaded,
-/// the swing ankle's torque is the blend of −T₁ of the last tick before the exchange and the
-/// torque the same controller without the hand-over commands; once the trailing foot has
-/// unloaded, exactly the latter.
-#[test]
-fn the_trailing_ankle_keeps_its_push_off_while_loaded() {
+/// A controller of paper.toml's settings with the hand-over on or off, its first step 0.4 m at
+/// 0.4 m/s, the stance foot carrying the weight.
+fn twin(s: &Scenario, push_off_handover: bool) -> Controller<'static, Paper> {
     let task = TaskParameters {
         step_size: 0.4,
         speed: 0.4,
         pelvis_height: 0.9,
         swing_height: 0.02,
     };
-    let s = scenario("paper.toml", &[]);
-    let controller = |push_off_handover: bool| {
-        let config = ControllerConfig {
-            push_off_handover,
-            ..s.controller
-        };
-        let mut c = Controller::new(&Paper, config, task, 0.0);
-        c.set_foot_loads(Some([700.0, 0.0]));
-        c
+    let config = ControllerConfig {
+        push_off_handover,
+        ..s.controller
     };
-    let (mut on, mut off) = (controller(true), controller(false));
+    let mut c = Controller::new(&Paper, config, task, 0.0);
+    c.set_foot_loads(Some([700.0, 0.0]));
+    c
+}
+
+/// The hand-over in the controller's tick: after a leg exchange with the trailing foot loaded,
+/// the swing ankle's torque is the blend of −T₁ of the last tick before the exchange and the
+/// torque the same controller without the hand-over commands; once the trailing foot has
+/// unloaded, exactly the latter.
+#[test]
+fn the_trailing_ankle_keeps_its_push_off_while_loaded() {
+    let s = scenario("paper.toml", &[]);
+    let [mut on, mut off] = [true, false].map(|handover| twin(&s, handover));
     let (q, w) = (s.initial, [0.1, -0.2, 0.05, 0.3, -0.1, 0.2]);
     let before = on.tick(0.5, &q, &w);
     assert_eq!(
@@ -216,4 +219,28 @@ fn bad_landing_settings_are_refused() {
         .replacen("push_off_handover = false ", "push_off_handover = true ", 1)
         .replacen("model_observer = 0.2 ", "model_observer = 0.0 ", 1);
     common::refused_without_foot_force(&text, "push_off_handover");
+}
+
+/// The hand-over lasts at most `HANDOVER_TICKS` ticks: a trailing foot that stays loaded keeps
+/// the blend for exactly that many ticks, then the model's torque alone.
+#[test]
+fn a_hand_over_ends_after_its_ticks() {
+    let s = scenario("paper.toml", &[]);
+    let [mut on, mut off] = [true, false].map(|handover| twin(&s, handover));
+    let (q, w) = (s.initial, [0.1, -0.2, 0.05, 0.3, -0.1, 0.2]);
+    on.tick(0.5, &q, &w);
+    off.tick(0.5, &q, &w);
+    for c in [&mut on, &mut off] {
+        c.begin_step(1.0);
+        c.set_foot_loads(Some([350.0, 350.0]));
+    }
+    let blended = (1..=2 * controller::HANDOVER_TICKS)
+        .map(|k| {
+            let t = 1.0 + 1e-3 * f64::from(k);
+            on.tick(t, &q, &w).torques != off.tick(t, &q, &w).torques
+        })
+        .collect::<Vec<bool>>();
+    let ticks = controller::HANDOVER_TICKS as usize;
+    assert!(blended[..ticks].iter().all(|&b| b), "{blended:?}");
+    assert!(blended[ticks..].iter().all(|&b| !b), "{blended:?}");
 }

@@ -13,9 +13,10 @@
 //! T₆ = a · T_push + (1 − a) · T₆,model, a = F_trailing / (F_stance + F_trailing) ∈ [0, 1],
 //!
 //! from the exchange until a falls to [`HANDOVER_END`] (the trailing foot has lifted) or for
-//! at most [`HANDOVER_TICKS`] ticks, then the model's torque alone for the rest of the step. Only the swing ankle is blended: its
-//! foot is the one on the floor; the knee's and hip's torques of the trailing leg are the
-//! new step's (blending them too was measured worse on the contact plant's map, README).
+//! at most [`HANDOVER_TICKS`] ticks, then the model's torque alone for the rest of the step.
+//! Only the swing ankle is blended: its foot is the one on the floor; the knee's and hip's
+//! torques of the trailing leg are the new step's (blending them too was measured worse on the
+//! contact plant's map, README).
 
 /// The trailing foot's load share below which the hand-over ends: the foot has lifted.
 pub const HANDOVER_END: f64 = 0.01;

@@ -9,10 +9,10 @@ mod common;
 
 use controller::models::paper::Paper;
 use controller::{Controller, ControllerConfig, DOF, TaskParameters, push_off_torque};
-use simulation::{Outcome, Record, Recorded, Run, Scenario, simulate};
+use simulation::{Outcome, Scenario, simulate};
 
-/// The text of `scenarios/<name>`, with `edits` (find, replace) applied.
-fn scenario_text(name: &str, edits: &[(&str, &str)]) -> (String, std::path::PathBuf) {
+/// `scenarios/<name>`, with `edits` (find, replace) applied to its text.
+fn scenario(name: &str, edits: &[(&str, &str)]) -> Scenario {
     let path = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("scenarios")
         .join(name);
@@ -21,18 +21,7 @@ fn scenario_text(name: &str, edits: &[(&str, &str)]) -> (String, std::path::Path
         assert!(text.contains(find), "{find:?} not in {name}");
         text = text.replace(find, replace);
     }
-    (text, path)
-}
-
-fn scenario(name: &str, edits: &[(&str, &str)]) -> Scenario {
-    let (text, path) = scenario_text(name, edits);
     Scenario::from_toml(&text, &path).expect("valid scenario")
-}
-
-fn recorded(s: &Scenario) -> (Run, Vec<Record>) {
-    let mut rec = Recorded::all();
-    let run = simulate(s, &mut rec);
-    (run, rec.records)
 }
 
 /// A walking step that lifts its foot ends with the swing ankle moving down at the landing
@@ -147,7 +136,7 @@ fn the_trailing_ankle_keeps_its_push_off_while_loaded() {
 fn the_contact_plants_steps_end_as_planned_with_the_landing_rules() {
     let timing = |name: &str| {
         let s = scenario(name, &[]);
-        let (run, rec) = recorded(&s);
+        let (run, rec) = common::recorded(&s);
         assert_eq!(run.outcome, Outcome::Completed, "{name}: {:?}", run.outcome);
         let mut worst = (0.0f64, 0.0f64);
         for td in run

@@ -2,7 +2,9 @@
 //! the model misses estimated from the measured rates and the feet's measured normal forces —
 //! judged against the test's own geometry and on the plant.
 
-use controller::{Controller, DOF, TaskParameters, Trig};
+use controller::{
+    BipedModel, Controller, DOF, ModelObserver, TaskParameters, Trig, absolute, relative,
+};
 use simulation::{Ldlt, Outcome, Scenario};
 
 mod common;
@@ -109,4 +111,94 @@ fn trunks_far_from_the_model_walk_the_experiment() {
 fn an_observer_without_its_sensor_or_with_a_bad_time_is_refused() {
     common::refused_without_foot_force(simulation::PAPER, "model_observer");
     common::refused("model_observer", "0.2", &["-0.1", "nan", "11.0", "inf"]);
+}
+
+/// The generalised force, joints q1..q6 (N m), of a horizontal force `fx` (N) at the trunk's
+/// centre of mass and a torque `tau` (N m) on the trunk at joint angles `q`: virtual work by
+/// central differences of the test's own body geometry (`common::bodies`, body 3 the trunk).
+fn trunk_load(model: &dyn BipedModel, q: &[f64; DOF], fx: f64, tau: f64) -> [f64; DOF] {
+    let p = model.parameters();
+    let trunk = |q: &[f64; DOF]| {
+        let b = common::bodies(p, q)[3];
+        (b.2[0], b.3.unwrap())
+    };
+    core::array::from_fn(|k| {
+        let h = 1e-6;
+        let (mut up, mut down) = (*q, *q);
+        up[k] += h;
+        down[k] -= h;
+        let ((x1, a1), (x0, a0)) = (trunk(&up), trunk(&down));
+        (fx * (x1 - x0) + tau * (a1 - a0)) / (2.0 * h)
+    })
+}
+
+/// A push on the trunk is the same push after a leg exchange: an observer whose estimate d̂ is
+/// a horizontal force at the trunk's centre of mass and a torque on it, in random poses, holds
+/// after the relabelling (the chain from the other foot: absolute angles θ5, θ4, θ3, θ2, θ1, 0)
+/// the generalised force of the same load in the new chain, both from the test's own geometry,
+/// to 1e-6 — where the estimate kept joint by joint is off by N m.
+#[test]
+fn a_push_on_the_trunk_is_the_same_push_after_the_leg_exchange() {
+    let mut rng = common::Rng(7);
+    let model = common::models()[0];
+    let (zero, dt) = ([0.0; DOF], 1e-3);
+    let terms = |q: &[f64; DOF]| {
+        let mut t = model.tick_terms(&Trig::new(q), &zero);
+        // M = I and τ = 0: one tick's missed acceleration is the estimate
+        t.mass = core::array::from_fn(|i| core::array::from_fn(|k| f64::from(u8::from(i == k))));
+        t
+    };
+    let mut moved = 0.0f64;
+    for _ in 0..100 {
+        let q = rng.six(-0.6, 0.6);
+        let a = absolute(&q);
+        let next = relative(&[a[4], a[3], a[2], a[1], a[0], 0.0]);
+        let (fx, tau) = (rng.uniform(-300.0, 300.0), rng.uniform(-50.0, 50.0));
+        let (before, after) = (
+            trunk_load(model, &q, fx, tau),
+            trunk_load(model, &next, fx, tau),
+        );
+        let mut o = ModelObserver::default();
+        o.observe(0.0, &zero, &terms(&q), None, 0.0);
+        o.commanded(0.0, &zero, &zero, 0.0);
+        o.observe(dt, &before.map(|d| d * dt), &terms(&q), None, 0.0);
+        let set = o.error().torque;
+        for (k, (got, want)) in set.iter().zip(&before).enumerate() {
+            assert!((got - want).abs() < 1e-6 * fx.abs(), "set: {k}");
+        }
+        o.relabel();
+        o.observe(2.0 * dt, &zero, &terms(&next), None, 0.0);
+        let mapped = o.error().torque;
+        for k in 0..DOF {
+            let (got, want) = (mapped[k], after[k]);
+            assert!(
+                (got - want).abs() < 1e-6 * fx.abs().max(1.0),
+                "q {q:?}, joint {k}: d̂ {got} N m, the load's {want} N m"
+            );
+            moved = moved.max((before[k] - want).abs());
+        }
+    }
+    assert!(moved > 10.0, "by position would do: {moved} N m");
+}
+
+/// Pushes late in a step (+20 and +30 N s at the trunk for 0.1 s from 3.9 s and 7.8 s, the
+/// exchanges at 4.0 and 8.0 s): the biped walks on, judged on the plant. With d̂ kept joint
+/// by joint across the exchange all four fell at the next step's first ticks (the plant's ZMP
+/// 9 mm past the command, README "Robustness").
+#[test]
+fn a_push_late_in_a_step_walks_on_after_the_exchange() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/paper.toml");
+    for start in [3.9, 7.8] {
+        for impulse in [20.0, 30.0] {
+            let push = format!(
+                "[[push]]\nstart = {start}\nduration = 0.1\nforce = [{:.1}, 0.0]\n",
+                impulse / 0.1
+            );
+            let text = format!("{}\n{push}", simulation::PAPER);
+            let s = Scenario::from_toml(&text, &path).unwrap();
+            let (outcome, rec) = run(&s);
+            assert_eq!(outcome, Outcome::Completed, "{impulse} N s at {start} s");
+            common::physical(&rec);
+        }
+    }
 }

@@ -722,7 +722,7 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
     ) -> Tick {
         let mut observer = self.observer.get();
         let measured = self.foot_loads.map(|[stance, other]| stance + other);
-        observer.observe(t, w, &terms.mass, measured, self.config.model_observer);
+        observer.observe(t, w, terms, measured, self.config.model_observer);
         let tick = tick(&observer.corrected(terms));
         observer.commanded(t, w, &tick.zmp.dw, terms.zmp.vertical_at(&tick.zmp.dw));
         self.observer.set(observer);

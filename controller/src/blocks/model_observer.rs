@@ -20,10 +20,25 @@
 //!
 //! The stance ankle's moment about O is its torque T_1 and the foot's weight (the welded foot's
 //! moment balance, checked against a body-by-body Newton–Euler in `tests/dynamics.rs`): the
-//! corrected M_O0 − d̂_1 keeps the ZMP rows on the torque the ankle applies. A leg exchange relabels the
-//! joints; d̂ is kept by position in the chain (stance ankle first), where the trunk's share
-//! is much the same in the mirrored pose, and the next rates are differenced from the
-//! exchange on (the landing's impact changes them at once).
+//! corrected M_O0 − d̂_1 keeps the ZMP rows on the torque the ankle applies.
+//!
+//! A leg exchange relabels the joints (the chain runs from the other foot), and a generalised
+//! force per joint means another thing in the new chain. d̂'s stance ankle and stance hip
+//! components are read as a load on the trunk, which both chains share: a horizontal force F_x
+//! at the pelvis and a torque τ on the trunk (d̂_3 = τ, the pelvis does not move with q3;
+//! d̂_1 = ∂x_p/∂q1 F_x + ∂θ3/∂q1 τ; J's rows of the pelvis x and the trunk angle). The load is
+//! mapped by the next tick's Jacobian, the rest r = d̂ − Jᵀ (F_x, 0, τ, 0, 0, 0) kept by
+//! position in the chain (stance ankle first): d̂' = J'ᵀ (F_x, 0, τ, 0, 0, 0) + r, exact for a
+//! horizontal push anywhere on the trunk and a torque on it. With both ankles on the floor the
+//! pelvis is as high above either, so d̂_1, d̂_3 and the swing leg's d̂_4..6 stay as they are and
+//! the stance knee's d̂_2 moves by F_x times the change of the knee's height under the pelvis.
+//! A vertical force at the pelvis is not read: it points nearly along the nearly straight
+//! stance leg, its moments at ankle and knee are small and d̂ determines it poorly (solved for
+//! too, by the exact J⁻ᵀ or from the measured ΔF_y, heavier and lighter trunks fell); the legs'
+//! own loads, read as part of F_x, move the knee's estimate the wrong way, and a robot lighter
+//! or heavier as a whole falls at more factors than with all of d̂ kept by position (README,
+//! "Robustness", "The push's timing"). The next rates are differenced from the exchange on (the landing's impact
+//! changes them at once).
 
 use crate::model::{DOF, TickTerms, all_finite, dot};
 
@@ -37,6 +52,11 @@ pub struct ModelObserver {
     vertical: f64,
     /// The last tick's time (s), rates (rad/s), ω̇* (rad/s²) and the model's F_y of it (N).
     last: Option<([f64; DOF], [f64; DOF], f64, f64)>,
+    /// The last observed tick's ∂x_p/∂q1, ∂x_p/∂q2 (m/rad; 0 before the first).
+    pelvis: [f64; 2],
+    /// After a relabelling, until the next tick maps it: the pelvis's horizontal force F_x (N)
+    /// and the old chain's ∂x_p/∂q2 (m/rad).
+    relabelled: Option<(f64, f64)>,
 }
 
 /// What the model misses, as the observer estimates it.
@@ -58,17 +78,24 @@ impl ModelObserver {
     }
 
     /// Updates the estimate at a tick at `t` (s) with the measured rates `w` (rad/s), the
-    /// model's mass matrix `mass` at this tick and the feet's measured total normal force
-    /// `measured` (N, none without the sensor), time constant `tau` (s). A tick at the last
-    /// tick's time or earlier, or non-finite input, leaves the estimate as it is.
+    /// model's terms at this tick (its mass matrix and task Jacobian) and the feet's measured
+    /// total normal force `measured` (N, none without the sensor), time constant `tau` (s).
+    /// After a relabelling the trunk's load is first mapped by this tick's Jacobian. A tick at
+    /// the last tick's time or earlier, or non-finite input, leaves the estimate as it is.
     pub fn observe(
         &mut self,
         t: f64,
         w: &[f64; DOF],
-        mass: &[[f64; DOF]; DOF],
+        terms: &TickTerms,
         measured: Option<f64>,
         tau: f64,
     ) {
+        let pelvis = [terms.jacobian[0][0], terms.jacobian[0][1]];
+        if let Some((force, knee)) = self.relabelled.take() {
+            self.torque = carry_trunk_load(&self.torque, force, knee, pelvis);
+        }
+        self.pelvis = pelvis;
+        let mass = &terms.mass;
         let Some((rate, acceleration, then, vertical)) = self.last else {
             return;
         };
@@ -106,11 +133,28 @@ impl ModelObserver {
         self.last = Some((*w, *dw, t, vertical));
     }
 
-    /// After a leg exchange: the estimate kept by chain position, the next tick not
-    /// differenced across the relabelling.
+    /// After a leg exchange: the trunk's load split off the estimate, to be mapped by the next
+    /// tick's Jacobian, the rest kept by chain position (see the module docs); the next tick
+    /// not differenced across the relabelling. Without an observed tick, or where the split is
+    /// not finite, all of d̂ is kept by position.
     pub fn relabel(&mut self) {
         self.last = None;
+        // d̂_1 = ∂x_p/∂q1 F_x + τ and d̂_3 = τ (the trunk row of J is (1, 1, 1, 0, 0, 0))
+        let force = (self.torque[0] - self.torque[2]) / self.pelvis[0];
+        self.relabelled = force.is_finite().then_some((force, self.pelvis[1]));
     }
+}
+
+/// `d` (N m, joints q1..q6) with the horizontal force `force` (N) at the pelvis moved from a
+/// chain whose ∂x_p/∂q2 was `knee` (m/rad) to the chain of `pelvis` = (∂x_p/∂q1, ∂x_p/∂q2):
+/// d' = J'ᵀ (F_x, 0, τ, 0, 0, 0) + d − Jᵀ (F_x, 0, τ, 0, 0, 0) with τ = d_3. The pelvis x
+/// depends on q1 and q2 alone and the trunk angle is q1 + q2 + q3 (`TASK_COLUMNS`), so only
+/// d_1 = ∂x_p/∂q1' F_x + τ and d_2 (by F_x times the change of ∂x_p/∂q2) change.
+fn carry_trunk_load(d: &[f64; DOF], force: f64, knee: f64, pelvis: [f64; 2]) -> [f64; DOF] {
+    let mut c = *d;
+    c[0] = pelvis[0] * force + d[2];
+    c[1] += (pelvis[1] - knee) * force;
+    if all_finite(&c) { c } else { *d }
 }
 
 #[cfg(test)]
@@ -124,8 +168,8 @@ mod tests {
     fn a_constant_missing_force_is_estimated_as_a_first_order_lag() {
         let (dt, tau) = (1e-3, 0.05);
         let d = [3.0, -1.0, 0.5, 0.0, 2.0, -4.0];
-        let mut m = [[0.0; DOF]; DOF];
-        for (i, row) in m.iter_mut().enumerate() {
+        let mut unit = TickTerms::default();
+        for (i, row) in unit.mass.iter_mut().enumerate() {
             row[i] = 1.0;
         }
         let mut o = ModelObserver::default();
@@ -138,7 +182,7 @@ mod tests {
                 w[i] += a[i] * dt;
             }
             let t = n as f64 * dt;
-            o.observe(t, &w, &m, None, tau);
+            o.observe(t, &w, &unit, None, tau);
             o.commanded(t, &w, &[0.0; DOF], 0.0);
             let share = 1.0 - (1.0 - k).powi(n);
             for i in 0..DOF {
@@ -155,7 +199,10 @@ mod tests {
     /// whole; a tick at the same time, non-finite rates or a relabelling change nothing.
     #[test]
     fn the_vertical_error_is_the_measurement_less_the_last_prediction() {
-        let m = [[1.0; DOF]; DOF];
+        let m = TickTerms {
+            mass: [[1.0; DOF]; DOF],
+            ..TickTerms::default()
+        };
         let mut o = ModelObserver::default();
         o.observe(0.0, &[0.0; DOF], &m, Some(700.0), 0.05);
         assert_eq!(o.error(), ModelError::default(), "no last tick");
@@ -185,7 +232,7 @@ mod tests {
         let o = ModelObserver {
             torque: [0.5, -1.0, 0.0, 2.0, 0.0, 1.0],
             vertical: 25.0,
-            last: None,
+            ..ModelObserver::default()
         };
         let c = o.corrected(&terms);
         assert_eq!(c.forces, [1.5, 1.0, 3.0, 6.0, 5.0, 7.0]);

@@ -37,8 +37,8 @@
 //! too, by the exact J⁻ᵀ or from the measured ΔF_y, heavier and lighter trunks fell); the legs'
 //! own loads, read as part of F_x, move the knee's estimate the wrong way, and a robot lighter
 //! or heavier as a whole falls at more factors than with all of d̂ kept by position (README,
-//! "Robustness", "The push's timing"). The next rates are differenced from the exchange on (the landing's impact
-//! changes them at once).
+//! "Robustness", "The push's timing"). The next rates are differenced from the exchange on
+//! (the landing's impact changes them at once).
 
 use crate::model::{DOF, TickTerms, all_finite, dot};
 

@@ -187,15 +187,13 @@ fn a_push_on_the_trunk_is_the_same_push_after_the_leg_exchange() {
 /// 9 mm past the command, README "Robustness").
 #[test]
 fn a_push_late_in_a_step_walks_on_after_the_exchange() {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/paper.toml");
     for start in [3.9, 7.8] {
         for impulse in [20.0, 30.0] {
             let push = format!(
-                "[[push]]\nstart = {start}\nduration = 0.1\nforce = [{:.1}, 0.0]\n",
+                "start = {start}\nduration = 0.1\nforce = [{:.1}, 0.0]",
                 impulse / 0.1
             );
-            let text = format!("{}\n{push}", simulation::PAPER);
-            let s = Scenario::from_toml(&text, &path).unwrap();
+            let s = common::with_push("scenarios/paper.toml", &push).unwrap();
             let (outcome, rec) = run(&s);
             assert_eq!(outcome, Outcome::Completed, "{impulse} N s at {start} s");
             common::physical(&rec);

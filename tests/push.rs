@@ -1,21 +1,10 @@
 //! Pushes (`[[push]]` in a scenario): a force on the trunk or the pelvis for a while, on both
 //! plants — validated, obeying Newton on the whole body, and survived up to a measured size.
 
-use std::path::Path;
+use simulation::{Fall, Outcome};
 
-use simulation::{Fall, Outcome, Record, Recorded, Scenario, ScenarioError, simulate};
-
-fn with_push(file: &str, push: &str) -> Result<Scenario, ScenarioError> {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(file);
-    let text = std::fs::read_to_string(&path).unwrap();
-    Scenario::from_toml(&format!("{text}\n[[push]]\n{push}\n"), &path)
-}
-
-fn run(s: &Scenario) -> (Outcome, Vec<Record>) {
-    let mut rec = Recorded::all();
-    let r = simulate(s, &mut rec);
-    (r.outcome, rec.records)
-}
+mod common;
+use common::{run, with_push};
 
 /// Bad pushes name the entry, the field and the value.
 #[test]

@@ -259,6 +259,17 @@ pub fn run(s: &simulation::Scenario) -> (simulation::Outcome, Vec<simulation::Re
     (run.outcome, records)
 }
 
+/// The scenario file `file` (relative to the crate) with one `[[push]]` entry of the fields
+/// `push` (TOML lines) appended.
+pub fn with_push(
+    file: &str,
+    push: &str,
+) -> Result<simulation::Scenario, simulation::ScenarioError> {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(file);
+    let text = std::fs::read_to_string(&path).unwrap();
+    simulation::Scenario::from_toml(&format!("{text}\n[[push]]\n{push}\n"), &path)
+}
+
 /// Every tick judged on the plant: both knees in front of their ankle–hip lines, the floor
 /// pushing from tick to tick (F_y > 0), the plant's ZMP inside the footprint between ticks.
 pub fn physical(rec: &[simulation::Record]) {

@@ -144,7 +144,7 @@ fn a_push_on_the_trunk_is_the_same_push_after_the_leg_exchange() {
     let (zero, dt) = ([0.0; DOF], 1e-3);
     let terms = |q: &[f64; DOF]| {
         let mut t = model.tick_terms(&Trig::new(q), &zero);
-        // M = I and τ = 0: one tick's missed acceleration is the estimate
+        // M = I and a time constant of 0: one tick's missed acceleration is the estimate
         t.mass = core::array::from_fn(|i| core::array::from_fn(|k| f64::from(u8::from(i == k))));
         t
     };
@@ -183,8 +183,8 @@ fn a_push_on_the_trunk_is_the_same_push_after_the_leg_exchange() {
 
 /// Pushes late in a step (+20 and +30 N s at the trunk for 0.1 s from 3.9 s and 7.8 s, the
 /// exchanges at 4.0 and 8.0 s): the biped walks on, judged on the plant. With d̂ kept joint
-/// by joint across the exchange all four fell at the next step's first ticks (the plant's ZMP
-/// 9 mm past the command, README "Robustness").
+/// by joint across the exchange all four fell (+20 N s at 3.9 s on the next step's first tick,
+/// the plant's ZMP 9 mm past the command; README "Robustness").
 #[test]
 fn a_push_late_in_a_step_walks_on_after_the_exchange() {
     for start in [3.9, 7.8] {

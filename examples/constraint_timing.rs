@@ -38,6 +38,7 @@ fn main() {
             foot: [trig.sin[5], trig.cos[5]],
             footprint,
             stance_load: None,
+            swing_acceleration: None,
         };
         let mut best = f64::INFINITY;
         for _ in 0..3 {

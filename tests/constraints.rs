@@ -63,6 +63,7 @@ impl Case {
             foot: [self.task.position[5].sin(), self.task.position[5].cos()],
             footprint: self.footprint,
             stance_load: self.stance_load,
+            swing_acceleration: None,
         }
     }
 
@@ -525,10 +526,13 @@ fn a_swing_foot_at_rest_on_the_floor_is_no_violation() {
     );
 }
 
-/// Regression for the floor-clearance rows' sin θ6, cos θ6 taken from the tick's `Trig` (the
-/// block no longer computes them): the controller's tick and the block fed with the standard
-/// library's sine and cosine of the task's foot angle agree, on random states where the sole
-/// rows are violated. Handing the block another angle's (`trig.sin[4]`) fails it.
+/// Regression for the floor-clearance rows' sin θ6, cos θ6 taken from the tick's `Trig` and
+/// their ÿ_a, θ̈6 taken from eq. (5)'s task accelerations (the block computes neither): the
+/// controller's tick and the block fed with the standard library's sine and cosine of the
+/// task's foot angle and no accelerations (J ω̇ + J̇ω) agree, on random states where the sole
+/// rows are violated; and where the acceleration solve was exact, eq. (5)'s accelerations are
+/// those of the requested ω̇ (J ω̇ + J̇ω, here summed afresh). Handing the block another angle's
+/// (`trig.sin[4]`) or another task coordinate's acceleration (p̈*₃ for p̈*₄) fails it.
 #[test]
 fn the_tick_hands_the_block_the_swing_foot_angle() {
     use controller::{Controller, ControllerConfig, TaskParameters};
@@ -557,6 +561,22 @@ fn the_tick_hands_the_block_the_swing_foot_angle() {
             let tick = controller.tick(0.0, &case.q, &case.w);
             let oracle = constrained_ctrl(&case.inputs(model), &set, &tick.requested, 0);
             sole_rows += usize::from(oracle.violated & (0b11 << 29) != 0);
+            if !tick.ik_damped {
+                for i in 0..DOF {
+                    let row = &case.terms.jacobian[i];
+                    let of_request: f64 = (0..DOF).map(|k| row[k] * tick.requested[k]).sum();
+                    let p_dd = of_request + case.terms.task_bias[i];
+                    let scale = 1.0
+                        + (0..DOF)
+                            .map(|k| (row[k] * tick.requested[k]).abs())
+                            .sum::<f64>();
+                    assert!(
+                        (tick.task_acceleration[i] - p_dd).abs() < 1e-12 * scale,
+                        "coordinate {i}: eq. (5) {} vs J ω̇ + J̇ω {p_dd}",
+                        tick.task_acceleration[i]
+                    );
+                }
+            }
             assert_eq!(tick.constraints.violated, oracle.violated);
             let scale = 1.0 + oracle.dw.iter().map(|v| v.abs()).fold(0.0, f64::max);
             for k in 0..DOF {

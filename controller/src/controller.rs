@@ -836,7 +836,9 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
         // T = M ω̇* − f and F_x already, the paper's operators leave them to the inverse dynamics
         let tick = if self.config.projection == Projection::Constrained {
             let foot = [trig.sin[5], trig.cos[5]];
-            let c = self.constrained((q, w, foot), terms, task, footprint, &ik.dw);
+            // the swing foot's accelerations of ω̇ are eq. (5)'s where the solve was exact
+            let swing = (!ik.damped).then_some([task_acceleration[4], task_acceleration[5]]);
+            let c = self.constrained((q, w, foot), swing, terms, task, footprint, &ik.dw);
             Tick {
                 torques: c.loads.torques,
                 task: *task,
@@ -940,10 +942,12 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
             .map_or(0.0, |now| (now - then).clamp(-0.02, 0.02))
     }
 
-    /// The constraint block on the requested ω̇ `dw`; its active set kept for the next tick.
+    /// The constraint block on the requested ω̇ `dw` (the swing foot's ÿ_a, θ̈6 of it
+    /// `swing_acceleration`, if known); its active set kept for the next tick.
     fn constrained(
         &self,
         (q, w, foot): (&[f64; DOF], &[f64; DOF], [f64; 2]),
+        swing_acceleration: Option<[f64; 2]>,
         terms: &TickTerms,
         task: &TaskState,
         footprint: [f64; 2],
@@ -967,6 +971,7 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
                     },
                 }
             }),
+            swing_acceleration,
         };
         let c = constrained_ctrl(&inputs, &self.constraints, dw, self.last_active.get());
         self.last_active.set(c.active);

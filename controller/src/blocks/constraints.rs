@@ -236,6 +236,12 @@ pub struct ConstraintInputs<'a> {
     /// The stance foot's measured load, bounding the stance ankle's torque (rows 5, 6);
     /// `None`: the paper's controller, which measures joint angles and rates only.
     pub stance_load: Option<StanceLoad>,
+    /// The swing ankle's height acceleration ÿ_a (m/s²) and the swing foot's angular
+    /// acceleration θ̈6 (rad/s²) of the request ω̇ given to [`constrained_ctrl`], J₄·ω̇ + J̇₄ω and
+    /// J₅·ω̇ + J̇₅ω (the floor-clearance rows), where the caller has them: eq. (5)'s task
+    /// accelerations p̈*₄, p̈*₅ when the acceleration solve was exact. `None`: computed from J.
+    /// Only the request's slacks read it ([`slacks`] at any other ω̇ computes them).
+    pub swing_acceleration: Option<[f64; 2]>,
 }
 
 /// The stance foot's measured load (a foot force sensor) and where its own centre of pressure
@@ -351,7 +357,7 @@ pub fn slacks(
 ) -> ([f64; CONSTRAINT_ROWS], Loads) {
     let loads = Loads::new(inputs, dw);
     let mut s = [1.0; CONSTRAINT_ROWS];
-    TickRows::new(inputs, set).each_slack(dw, &loads, ALL_CLASSES, |i, v| s[i] = v);
+    TickRows::new(inputs, set).each_slack((dw, &loads, None), ALL_CLASSES, |i, v| s[i] = v);
     (s, loads)
 }
 
@@ -427,9 +433,9 @@ impl<'i, 'a> TickRows<'i, 'a> {
     /// violates nothing, without storing the slacks (a NaN slack may be passed over: finite
     /// input has finite slacks).
     #[inline(always)]
-    fn lowest_by_class(&self, dw: &[f64; DOF], loads: &Loads) -> [f64; 4] {
+    fn lowest_by_class(&self, at: At) -> [f64; 4] {
         let mut m = [f64::INFINITY; 4];
-        self.each_slack(dw, loads, ALL_CLASSES, |i, v| {
+        self.each_slack(at, ALL_CLASSES, |i, v| {
             // a class's first row replaces the +∞ outright (i is a constant where this is
             // inlined: no comparison with ∞ is compiled)
             let class = RowClass::of(i);
@@ -442,16 +448,16 @@ impl<'i, 'a> TickRows<'i, 'a> {
 
     /// The smallest slack (+∞ with every class off).
     #[inline(always)]
-    fn lowest(&self, dw: &[f64; DOF], loads: &Loads) -> f64 {
-        least_of(&self.lowest_by_class(dw, loads))
+    fn lowest(&self, at: At) -> f64 {
+        least_of(&self.lowest_by_class(at))
     }
 
-    /// Bit i set: row i, of a class in `classes` (bit = [`RowClass`] as u8), has a slack at
-    /// `dw` (loads `loads`) that is not ≥ `bound` (below it, or NaN).
+    /// Bit i set: row i, of a class in `classes` (bit = [`RowClass`] as u8), has a slack
+    /// `at` ω̇ that is not ≥ `bound` (below it, or NaN).
     #[inline(always)]
-    fn below(&self, dw: &[f64; DOF], loads: &Loads, bound: f64, classes: u8) -> u32 {
+    fn below(&self, at: At, bound: f64, classes: u8) -> u32 {
         let mut bits = 0u32;
-        self.each_slack(dw, loads, classes, |i, v| {
+        self.each_slack(at, classes, |i, v| {
             if !(v >= bound) {
                 bits |= 1 << i;
             }
@@ -460,15 +466,9 @@ impl<'i, 'a> TickRows<'i, 'a> {
     }
 
     /// Calls `f(i, slack_i)` for every row i of a class switched on and in `classes` (bit =
-    /// [`RowClass`] as u8), in order, at `dw` (whose loads are `loads`).
+    /// [`RowClass`] as u8), in order, `at` ω̇.
     #[inline(always)]
-    fn each_slack(
-        &self,
-        dw: &[f64; DOF],
-        loads: &Loads,
-        classes: u8,
-        mut f: impl FnMut(usize, f64),
-    ) {
+    fn each_slack(&self, (dw, loads, swing): At, classes: u8, mut f: impl FnMut(usize, f64)) {
         let (inputs, set) = (self.inputs, self.set);
         let config = &set.config;
         let has = |class: RowClass| classes & (1 << class as u8) != 0;
@@ -514,7 +514,8 @@ impl<'i, 'a> TickRows<'i, 'a> {
         }
         if config.floor_clearance {
             // ḧ + k_v ḣ + k_p h is affine in the sole point x: heel and toe from one pair
-            let [at_ankle, per_metre] = SoleKinematics::new(inputs, self.foot, dw).slack(gains);
+            let swing = swing.unwrap_or_else(|| swing_acceleration(inputs, dw));
+            let [at_ankle, per_metre] = SoleKinematics::new(inputs, self.foot, swing).slack(gains);
             f(29, at_ankle + set.sole[0] * per_metre);
             f(30, at_ankle + set.sole[1] * per_metre);
         }
@@ -626,6 +627,21 @@ impl<'i, 'a> TickRows<'i, 'a> {
     }
 }
 
+/// The swing ankle's height acceleration ÿ_a and the foot's θ̈6 of `dw`: J₄·ω̇ + J̇₄ω (over
+/// J₄'s non-zero columns) and J₅·ω̇ + J̇₅ω.
+#[inline(always)]
+fn swing_acceleration(inputs: &ConstraintInputs, dw: &[f64; DOF]) -> [f64; 2] {
+    let (j, bias) = (&inputs.terms.jacobian, &inputs.terms.task_bias);
+    [
+        swing_ankle_row(&j[4], dw) + bias[4],
+        dot(&j[5], dw) + bias[5],
+    ]
+}
+
+/// An ω̇ the slacks are evaluated at: ω̇, its [`Loads`] and, if known, its swing-foot
+/// accelerations ([`ConstraintInputs::swing_acceleration`]; `None`: from J).
+type At<'d> = (&'d [f64; DOF], &'d Loads, Option<[f64; 2]>);
+
 /// The swing foot's height terms at one tick, for the slacks of the sole rows.
 struct SoleKinematics {
     sin: f64,
@@ -636,19 +652,15 @@ struct SoleKinematics {
 }
 
 impl SoleKinematics {
+    /// From the tick's task state, the foot angle's (sin, cos) and `swing` = [ÿ_a, θ̈6].
     #[inline(always)]
-    fn new(inputs: &ConstraintInputs, (sin, cos): (f64, f64), dw: &[f64; DOF]) -> SoleKinematics {
+    fn new(inputs: &ConstraintInputs, (sin, cos): (f64, f64), swing: [f64; 2]) -> SoleKinematics {
         let (p, v) = (&inputs.task.position, &inputs.task.velocity);
-        let j = inputs.terms.jacobian;
         SoleKinematics {
             sin,
             cos,
-            y: [
-                p[4],
-                v[4],
-                swing_ankle_row(&j[4], dw) + inputs.terms.task_bias[4],
-            ],
-            angle: [v[5], dot(&j[5], dw) + inputs.terms.task_bias[5]],
+            y: [p[4], v[4], swing[0]],
+            angle: [v[5], swing[1]],
         }
     }
 
@@ -737,7 +749,7 @@ pub fn constrained_ctrl(
     // the solver's tolerance on its row: rows at their bound to rounding (a swing foot at rest
     // on the floor, its height's rounding amplified by λ²) are no violation
     let rows = TickRows::new(inputs, set);
-    let lowest = rows.lowest_by_class(dw, &loads);
+    let lowest = rows.lowest_by_class((dw, &loads, inputs.swing_acceleration));
     if least_of(&lowest) >= UNIT {
         // the common tick: built in place, nothing moved
         return ConstrainedControl::unchanged(dw, loads);
@@ -760,7 +772,7 @@ fn violated(
 ) -> ConstrainedControl {
     let rows = &TickRows::new(inputs, set);
     let mut out = ConstrainedControl::unchanged(dw, loads);
-    let negative = rows.below(dw, &loads, UNIT, classes);
+    let negative = rows.below((dw, &loads, inputs.swing_acceleration), UNIT, classes);
     // the rows of the warm start's active set, built once: a violated row is most often one
     // of them (the request pushes against the limit it pushed against a tick ago)
     let hinted = HintRows::new(rows, hint);
@@ -839,8 +851,8 @@ fn warm_start(
     // as in the quick check, a slack above −1e-9 of the row's unit holds (the active rows are
     // at their bounds to rounding); one below is checked against its own rounding
     let loads = Loads::new(rows.inputs, &x);
-    if rows.lowest(&x, &loads) < UNIT {
-        let mut negative = rows.below(&x, &loads, UNIT, ALL_CLASSES);
+    if rows.lowest((&x, &loads, None)) < UNIT {
+        let mut negative = rows.below((&x, &loads, None), UNIT, ALL_CLASSES);
         while negative != 0 {
             let i = negative.trailing_zeros() as usize;
             negative &= negative - 1;

@@ -723,7 +723,9 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
         let mut observer = self.observer.get();
         let measured = self.foot_loads.map(|[stance, other]| stance + other);
         observer.observe(t, w, terms, measured, self.config.model_observer);
-        let tick = tick(&observer.corrected(terms));
+        let mut corrected = *terms;
+        observer.correct(&mut corrected);
+        let tick = tick(&corrected);
         observer.commanded(t, w, &tick.zmp.dw, terms.zmp.vertical_at(&tick.zmp.dw));
         self.observer.set(observer);
         tick

@@ -119,12 +119,19 @@ impl ModelObserver {
     #[inline(always)]
     pub fn corrected(&self, terms: &TickTerms) -> TickTerms {
         let mut c = *terms;
-        for (f, d) in c.forces.iter_mut().zip(&self.torque) {
+        self.correct(&mut c);
+        c
+    }
+
+    /// [`Self::corrected`] in place (the tick's one copy of the terms: a corrected copy
+    /// returned by value was copied once more, benches/README.md).
+    #[inline(always)]
+    pub fn correct(&self, terms: &mut TickTerms) {
+        for (f, d) in terms.forces.iter_mut().zip(&self.torque) {
             *f += d;
         }
-        c.zmp.moment0 -= self.torque[0];
-        c.zmp.vertical0 += self.vertical;
-        c
+        terms.zmp.moment0 -= self.torque[0];
+        terms.zmp.vertical0 += self.vertical;
     }
 
     /// Remembers the tick at `t` (s): the measured rates `w` (rad/s), the commanded ω̇* `dw`

@@ -228,7 +228,7 @@ pub struct Controller<'m, M: BipedModel + ?Sized> {
     /// The feet's measured normal forces, stance and other, N ([`Self::set_foot_loads`]).
     foot_loads: Option<[f64; 2]>,
     /// The model-error observer ([`ControllerConfig::model_observer`]).
-    observer: core::cell::Cell<ModelObserver>,
+    observer: core::cell::RefCell<ModelObserver>,
     /// The stance ankle's torque T₁ of the last tick, N m ([`ControllerConfig::push_off_handover`]).
     last_ankle: core::cell::Cell<f64>,
     /// The push-off −T₁ the swing ankle keeps while the trailing foot is loaded (N m) and the
@@ -268,7 +268,7 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
             last_zmp: core::cell::Cell::new(None),
             gait: GaitMemory::default(),
             foot_loads: None,
-            observer: core::cell::Cell::new(ModelObserver::default()),
+            observer: core::cell::RefCell::new(ModelObserver::default()),
             last_ankle: core::cell::Cell::new(0.0),
             push_off: core::cell::Cell::new(None),
         };
@@ -312,7 +312,9 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
 
     /// What the model misses, as the model-error observer estimates it (0 when it is off).
     pub fn model_error(&self) -> ModelError {
-        self.observer.get().error()
+        self.observer
+            .try_borrow()
+            .map_or(ModelError::default(), |o| o.error())
     }
 
     /// The trunk end angle for pelvis height `h`: the equilibrium angle or the fixed one.
@@ -329,9 +331,7 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
     pub fn begin_step(&mut self, t: f64) {
         // the legs were relabelled: the last tick's accelerations mean other joints now
         self.last_zmp.set(None);
-        let mut observer = self.observer.get();
-        observer.relabel();
-        self.observer.set(observer);
+        self.observer.get_mut().relabel();
         let stopped = self.plan.task.step_size == 0.0;
         let whole = self.plan.capture.is_none();
         self.plan_step(t, self.plan.index + 1, stopped);
@@ -720,14 +720,18 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
         w: &[f64; DOF],
         tick: impl FnOnce(&TickTerms) -> Tick,
     ) -> Tick {
-        let mut observer = self.observer.get();
-        let measured = self.foot_loads.map(|[stance, other]| stance + other);
-        observer.observe(t, w, terms, measured, self.config.model_observer);
+        // the observer updated in place, borrowed only here (nothing else borrows it: a
+        // failed borrow cannot happen, and would only skip the update)
         let mut corrected = *terms;
-        observer.correct(&mut corrected);
+        if let Ok(mut observer) = self.observer.try_borrow_mut() {
+            let measured = self.foot_loads.map(|[stance, other]| stance + other);
+            observer.observe(t, w, terms, measured, self.config.model_observer);
+            observer.correct(&mut corrected);
+        }
         let tick = tick(&corrected);
-        observer.commanded(t, w, &tick.zmp.dw, terms.zmp.vertical_at(&tick.zmp.dw));
-        self.observer.set(observer);
+        if let Ok(mut observer) = self.observer.try_borrow_mut() {
+            observer.commanded(t, w, &tick.zmp.dw, terms.zmp.vertical_at(&tick.zmp.dw));
+        }
         tick
     }
 

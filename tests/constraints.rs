@@ -550,7 +550,7 @@ fn the_tick_hands_the_block_the_swing_foot_angle() {
     for model in models() {
         let p = model.parameters();
         let set = rows_of(model, &config.constraints);
-        let mut sole_rows = 0;
+        let (mut sole_rows, mut exact) = (0, 0);
         for _ in 0..500 {
             let (mut case, _) = Case::standing_like(model, &mut rng);
             case.footprint = [
@@ -562,6 +562,7 @@ fn the_tick_hands_the_block_the_swing_foot_angle() {
             let oracle = constrained_ctrl(&case.inputs(model), &set, &tick.requested, 0);
             sole_rows += usize::from(oracle.violated & (0b11 << 29) != 0);
             if !tick.ik_damped {
+                exact += 1;
                 for i in 0..DOF {
                     let row = &case.terms.jacobian[i];
                     let of_request: f64 = (0..DOF).map(|k| row[k] * tick.requested[k]).sum();
@@ -591,6 +592,10 @@ fn the_tick_hands_the_block_the_swing_foot_angle() {
         assert!(
             sole_rows > 50,
             "the sole rows violated in {sole_rows} states"
+        );
+        assert!(
+            exact > 250,
+            "the acceleration solve exact in {exact} states"
         );
     }
 }

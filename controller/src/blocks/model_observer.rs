@@ -115,16 +115,8 @@ impl ModelObserver {
         }
     }
 
-    /// `terms` corrected by the estimate: f + d̂, M_O0 − d̂_1, F_y0 + ΔF_y.
-    #[inline(always)]
-    pub fn corrected(&self, terms: &TickTerms) -> TickTerms {
-        let mut c = *terms;
-        self.correct(&mut c);
-        c
-    }
-
-    /// [`Self::corrected`] in place (the tick's one copy of the terms: a corrected copy
-    /// returned by value was copied once more, benches/README.md).
+    /// `terms` corrected in place by the estimate: f + d̂, M_O0 − d̂_1, F_y0 + ΔF_y (in place:
+    /// a corrected copy returned by value was copied once more, benches/README.md).
     #[inline(always)]
     pub fn correct(&self, terms: &mut TickTerms) {
         for (f, d) in terms.forces.iter_mut().zip(&self.torque) {
@@ -241,7 +233,8 @@ mod tests {
             vertical: 25.0,
             ..ModelObserver::default()
         };
-        let c = o.corrected(&terms);
+        let mut c = terms;
+        o.correct(&mut c);
         assert_eq!(c.forces, [1.5, 1.0, 3.0, 6.0, 5.0, 7.0]);
         assert_eq!(c.zmp.moment0, 9.5);
         assert_eq!(c.zmp.vertical0, 625.0);

@@ -49,6 +49,15 @@ fn a_long_steps_trunk_is_held_not_only_reached_at_its_end() {
 /// The contact plant (contact.toml) with a trunk 20 % heavier than the controller's model:
 /// with eq. (5)'s posture over the steps' time left it topples after its stop (8.3 s); with
 /// the posture horizon it completes, every knee in front of its ankle–hip line.
+///
+/// A knife-edge case, not a margin (measured 2026-12-21, README *Status*): over trunk ×1.15…
+/// ×1.25 the outcome alternates either way with or without the posture horizon, and a change of
+/// the walk's rounding at the 1e-12 level (another summation order in the constraint block)
+/// turns this run into a fall. Most falls there are slips after a landing of a foot still
+/// moving forward at 1.2–2.3 m/s (a heel scuff taken as a landing at 20.6 N: the legs exchanged,
+/// the new stance foot slides 20 mm under its 20…100 N); contact_landing.toml's landing rules
+/// walk 12 of 14 of those runs. A failure of this test after a change of rounding alone is
+/// that edge, not the change.
 #[test]
 fn a_heavier_trunk_on_the_contact_floor_walks_with_the_posture_held() {
     let contact = |posture: &str| {

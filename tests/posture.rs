@@ -52,12 +52,12 @@ fn a_long_steps_trunk_is_held_not_only_reached_at_its_end() {
 ///
 /// A knife-edge case, not a margin (measured 2026-12-21, README *Status*): over trunk ×1.15…
 /// ×1.25 the outcome alternates either way with or without the posture horizon, and a change of
-/// the walk's rounding at the 1e-12 level (another summation order in the constraint block)
-/// turns this run into a fall. Most falls there are slips after a landing of a foot still
-/// moving forward at 0.7–2.3 m/s (a heel scuff taken as a landing at 20.6 N: the legs exchanged,
-/// the new stance foot slides 20 mm under its 20…100 N); contact_landing.toml's landing rules
-/// walk 12 of 14 of those runs. A failure of this test after a change of rounding alone is
-/// that edge, not the change.
+/// the walk's rounding at the 1e-12 level (two of the warm start's rows in closed form, branch
+/// `sole-rows-closed-form`) turns this run into a fall. Nine of the eleven falls there are
+/// slips after a landing of a foot still moving forward at 0.7–2.3 m/s (a heel scuff taken as
+/// a landing at 20.6 N: the legs exchanged, the new stance foot slides 20 mm under its
+/// 20…100 N); contact_landing.toml's landing rules walk 12 of 14 of those runs. A failure of
+/// this test after a change of rounding alone is that edge, not the change.
 #[test]
 fn a_heavier_trunk_on_the_contact_floor_walks_with_the_posture_held() {
     let contact = |posture: &str| {

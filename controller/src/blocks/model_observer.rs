@@ -115,8 +115,7 @@ impl ModelObserver {
         }
     }
 
-    /// `terms` corrected in place by the estimate: f + d̂, M_O0 − d̂_1, F_y0 + ΔF_y (in place:
-    /// a corrected copy returned by value was copied once more, benches/README.md).
+    /// `terms` corrected in place by the estimate: f + d̂, M_O0 − d̂_1, F_y0 + ΔF_y.
     #[inline(always)]
     pub fn correct(&self, terms: &mut TickTerms) {
         for (f, d) in terms.forces.iter_mut().zip(&self.torque) {

@@ -199,6 +199,35 @@ fn the_landing_rules_walk_a_long_step_that_each_alone_falls() {
     }
 }
 
+/// contact_landing.toml's experiment on a robot whose trunk is 15…25 % heavier than the
+/// controller's model (`[plant_error] trunk_mass` ×1.15…×1.25 by 0.01): at least 9 of the 11
+/// runs complete, every knee of each in front of its ankle–hip line at every tick. Measured
+/// 2026-12-21: 10 of 11 complete (×1.25 tips over its heel), with the posture horizon off 10 of
+/// 11 as well; contact.toml, without the two rules, completes 5 of 11 (4 without the posture
+/// horizon), its falls mostly slips after a heel scuff taken as a landing (README *Status*).
+/// Over a range of factors, not one: single factors walk or fall from one hundredth to the
+/// next on contact.toml, and a change of rounding at 1e-12 moves them.
+#[test]
+fn heavier_trunks_on_the_contact_floor_walk_with_the_landing_rules() {
+    let completed = (15..=25)
+        .filter(|percent| {
+            let table = format!("\n[plant_error]\ntrunk_mass = 1.{percent}\n\n[constraints]");
+            let s = scenario("contact_landing.toml", &[("\n[constraints]", &table)]);
+            let (outcome, rec) = common::run(&s);
+            let walked = outcome == Outcome::Completed;
+            if walked {
+                let bent = rec.iter().all(|r| r.knee_offset.iter().all(|k| *k > 0.0));
+                assert!(
+                    bent,
+                    "trunk x1.{percent}: a knee on or behind its ankle-hip line"
+                );
+            }
+            walked
+        })
+        .count();
+    assert!(completed >= 9, "{completed} of 11 completed");
+}
+
 /// The settings are checked: a landing speed outside [0, 0.5] m/s or not finite is refused, and
 /// the hand-over without the soles' force sensors it reads, naming the field and the file.
 #[test]

@@ -46,34 +46,6 @@ fn a_long_steps_trunk_is_held_not_only_reached_at_its_end() {
     common::at_rest(&rec, "after the 0.8 m steps");
 }
 
-/// The contact plant (contact.toml) with a trunk 20 % heavier than the controller's model:
-/// with eq. (5)'s posture over the steps' time left it topples after its stop (8.3 s); with
-/// the posture horizon it completes, every knee in front of its ankle–hip line.
-///
-/// A knife-edge case, not a margin (measured 2026-12-21, README *Status*): over trunk ×1.15…
-/// ×1.25 the outcome alternates either way with or without the posture horizon, and a change of
-/// the walk's rounding at the 1e-12 level (two of the warm start's rows in closed form, branch
-/// `sole-rows-closed-form`) turns this run into a fall. Nine of the eleven falls there are
-/// slips after a landing of a foot still moving forward at 0.7–2.3 m/s (a heel scuff taken as
-/// a landing at 20.6 N: the legs exchanged, the new stance foot slides 20 mm under its
-/// 20…100 N); contact_landing.toml's landing rules walk 12 of 14 of those runs. A failure of
-/// this test after a change of rounding alone is that edge, not the change.
-#[test]
-fn a_heavier_trunk_on_the_contact_floor_walks_with_the_posture_held() {
-    let contact = |posture: &str| {
-        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/contact.toml");
-        let text = std::fs::read_to_string(&path).unwrap();
-        assert!(text.contains(OFF.0));
-        let text = text.replacen(OFF.0, posture, 1) + "\n[plant_error]\ntrunk_mass = 1.2\n";
-        Scenario::from_toml(&text, &path).unwrap()
-    };
-    let (outcome, _) = run(&contact(OFF.1));
-    assert!(matches!(outcome, Outcome::Fell { .. }), "{outcome:?}");
-    let (outcome, rec) = run(&contact(OFF.0));
-    assert_eq!(outcome, Outcome::Completed);
-    assert!(rec.iter().all(|r| r.knee_offset.iter().all(|k| *k > 0.0)));
-}
-
 /// 0.8 m steps at 0.4 m/s (2 s a step) at the paper's pelvis height: without the posture
 /// horizon they need the early landing (tests/capture_step.rs); with it they walk with no
 /// capture step at all. (With the leg reach, paper.toml's, their landings are brought forward

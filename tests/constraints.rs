@@ -452,7 +452,7 @@ fn the_warm_start_gives_the_cold_answer() {
     let config = ConstraintConfig::default();
     let mut rng = Rng(13);
     for model in models() {
-        let mut warm_hits = 0;
+        let (mut warm_hits, mut sole_hits) = (0, 0);
         for _ in 0..3000 {
             let (case, dw) = Case::standing_like(model, &mut rng);
             let inputs = case.inputs(model);
@@ -483,6 +483,7 @@ fn the_warm_start_gives_the_cold_answer() {
             for hint in [cold.active, wrong, cold.active | 1 << nearest] {
                 let warm = constrained_ctrl(&inputs, &rows_of(model, &config), &dw, hint);
                 warm_hits += usize::from(hint == cold.active);
+                sole_hits += usize::from(hint == cold.active && hint & (0b11 << 29) != 0);
                 for k in 0..DOF {
                     assert!(
                         (warm.dw[k] - cold.dw[k]).abs() < 1e-9 * scale,
@@ -494,6 +495,7 @@ fn the_warm_start_gives_the_cold_answer() {
             }
         }
         assert!(warm_hits > 300, "{warm_hits} warm starts");
+        assert!(sole_hits > 300, "{sole_hits} warm starts on a sole row");
     }
 }
 

@@ -489,31 +489,48 @@ pub fn solve_on_active_set<F: InverseFactor + ?Sized>(
     normals: &[[f64; DOF]],
     bounds: &[f64],
 ) -> Option<([f64; DOF], bool)> {
-    // one body per row count, its loops of fixed length (unrolled, no index checks); the
-    // arithmetic is the same in every one
-    match normals.len() {
-        0 => Some((*target, true)),
-        1 => on_rows::<F, 1>(factor, target, normals, bounds),
-        2 => on_rows::<F, 2>(factor, target, normals, bounds),
-        3 => on_rows::<F, 3>(factor, target, normals, bounds),
-        4 => on_rows::<F, 4>(factor, target, normals, bounds),
-        5 => on_rows::<F, 5>(factor, target, normals, bounds),
-        6 => on_rows::<F, 6>(factor, target, normals, bounds),
-        _ => None,
-    }
+    solve_on_rows(factor, target, normals, bounds, |_, c| {
+        factor.apply_transposed(c)
+    })
 }
 
-/// [`solve_on_active_set`] for exactly `Q` rows (`normals` and `bounds` at least `Q` long).
+/// [`solve_on_active_set`] with the rows' J₀ᵀ c_a given by `transposed(a, c_a)` (a: the row's
+/// position in `normals`): a caller that knows a row's J₀ᵀ c in closed form (a row of task
+/// accelerations, c = Jᵀ e, has J₀ᵀ c = D^(−1/2) e) passes it instead of the product.
 #[inline]
-fn on_rows<F: InverseFactor + ?Sized, const Q: usize>(
+pub(crate) fn solve_on_rows<F: InverseFactor + ?Sized>(
     factor: &F,
     target: &[f64; DOF],
     normals: &[[f64; DOF]],
     bounds: &[f64],
+    transposed: impl Fn(usize, &[f64; DOF]) -> [f64; DOF],
+) -> Option<([f64; DOF], bool)> {
+    // one body per row count, its loops of fixed length (unrolled, no index checks); the
+    // arithmetic is the same in every one
+    let rows = (normals, bounds);
+    match normals.len() {
+        0 => Some((*target, true)),
+        1 => on_rows::<F, 1>(factor, target, rows, &transposed),
+        2 => on_rows::<F, 2>(factor, target, rows, &transposed),
+        3 => on_rows::<F, 3>(factor, target, rows, &transposed),
+        4 => on_rows::<F, 4>(factor, target, rows, &transposed),
+        5 => on_rows::<F, 5>(factor, target, rows, &transposed),
+        6 => on_rows::<F, 6>(factor, target, rows, &transposed),
+        _ => None,
+    }
+}
+
+/// [`solve_on_rows`] for exactly `Q` rows (`normals` and `bounds` at least `Q` long).
+#[inline]
+fn on_rows<F: InverseFactor + ?Sized, const Q: usize>(
+    factor: &F,
+    target: &[f64; DOF],
+    (normals, bounds): (&[[f64; DOF]], &[f64]),
+    transposed: &impl Fn(usize, &[f64; DOF]) -> [f64; DOF],
 ) -> Option<([f64; DOF], bool)> {
     let (normals, bounds) = (normals.get(..Q)?, bounds.get(..Q)?);
     // g_a = J₀ᵀ c_a, so that C W⁻¹ Cᵀ = G Gᵀ; (G Gᵀ) λ = d − C x_d by Cholesky
-    let g: [[f64; DOF]; Q] = core::array::from_fn(|a| factor.apply_transposed(&normals[a]));
+    let g: [[f64; DOF]; Q] = core::array::from_fn(|a| transposed(a, &normals[a]));
     let mut m = [[0.0; Q]; Q];
     for a in 0..Q {
         for b in 0..=a {

@@ -44,7 +44,7 @@ use crate::blocks::forward_kinematics::TASK_COLUMNS;
 use crate::blocks::inverse_kinematics::TaskJacobianInverse;
 use crate::model::{DOF, JointLimits, ModelParameters, TickTerms, dot};
 use crate::qp::{
-    Inequalities, InverseFactor, QpError, Weight, holds_to_rounding, solve_on_active_set, solve_qp,
+    Inequalities, InverseFactor, QpError, Weight, holds_to_rounding, solve_on_rows, solve_qp,
 };
 
 /// Number of rows of the constraint block.
@@ -698,6 +698,16 @@ impl<'a> Metric<'a> {
         }
     }
 
+    /// J₀ᵀ c of a row of task accelerations, c = Jᵀ e: D^(−1/2) e in the task metric, where
+    /// J⁻ᵀ Jᵀ e = e needs no substitution (`None` for W = I, where J₀ᵀ c = c).
+    #[inline(always)]
+    fn task_row(&self, e: &[f64; DOF]) -> Option<[f64; DOF]> {
+        match self {
+            Metric::Identity => None,
+            Metric::Task(_, scale) => Some(core::array::from_fn(|r| scale[r] * e[r])),
+        }
+    }
+
     /// The dense factor for the full solve; W = I if it is not finite.
     fn weight(&self) -> Weight {
         match self {
@@ -771,6 +781,8 @@ fn violated(
     classes: u8,
 ) -> ConstrainedControl {
     let rows = &TickRows::new(inputs, set);
+    // the weight's factor first: its divisions depend on J alone and run beside the search
+    let metric = Metric::new(set, &inputs.terms.jacobian);
     let mut out = ConstrainedControl::unchanged(dw, loads);
     let negative = rows.below((dw, &loads, inputs.swing_acceleration), UNIT, classes);
     // the rows of the warm start's active set, built once: a violated row is most often one
@@ -786,7 +798,7 @@ fn violated(
         }
     }
     if out.violated != 0 {
-        out.solve(rows, &hinted, dw);
+        out.solve(rows, &metric, &hinted, dw);
     }
     out
 }
@@ -794,6 +806,8 @@ fn violated(
 /// The rows of a warm start's active set (at most six; none when the hint has more).
 struct HintRows {
     hint: u32,
+    /// The rows' indices (0..31), in the order of `normals`.
+    index: [u8; DOF],
     normals: [[f64; DOF]; DOF],
     bounds: [f64; DOF],
     len: usize,
@@ -803,6 +817,7 @@ impl HintRows {
     fn new(rows: &TickRows, hint: u32) -> HintRows {
         let mut out = HintRows {
             hint: 0,
+            index: [0; DOF],
             normals: [[0.0; DOF]; DOF],
             bounds: [0.0; DOF],
             len: 0,
@@ -816,6 +831,7 @@ impl HintRows {
             let i = bits.trailing_zeros() as usize;
             bits &= bits - 1;
             (out.normals[out.len], out.bounds[out.len]) = rows.row(i);
+            out.index[out.len] = i as u8;
             out.len += 1;
         }
         out
@@ -831,6 +847,23 @@ impl HintRows {
     }
 }
 
+/// J₀ᵀ c of row `i` (0..31) of normal `c`: the sole rows are rows of task accelerations,
+/// c = (J₄ + x cos θ6 J₅) = Jᵀ (e₄ + x cos θ6 e₅), whose J₀ᵀ c = D^(−1/2) (e₄ + x cos θ6 e₅)
+/// needs no substitution; every other row by [`InverseFactor::apply_transposed`].
+#[inline(always)]
+fn transposed_row(rows: &TickRows, metric: &Metric, i: u8, c: &[f64; DOF]) -> [f64; DOF] {
+    let sole = rows.set.config.floor_clearance;
+    let at = match i {
+        29 if sole => rows.set.sole[0],
+        30 if sole => rows.set.sole[1],
+        _ => return metric.apply_transposed(c),
+    };
+    let e = [0.0, 0.0, 0.0, 0.0, 1.0, at * rows.foot.1];
+    metric
+        .task_row(&e)
+        .unwrap_or_else(|| metric.apply_transposed(c))
+}
+
 /// The solution on the active set `hint` and its loads, if it is this tick's solution: its
 /// multipliers ≥ 0 and every row holds (a row whose slack is below −1e-9 is checked again
 /// against its own rounding, 1e-12 of |c·x| + |d|).
@@ -844,8 +877,9 @@ fn warm_start(
         return None;
     }
     let n = hinted.len;
-    let (x, true) = solve_on_active_set(metric, dw, &hinted.normals[..n], &hinted.bounds[..n])?
-    else {
+    let transposed = |a: usize, c: &[f64; DOF]| transposed_row(rows, metric, hinted.index[a], c);
+    let (normals, bounds) = (&hinted.normals[..n], &hinted.bounds[..n]);
+    let (x, true) = solve_on_rows(metric, dw, normals, bounds, transposed)? else {
         return None;
     };
     // as in the quick check, a slack above −1e-9 of the row's unit holds (the active rows are
@@ -867,15 +901,16 @@ fn warm_start(
 }
 
 impl ConstrainedControl {
-    /// The QP of the module docs for the request `dw`, relaxing classes in order.
-    fn solve(&mut self, tick: &TickRows, hinted: &HintRows, dw: &[f64; DOF]) {
+    /// The QP of the module docs for the request `dw`, relaxing classes in order (inlined into
+    /// its one caller, [`violated`]).
+    #[inline(always)]
+    fn solve(&mut self, tick: &TickRows, metric: &Metric, hinted: &HintRows, dw: &[f64; DOF]) {
         let hint = hinted.hint;
         let out = self;
         let inputs = tick.inputs;
-        let metric = Metric::new(tick.set, &inputs.terms.jacobian);
         // warm start: the previous tick's active set, if it is still this tick's (KKT: its
         // multipliers ≥ 0 and every row holds at its solution), is the answer without a QP
-        if let Some((x, loads)) = warm_start(tick, &metric, dw, hinted) {
+        if let Some((x, loads)) = warm_start(tick, metric, dw, hinted) {
             out.dw = x;
             out.active = hint;
             out.loads = loads;
@@ -918,5 +953,68 @@ impl ConstrainedControl {
             out.dw = core::array::from_fn(|k| dw[k] - s * c[k] / dot(c, c));
         }
         out.loads = Loads::new(inputs, &out.dw);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::blocks::forward_kinematics::forward_kinematics;
+    use crate::model::Trig;
+
+    /// The sole rows' J₀ᵀ c in closed form, D^(−1/2) (e₄ + x cos θ6 e₅), is the substitution's
+    /// J₀ᵀ c of the rows as built (J⁻ᵀ Jᵀ e = e), heel and toe apart, on bent-knee states of
+    /// every model; the other rows go through the substitution itself.
+    #[test]
+    fn the_sole_rows_transposed_product_in_closed_form_is_the_substitutions() {
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut uniform = |lo: f64, hi: f64| {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            lo + (hi - lo) * (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for model in crate::models::ALL {
+            let set = ConstraintSet::new(&ConstraintConfig::default(), model.parameters());
+            let mut checked = 0;
+            for _ in 0..200 {
+                let mut q: [f64; DOF] = core::array::from_fn(|_| uniform(-0.6, 0.6));
+                (q[1], q[4]) = (uniform(0.2, 1.2), -uniform(0.2, 1.2));
+                let w: [f64; DOF] = core::array::from_fn(|_| uniform(-2.0, 2.0));
+                let trig = Trig::new(&q);
+                let terms = model.tick_terms(&trig, &w);
+                let task = forward_kinematics(&terms, &w);
+                let inputs = ConstraintInputs {
+                    q: &q,
+                    w: &w,
+                    terms: &terms,
+                    task: &task,
+                    foot: [trig.sin[5], trig.cos[5]],
+                    footprint: [-0.05, 0.2],
+                    stance_load: None,
+                    swing_acceleration: None,
+                };
+                let rows = TickRows::new(&inputs, &set);
+                let metric = Metric::new(&set, &terms.jacobian);
+                let Metric::Task(..) = metric else { continue };
+                for i in 0..CONSTRAINT_ROWS {
+                    let (c, _) = rows.row(i);
+                    let (closed, product) = (
+                        transposed_row(&rows, &metric, i as u8, &c),
+                        metric.apply_transposed(&c),
+                    );
+                    let size = product.iter().fold(1.0f64, |s, v| s.max(v.abs()));
+                    for k in 0..DOF {
+                        assert!(
+                            (closed[k] - product[k]).abs() <= 1e-12 * size,
+                            "{}: row {i}, {closed:?} vs {product:?}",
+                            model.parameters().name
+                        );
+                    }
+                }
+                checked += 1;
+            }
+            assert!(checked > 150, "{checked} states in the task metric");
+        }
     }
 }

@@ -87,6 +87,58 @@ fn a_heavier_trunk_standing_is_estimated_as_its_extra_weight() {
     assert!(offset > 1.0, "without: |ω̇*| {offset} rad/s² at rest");
 }
 
+/// `tick_with_terms_mut` corrects the caller's terms in place for the tick and leaves them as
+/// given, bit for bit, and its tick is `tick_with_terms`'s (which corrects a copy): two
+/// controllers alike, one through each, on the plant of the standing test above (a trunk 30 %
+/// heavier, so that the estimate and its correction are far from zero), 500 ticks.
+#[test]
+fn the_in_place_correction_leaves_the_terms_as_given() {
+    let s = experiment(1.3, 0.05);
+    let task = TaskParameters {
+        step_size: 0.0,
+        speed: 0.0,
+        ..s.task_at(0.0)
+    };
+    let mut copying = Controller::new(s.model, s.controller, task, 0.0);
+    let mut in_place = Controller::new(s.model, s.controller, task, 0.0);
+    let (mut q, mut w) = (s.initial, [0.0; DOF]);
+    let mut load = None;
+    let dt = 1e-3;
+    for k in 0..500 {
+        let t = k as f64 * dt;
+        copying.set_foot_loads(load.map(|f| [f, 0.0]));
+        in_place.set_foot_loads(load.map(|f| [f, 0.0]));
+        let trig = Trig::new(&q);
+        let given = s.model.tick_terms(&trig, &w);
+        let mut terms = given;
+        let tick = copying.tick_with_terms(t, &q, &trig, &given, &w);
+        assert_eq!(
+            in_place.tick_with_terms_mut(t, &q, &trig, &mut terms, &w),
+            tick
+        );
+        assert_eq!(terms, given, "t = {t}");
+        let bits = |x: &controller::TickTerms| {
+            let mut b = x.forces.map(f64::to_bits).to_vec();
+            b.extend([x.zmp.moment0.to_bits(), x.zmp.vertical0.to_bits()]);
+            b
+        };
+        assert_eq!(bits(&terms), bits(&given), "t = {t}");
+        let plant = s.plant.tick_terms(&trig, &w);
+        let force: [f64; DOF] = core::array::from_fn(|i| plant.forces[i] + tick.torques[i]);
+        let a = Ldlt::new(&plant.mass).unwrap().solve(&force).unwrap();
+        load = Some(plant.zmp.vertical_at(&a));
+        for i in 0..DOF {
+            w[i] += a[i] * dt;
+            q[i] += w[i] * dt;
+        }
+    }
+    let error = in_place.model_error();
+    assert!(
+        error.vertical > 10.0,
+        "the correction hardly acted: {error:?}"
+    );
+}
+
 /// The paper's experiment with the plant's trunk 30 % lighter and 50 % heavier than the model:
 /// with the observer (paper.toml's 0.2 s) both complete, judged on the plant (every knee in front of its ankle–hip
 /// line, F_y > 0 from tick to tick, the plant's ZMP inside the footprint between ticks);

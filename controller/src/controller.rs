@@ -689,7 +689,7 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
     /// damped near singular legs and the projection never divides by zero.
     pub fn tick(&self, t: f64, q: &[f64; DOF], w: &[f64; DOF]) -> Tick {
         let trig = Trig::new(q);
-        self.tick_with_terms(t, q, &trig, &self.model.tick_terms(&trig, w), w)
+        self.tick_with_terms_mut(t, q, &trig, &mut self.model.tick_terms(&trig, w), w)
     }
 
     /// [`Self::tick`] with the model terms at (q, ω) already evaluated: `trig = Trig::new(q)`,
@@ -705,6 +705,24 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
         w: &[f64; DOF],
     ) -> Tick {
         if self.config.model_observer > 0.0 {
+            // the observer corrects the terms: a copy, left to the caller as given
+            return self.tick_with_terms_mut(t, q, trig, &mut terms.clone(), w);
+        }
+        self.plan_tick(t, q, trig, terms, w)
+    }
+
+    /// [`Self::tick_with_terms`] without a copy of the terms: with the model-error observer on
+    /// ([`ControllerConfig::model_observer`]) they are corrected in place for the tick and
+    /// restored, bit for bit, before it returns.
+    pub fn tick_with_terms_mut(
+        &self,
+        t: f64,
+        q: &[f64; DOF],
+        trig: &Trig,
+        terms: &mut TickTerms,
+        w: &[f64; DOF],
+    ) -> Tick {
+        if self.config.model_observer > 0.0 {
             return self.observed(t, terms, w, |c| self.plan_tick(t, q, trig, c, w));
         }
         self.plan_tick(t, q, trig, terms, w)
@@ -712,23 +730,26 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
 
     /// `tick` on the model's terms corrected by the model-error observer: its estimate updated
     /// at `t` (s) from the measured rates `w` and the foot loads, the command remembered.
+    /// `terms` are corrected in place for `tick` and restored (the corrected numbers saved,
+    /// not the correction subtracted) before the command is remembered.
     #[inline(never)]
     fn observed(
         &self,
         t: f64,
-        terms: &TickTerms,
+        terms: &mut TickTerms,
         w: &[f64; DOF],
         tick: impl FnOnce(&TickTerms) -> Tick,
     ) -> Tick {
+        let saved = (terms.forces, terms.zmp.moment0, terms.zmp.vertical0);
         // the observer updated in place, borrowed only here (nothing else borrows it: a
         // failed borrow cannot happen, and would only skip the update)
-        let mut corrected = *terms;
         if let Ok(mut observer) = self.observer.try_borrow_mut() {
             let measured = self.foot_loads.map(|[stance, other]| stance + other);
             observer.observe(t, w, terms, measured, self.config.model_observer);
-            observer.correct(&mut corrected);
+            observer.correct(terms);
         }
-        let tick = tick(&corrected);
+        let tick = tick(terms);
+        (terms.forces, terms.zmp.moment0, terms.zmp.vertical0) = saved;
         if let Ok(mut observer) = self.observer.try_borrow_mut() {
             observer.commanded(t, w, &tick.zmp.dw, terms.zmp.vertical_at(&tick.zmp.dw));
         }
@@ -813,7 +834,7 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
             self.command_tick((q, w, trig), terms, &task, task_acceleration, &rhs)
         };
         if self.config.model_observer > 0.0 {
-            return self.observed(t, terms, w, along);
+            return self.observed(t, &mut terms.clone(), w, along);
         }
         along(terms)
     }

@@ -176,7 +176,7 @@ impl<'s> ContactSimulation<'s> {
         }
         let (q, w) = measured(&self.state);
         let trig = Trig::new(&q);
-        let terms = self.scenario.plant.tick_terms(&trig, &w);
+        let mut terms = self.scenario.plant.tick_terms(&trig, &w);
         let sensed = self.sensor.as_mut().map(|sensor| {
             let angle: [f64; DOF + 1] = core::array::from_fn(|k| self.state.x[2 + k]);
             let rate: [f64; DOF + 1] = core::array::from_fn(|k| self.state.u[2 + k]);
@@ -189,7 +189,7 @@ impl<'s> ContactSimulation<'s> {
             t,
             sensed.as_ref().map(|(q, w)| (q, w)),
             (&q, &w, &trig),
-            self.same_model.then_some(&terms),
+            self.same_model.then_some(&mut terms),
             &mut reference,
         );
         if !controller::all_finite(&tick.torques) {

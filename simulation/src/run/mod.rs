@@ -245,15 +245,10 @@ impl<'s> Simulation<'s> {
         }
         // built in place (a returned struct of the terms and the factor was a 1 kB copy)
         let trig = Trig::new(&self.state.q);
-        let terms = self.scenario.plant.tick_terms(&trig, &self.state.w);
+        let mut terms = self.scenario.plant.tick_terms(&trig, &self.state.w);
         // factorised before the controller runs: independent of the torques, so the processor
         // overlaps the two
         let mass = Ldlt::new(&terms.mass);
-        let plant = PlantTerms {
-            trig: &trig,
-            terms: &terms,
-            mass: mass.as_ref(),
-        };
         let sensed = self.sensor.as_mut().map(|sensor| {
             let (angle, rate) = (with_foot(&self.state.q), with_foot(&self.state.w));
             sensor.measure(self.stance, &angle, &rate)
@@ -265,9 +260,14 @@ impl<'s> Simulation<'s> {
             t,
             sensed.as_ref().map(|(q, w)| (q, w)),
             (&self.state.q, &self.state.w, &trig),
-            self.same_model.then_some(&terms),
+            self.same_model.then_some(&mut terms),
             &mut reference,
         );
+        let plant = PlantTerms {
+            trig: &trig,
+            terms: &terms,
+            mass: mass.as_ref(),
+        };
         if !controller::all_finite(&tick.torques) {
             return Err(Fall::NonFiniteTorques);
         }
@@ -504,19 +504,33 @@ fn control_measured(
     t: f64,
     sensed: Option<(&[f64; DOF], &[f64; DOF])>,
     (q, w, trig): (&[f64; DOF], &[f64; DOF], &Trig),
-    plant_terms: Option<&TickTerms>,
+    plant_terms: Option<&mut TickTerms>,
     reference: &mut Option<TaskSample>,
 ) -> Tick {
     match (sensed, plant_terms) {
         (Some((q, w)), _) => {
             let trig = Trig::new(q);
-            let model = scenario.model.tick_terms(&trig, w);
-            control(scenario, controller, t, (q, w), (&trig, &model), reference)
+            let mut model = scenario.model.tick_terms(&trig, w);
+            control(
+                scenario,
+                controller,
+                t,
+                (q, w),
+                (&trig, &mut model),
+                reference,
+            )
         }
         (None, Some(terms)) => control(scenario, controller, t, (q, w), (trig, terms), reference),
         (None, None) => {
-            let model = scenario.model.tick_terms(trig, w);
-            control(scenario, controller, t, (q, w), (trig, &model), reference)
+            let mut model = scenario.model.tick_terms(trig, w);
+            control(
+                scenario,
+                controller,
+                t,
+                (q, w),
+                (trig, &mut model),
+                reference,
+            )
         }
     }
 }
@@ -529,13 +543,13 @@ fn control(
     controller: &mut Controller<'static, dyn BipedModel>,
     t: f64,
     (q, w): (&[f64; DOF], &[f64; DOF]),
-    (trig, terms): (&Trig, &TickTerms),
+    (trig, terms): (&Trig, &mut TickTerms),
     reference: &mut Option<TaskSample>,
 ) -> Tick {
     match &scenario.tracking {
         None => {
             controller.replan_capture_with_terms(t, trig, terms, w);
-            controller.tick_with_terms(t, q, trig, terms, w)
+            controller.tick_with_terms_mut(t, q, trig, terms, w)
         }
         Some(tracking) => {
             let r = tracking.reference.sample(controller.plan().index, t);

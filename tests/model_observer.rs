@@ -18,6 +18,25 @@ fn experiment(trunk: f64, observer: f64) -> Scenario {
     )
 }
 
+/// One tick of `dt` (s) of the scenario's plant (its own terms) with `torques` held, by
+/// semi-implicit Euler on (q, ω); the vertical reaction at its start, N, as the sole sensor
+/// measures it.
+fn plant_step(
+    s: &Scenario,
+    (q, w): (&mut [f64; DOF], &mut [f64; DOF]),
+    torques: &[f64; DOF],
+    dt: f64,
+) -> f64 {
+    let terms = s.plant.tick_terms(&Trig::new(q), w);
+    let force: [f64; DOF] = core::array::from_fn(|i| terms.forces[i] + torques[i]);
+    let a = Ldlt::new(&terms.mass).unwrap().solve(&force).unwrap();
+    for i in 0..DOF {
+        w[i] += a[i] * dt;
+        q[i] += w[i] * dt;
+    }
+    terms.zmp.vertical_at(&a)
+}
+
 /// A biped standing up from the experiment's initial state with a trunk 30 % heavier than its
 /// model, simulated here tick by tick (the plant's own terms, the torques held over each 1 ms
 /// tick by semi-implicit Euler, its vertical reaction fed back as the sole sensor measures it):
@@ -46,14 +65,7 @@ fn a_heavier_trunk_standing_is_estimated_as_its_extra_weight() {
             c.set_foot_loads(load.map(|f| [f, 0.0]));
             let tick = c.tick(t, &q, &w);
             commanded = tick.zmp.dw;
-            let terms = s.plant.tick_terms(&Trig::new(&q), &w);
-            let force: [f64; DOF] = core::array::from_fn(|i| terms.forces[i] + tick.torques[i]);
-            let a = Ldlt::new(&terms.mass).unwrap().solve(&force).unwrap();
-            load = Some(terms.zmp.vertical_at(&a));
-            for i in 0..DOF {
-                w[i] += a[i] * dt;
-                q[i] += w[i] * dt;
-            }
+            load = Some(plant_step(&s, (&mut q, &mut w), &tick.torques, dt));
         }
         assert!(w.iter().all(|v| v.abs() < 1e-6), "not at rest: {w:?}");
         let largest = commanded.iter().fold(0.0f64, |m, v| m.max(v.abs()));
@@ -123,14 +135,7 @@ fn the_in_place_correction_leaves_the_terms_as_given() {
             b
         };
         assert_eq!(bits(&terms), bits(&given), "t = {t}");
-        let plant = s.plant.tick_terms(&trig, &w);
-        let force: [f64; DOF] = core::array::from_fn(|i| plant.forces[i] + tick.torques[i]);
-        let a = Ldlt::new(&plant.mass).unwrap().solve(&force).unwrap();
-        load = Some(plant.zmp.vertical_at(&a));
-        for i in 0..DOF {
-            w[i] += a[i] * dt;
-            q[i] += w[i] * dt;
-        }
+        load = Some(plant_step(&s, (&mut q, &mut w), &tick.torques, dt));
     }
     let error = in_place.model_error();
     assert!(

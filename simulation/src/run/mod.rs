@@ -508,29 +508,14 @@ fn control_measured(
     reference: &mut Option<TaskSample>,
 ) -> Tick {
     match (sensed, plant_terms) {
-        (Some((q, w)), _) => {
-            let trig = Trig::new(q);
-            let mut model = scenario.model.tick_terms(&trig, w);
-            control(
-                scenario,
-                controller,
-                t,
-                (q, w),
-                (&trig, &mut model),
-                reference,
-            )
-        }
         (None, Some(terms)) => control(scenario, controller, t, (q, w), (trig, terms), reference),
-        (None, None) => {
-            let mut model = scenario.model.tick_terms(trig, w);
-            control(
-                scenario,
-                controller,
-                t,
-                (q, w),
-                (trig, &mut model),
-                reference,
-            )
+        (sensed, _) => {
+            // the controller's model at the measured state, or at the plant's
+            let trig = sensed.map_or(*trig, |(q, _)| Trig::new(q));
+            let (q, w) = sensed.unwrap_or((q, w));
+            let mut model = scenario.model.tick_terms(&trig, w);
+            let terms = (&trig, &mut model);
+            control(scenario, controller, t, (q, w), terms, reference)
         }
     }
 }

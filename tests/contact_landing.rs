@@ -202,10 +202,10 @@ fn the_landing_rules_walk_a_long_step_that_each_alone_falls() {
 /// contact_landing.toml's experiment on a robot whose trunk is 15…25 % heavier than the
 /// controller's model (`[plant_error] trunk_mass` ×1.15…×1.25 by 0.01): at least 9 of the 11
 /// runs complete, every knee of each in front of its ankle–hip line at every tick. Measured
-/// 2026-12-21: 11 of 11 complete, with the posture horizon off 11 as well (10 and 10 on the
-/// rounding before the warm start's sole rows in closed form); contact.toml, without the two
-/// rules, completes 4 of 11 (5 before), 3 without the posture horizon (4), its falls mostly
-/// slips after a heel scuff taken as a landing (README *Status*).
+/// 2026-12-22: 10 of 11 complete, with the posture horizon off 9 (11 and 11 on the rounding
+/// before the LDLᵀ's pivots were reassociated, 10 and 10 before the warm start's sole rows in
+/// closed form); contact.toml, without the two rules, completes 4 of 11, 3 without the posture
+/// horizon, its falls mostly slips after a heel scuff taken as a landing (README *Status*).
 /// Over a range of factors, not one: single factors walk or fall from one hundredth to the
 /// next on contact.toml, and a change of rounding at 1e-12 moves them.
 #[test]

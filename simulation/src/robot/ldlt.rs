@@ -39,9 +39,11 @@ impl<const N: usize> Ldlt<N> {
                 for k in j + 1..i {
                     a[i][k] -= s * a[k][j]; // a[k][j] is L_kj already (k < i)
                 }
-                let lij = s * inv;
-                a[i][i] -= s * lij;
-                a[i][j] = lij;
+                // s² / D_jj as (s s) · (1 / D_jj): s² is formed while the division runs, so the
+                // next pivot waits for one product and one difference after it (the pivots'
+                // chain is the factorisation's latency; benches/README.md)
+                a[i][i] -= (s * s) * inv;
+                a[i][j] = s * inv;
             }
         }
         Some(Ldlt { l: a, inv_d })

@@ -22,8 +22,7 @@ pub struct Ldlt<const N: usize = DOF> {
 impl<const N: usize> Ldlt<N> {
     /// Factorises the symmetric `m` (only its lower triangle is read); `None` unless every
     /// pivot D_jj is positive, i.e. unless `m` is positive definite (NaN entries give `None`).
-    /// Always inlined into its callers (the integrator's stages, the tick): measured 2 % of the
-    /// walk (benches/README.md).
+    /// Always inlined into its callers, the integrator's stages and the tick (benches/README.md).
     #[inline(always)]
     pub fn new(m: &[[f64; N]; N]) -> Option<Ldlt<N>> {
         // right-looking: a[i][k] holds the Schur complement of the columns done so far

@@ -311,7 +311,7 @@ impl<'s> Simulation<'s> {
     /// force): the robot's own ZMP (the plant may differ from the controller's model). A push
     /// takes its share of the vertical load off the stance foot; the foot's moment about O is
     /// its own balance (ankle torque and weight), so the ZMP is M_O over the foot's F_y.
-    /// Always inlined into the tick: measured 1–2 % of the walk (benches/README.md).
+    /// Always inlined into the tick (benches/README.md).
     #[inline(always)]
     fn plant_reaction(
         &self,

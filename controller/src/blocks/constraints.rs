@@ -610,19 +610,27 @@ impl<'i, 'a> TickRows<'i, 'a> {
         }
     }
 
+    /// ∂h/∂θ6 = x cos θ6 of the swing-foot sole point at `x` (foot frame, m): its height h is
+    /// y_a + x sin θ6, so its row is a row of task accelerations, Jᵀ (e₄ + x cos θ6 e₅)
+    /// ([`Self::sole_row`], and its closed form in the warm start, [`transposed_row`]).
+    #[inline(always)]
+    fn sole_slope(&self, x: f64) -> f64 {
+        x * self.foot.1
+    }
+
     /// The barrier row ḧ ≥ −k_v ḣ − k_p h of the swing-foot sole point at `x` (foot frame, m).
     fn sole_row(&self, x: f64) -> ([f64; DOF], f64) {
         let inputs = self.inputs;
         let gains = self.set.barrier;
         let (p, v) = (&inputs.task.position, &inputs.task.velocity);
-        let (s, c) = self.foot;
+        let (s, slope) = (self.foot.0, self.sole_slope(x));
         let h = p[4] + x * s;
-        let h_rate = v[4] + x * c * v[5];
+        let h_rate = v[4] + slope * v[5];
         let j = inputs.terms.jacobian;
         // ḧ = (J_4 + x cos θ6 J_5)·ω̇ + bias_4 + x cos θ6 bias_5 − x sin θ6 θ̇6²
-        let row = core::array::from_fn(|k| j[4][k] + x * c * j[5][k]);
+        let row = core::array::from_fn(|k| j[4][k] + slope * j[5][k]);
         let offset =
-            inputs.terms.task_bias[4] + x * c * inputs.terms.task_bias[5] - x * s * v[5] * v[5];
+            inputs.terms.task_bias[4] + slope * inputs.terms.task_bias[5] - x * s * v[5] * v[5];
         (row, -gains.rate * h_rate - gains.stiffness * h - offset)
     }
 }
@@ -848,8 +856,8 @@ impl HintRows {
 }
 
 /// J₀ᵀ c of row `i` (0..31) of normal `c`: the sole rows are rows of task accelerations,
-/// c = (J₄ + x cos θ6 J₅) = Jᵀ (e₄ + x cos θ6 e₅), whose J₀ᵀ c = D^(−1/2) (e₄ + x cos θ6 e₅)
-/// needs no substitution; every other row by [`InverseFactor::apply_transposed`].
+/// c = Jᵀ (e₄ + x cos θ6 e₅) ([`TickRows::sole_slope`]), whose J₀ᵀ c = D^(−1/2) (e₄ + x cos θ6
+/// e₅) needs no substitution; every other row by [`InverseFactor::apply_transposed`].
 #[inline(always)]
 fn transposed_row(rows: &TickRows, metric: &Metric, i: u8, c: &[f64; DOF]) -> [f64; DOF] {
     let sole = rows.set.config.floor_clearance;
@@ -858,7 +866,7 @@ fn transposed_row(rows: &TickRows, metric: &Metric, i: u8, c: &[f64; DOF]) -> [f
         30 if sole => rows.set.sole[1],
         _ => return metric.apply_transposed(c),
     };
-    let e = [0.0, 0.0, 0.0, 0.0, 1.0, at * rows.foot.1];
+    let e = [0.0, 0.0, 0.0, 0.0, 1.0, rows.sole_slope(at)];
     metric
         .task_row(&e)
         .unwrap_or_else(|| metric.apply_transposed(c))

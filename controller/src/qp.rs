@@ -330,20 +330,21 @@ fn tolerance_at(rows: &Inequalities, i: usize, size: f64) -> f64 {
     1e-11 * (1.0 + rows.bound[i].abs() + size)
 }
 
-/// Whether c·x ≥ d holds at `x` to the solver's rounding tolerance (the row scaled to a unit
-/// normal, as [`Inequalities`] stores it): a row that fails this is one the solver would add.
-pub(crate) fn holds_to_rounding(c: &[f64; DOF], d: f64, x: &[f64; DOF]) -> bool {
+/// Whether c·x ≥ d holds at an x to the solver's rounding tolerance (the row scaled to a unit
+/// normal, as [`Inequalities`] stores it), given its slack c·x − d there and max |x_k|
+/// (`size`): a row that fails this is one the solver would add.
+pub(crate) fn holds_to_rounding_at(c: &[f64; DOF], d: f64, slack: f64, size: f64) -> bool {
     let norm = libm::sqrt(dot(c, c));
     if !(norm > 0.0) {
         return d <= 0.0 || !d.is_finite();
     }
     // the unit-normal test slack/‖c‖ < −1e-11 (1 + |d|/‖c‖ + max|x|), multiplied by ‖c‖
-    !(dot(c, x) - d < -1e-11 * (norm + d.abs() + norm * size(x)))
+    !(slack < -1e-11 * (norm + d.abs() + norm * size))
 }
 
 /// max |x_k|.
 #[inline]
-fn size(x: &[f64; DOF]) -> f64 {
+pub(crate) fn size(x: &[f64; DOF]) -> f64 {
     x.iter().fold(0.0f64, |m, v| m.max(v.abs()))
 }
 
@@ -489,55 +490,93 @@ pub fn solve_on_active_set<F: InverseFactor + ?Sized>(
     normals: &[[f64; DOF]],
     bounds: &[f64],
 ) -> Option<([f64; DOF], bool)> {
-    solve_on_rows(factor, target, normals, bounds, |_, c| {
-        factor.apply_transposed(c)
-    })
+    if bounds.len() < normals.len() {
+        return None;
+    }
+    let rows = GivenRows {
+        factor,
+        target,
+        normals,
+        bounds,
+    };
+    solve_on_rows(factor, target, &rows)
 }
 
-/// [`solve_on_active_set`] with the rows' J₀ᵀ c_a given by `transposed(a, c_a)` (a: the row's
-/// position in `normals`): a caller that knows a row's J₀ᵀ c in closed form (a row of task
-/// accelerations, c = Jᵀ e, has J₀ᵀ c = D^(−1/2) e) passes it instead of the product.
+/// The rows c_a·x = d_a of an equality solve ([`solve_on_rows`]), as the solve reads them.
+pub(crate) trait EqualityRows {
+    /// Number of rows.
+    fn len(&self) -> usize;
+    /// d_a − c_a·x_d, row `a`'s residual at the target x_d.
+    fn residual(&self, a: usize) -> f64;
+    /// J₀ᵀ c_a for the factor J₀ of the solve (a caller that knows it in closed form, a row of
+    /// task accelerations c = Jᵀ e with J₀ᵀ c = D^(−1/2) e, gives it instead of the product).
+    fn transposed(&self, a: usize) -> [f64; DOF];
+}
+
+/// The rows of [`solve_on_active_set`]: normals and bounds as given, J₀ᵀ c by the factor.
+struct GivenRows<'r, F: ?Sized> {
+    factor: &'r F,
+    target: &'r [f64; DOF],
+    normals: &'r [[f64; DOF]],
+    bounds: &'r [f64],
+}
+
+impl<F: InverseFactor + ?Sized> EqualityRows for GivenRows<'_, F> {
+    fn len(&self) -> usize {
+        self.normals.len()
+    }
+
+    #[inline(always)]
+    fn residual(&self, a: usize) -> f64 {
+        self.bounds[a] - dot(&self.normals[a], self.target)
+    }
+
+    #[inline(always)]
+    fn transposed(&self, a: usize) -> [f64; DOF] {
+        self.factor.apply_transposed(&self.normals[a])
+    }
+}
+
+/// [`solve_on_active_set`] on `rows` (at most six).
 #[inline]
 pub(crate) fn solve_on_rows<F: InverseFactor + ?Sized>(
     factor: &F,
     target: &[f64; DOF],
-    normals: &[[f64; DOF]],
-    bounds: &[f64],
-    transposed: impl Fn(usize, &[f64; DOF]) -> [f64; DOF],
+    rows: &impl EqualityRows,
 ) -> Option<([f64; DOF], bool)> {
     // one body per row count, its loops of fixed length (unrolled, no index checks); the
     // arithmetic is the same in every one
-    let rows = (normals, bounds);
-    match normals.len() {
+    match rows.len() {
         0 => Some((*target, true)),
-        1 => on_rows::<F, 1>(factor, target, rows, &transposed),
-        2 => on_rows::<F, 2>(factor, target, rows, &transposed),
-        3 => on_rows::<F, 3>(factor, target, rows, &transposed),
-        4 => on_rows::<F, 4>(factor, target, rows, &transposed),
-        5 => on_rows::<F, 5>(factor, target, rows, &transposed),
-        6 => on_rows::<F, 6>(factor, target, rows, &transposed),
+        1 => on_rows::<F, 1>(factor, target, rows),
+        2 => on_rows::<F, 2>(factor, target, rows),
+        3 => on_rows::<F, 3>(factor, target, rows),
+        4 => on_rows::<F, 4>(factor, target, rows),
+        5 => on_rows::<F, 5>(factor, target, rows),
+        6 => on_rows::<F, 6>(factor, target, rows),
         _ => None,
     }
 }
 
-/// [`solve_on_rows`] for exactly `Q` rows (`normals` and `bounds` at least `Q` long).
+/// [`solve_on_rows`] for exactly `Q` rows.
 #[inline]
 fn on_rows<F: InverseFactor + ?Sized, const Q: usize>(
     factor: &F,
     target: &[f64; DOF],
-    (normals, bounds): (&[[f64; DOF]], &[f64]),
-    transposed: &impl Fn(usize, &[f64; DOF]) -> [f64; DOF],
+    rows: &impl EqualityRows,
 ) -> Option<([f64; DOF], bool)> {
-    let (normals, bounds) = (normals.get(..Q)?, bounds.get(..Q)?);
     // g_a = J₀ᵀ c_a, so that C W⁻¹ Cᵀ = G Gᵀ; (G Gᵀ) λ = d − C x_d by Cholesky
-    let g: [[f64; DOF]; Q] = core::array::from_fn(|a| transposed(a, &normals[a]));
+    let mut g = [[0.0; DOF]; Q];
+    for (a, g) in g.iter_mut().enumerate() {
+        *g = rows.transposed(a);
+    }
     let mut m = [[0.0; Q]; Q];
     for a in 0..Q {
         for b in 0..=a {
             m[a][b] = dot(&g[a], &g[b]);
         }
     }
-    let mut rhs: [f64; Q] = core::array::from_fn(|a| bounds[a] - dot(&normals[a], target));
+    let mut rhs: [f64; Q] = core::array::from_fn(|a| rows.residual(a));
     if !cholesky_solve(&mut m, &mut rhs) {
         return None;
     }

@@ -44,7 +44,8 @@ use crate::blocks::forward_kinematics::TASK_COLUMNS;
 use crate::blocks::inverse_kinematics::TaskJacobianInverse;
 use crate::model::{DOF, JointLimits, ModelParameters, TickTerms, dot};
 use crate::qp::{
-    Inequalities, InverseFactor, QpError, Weight, holds_to_rounding, solve_on_rows, solve_qp,
+    EqualityRows, Inequalities, InverseFactor, QpError, Weight, holds_to_rounding_at, size,
+    solve_on_rows, solve_qp,
 };
 
 /// Number of rows of the constraint block.
@@ -357,7 +358,7 @@ pub fn slacks(
 ) -> ([f64; CONSTRAINT_ROWS], Loads) {
     let loads = Loads::new(inputs, dw);
     let mut s = [1.0; CONSTRAINT_ROWS];
-    TickRows::new(inputs, set).each_slack((dw, &loads, None), ALL_CLASSES, |i, v| s[i] = v);
+    TickRows::new(inputs, set).each_slack((dw, &loads, None), ALL_GROUPS, |i, v| s[i] = v);
     (s, loads)
 }
 
@@ -378,16 +379,58 @@ fn swing_ankle_row(a: &[f64; DOF], b: &[f64; DOF]) -> f64 {
     sum
 }
 
-/// The least of four numbers none of which is NaN (one `minsd` each: `f64::min`'s NaN rule
-/// costs six instructions more per pair).
+/// The least of the groups' minima, none of which is NaN (one `minsd` each: `f64::min`'s NaN
+/// rule costs six instructions more per pair).
 #[inline(always)]
-fn least_of(m: &[f64; 4]) -> f64 {
+fn least_of(m: &[f64; GROUPS]) -> f64 {
     let least = |a: f64, b: f64| if a < b { a } else { b };
-    least(least(m[0], m[1]), least(m[2], m[3]))
+    least(least(least(m[0], m[1]), least(m[2], m[3])), m[4])
 }
 
-/// Every [`RowClass`], as the bit set of [`TickRows::each_slack`].
-const ALL_CLASSES: u8 = 0b1111;
+/// The groups of rows the quick check keeps one minimum for (index and bit of a group set):
+/// the [`RowClass`]es, the kinematic class split into its joint-angle rows (17..29) and the
+/// swing sole's (29, 30), so that a violated sole row does not search the joint-angle rows
+/// again.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Group {
+    Contact,
+    Friction,
+    Torques,
+    JointAngles,
+    Sole,
+}
+
+impl Group {
+    /// The group of row `i`.
+    #[inline(always)]
+    fn of(i: usize) -> Group {
+        match i {
+            0..3 => Group::Contact,
+            3..5 => Group::Friction,
+            5..17 => Group::Torques,
+            17..29 => Group::JointAngles,
+            _ => Group::Sole,
+        }
+    }
+
+    /// The first row of the group.
+    #[inline(always)]
+    fn start(self) -> usize {
+        match self {
+            Group::Contact => 0,
+            Group::Friction => 3,
+            Group::Torques => 5,
+            Group::JointAngles => 17,
+            Group::Sole => 29,
+        }
+    }
+}
+
+/// Number of [`Group`]s.
+const GROUPS: usize = 5;
+
+/// Every [`Group`], as the bit set of [`TickRows::each_slack`].
+const ALL_GROUPS: u8 = 0b11111;
 
 /// A slack above −1e-9 of its row's own unit (N, N m, m/s², rad/s²: physically nothing) is
 /// no violation.
@@ -403,6 +446,9 @@ struct TickRows<'i, 'a> {
     foot: (f64, f64),
     /// The stance ankle's torque bounds [lo, hi] of rows 5, 6, N m.
     ankle: [f64; 2],
+    /// The joint-angle barriers' terms of the state, k_v ω_k + k_p q_k, rad/s²: the rows' slacks
+    /// at an ω̇ are ω̇_k + this less the bounds.
+    joint_state: [f64; DOF],
 }
 
 impl<'i, 'a> TickRows<'i, 'a> {
@@ -420,44 +466,45 @@ impl<'i, 'a> TickRows<'i, 'a> {
             }
             _ => [t_min, t_max],
         };
+        let (k_v, k_p) = (set.barrier.rate, set.barrier.stiffness);
         TickRows {
             inputs,
             set,
             foot,
             ankle,
+            joint_state: core::array::from_fn(|k| k_v * inputs.w[k] + k_p * inputs.q[k]),
         }
     }
 
-    /// The smallest slack of each row class (index: [`RowClass`] as usize; +∞ for a class
-    /// switched off): the quick check of a request that
-    /// violates nothing, without storing the slacks (a NaN slack may be passed over: finite
-    /// input has finite slacks).
+    /// The smallest slack of each row [`Group`] (index: `Group as usize`; +∞ for a group
+    /// switched off): the quick check of a request that violates nothing, without storing the
+    /// slacks (a NaN slack may be passed over: finite input has finite slacks).
     #[inline(always)]
-    fn lowest_by_class(&self, at: At) -> [f64; 4] {
-        let mut m = [f64::INFINITY; 4];
-        self.each_slack(at, ALL_CLASSES, |i, v| {
-            // a class's first row replaces the +∞ outright (i is a constant where this is
+    fn lowest_by_group(&self, at: At) -> [f64; GROUPS] {
+        let mut m = [f64::INFINITY; GROUPS];
+        self.each_slack(at, ALL_GROUPS, |i, v| {
+            // a group's first row replaces the +∞ outright (i is a constant where this is
             // inlined: no comparison with ∞ is compiled)
-            let class = RowClass::of(i);
-            let first = i == class.rows().start;
-            let m = &mut m[class as usize];
+            let group = Group::of(i);
+            let first = i == group.start();
+            let m = &mut m[group as usize];
             *m = if first || v < *m { v } else { *m };
         });
         m
     }
 
-    /// The smallest slack (+∞ with every class off).
+    /// The smallest slack (+∞ with every row off).
     #[inline(always)]
     fn lowest(&self, at: At) -> f64 {
-        least_of(&self.lowest_by_class(at))
+        least_of(&self.lowest_by_group(at))
     }
 
-    /// Bit i set: row i, of a class in `classes` (bit = [`RowClass`] as u8), has a slack
-    /// `at` ω̇ that is not ≥ `bound` (below it, or NaN).
+    /// Bit i set: row i, of a group in `groups` (bit = `Group as u8`), has a slack `at` ω̇
+    /// that is not ≥ `bound` (below it, or NaN).
     #[inline(always)]
-    fn below(&self, at: At, bound: f64, classes: u8) -> u32 {
+    fn below(&self, at: At, bound: f64, groups: u8) -> u32 {
         let mut bits = 0u32;
-        self.each_slack(at, classes, |i, v| {
+        self.each_slack(at, groups, |i, v| {
             if !(v >= bound) {
                 bits |= 1 << i;
             }
@@ -465,25 +512,25 @@ impl<'i, 'a> TickRows<'i, 'a> {
         bits
     }
 
-    /// Calls `f(i, slack_i)` for every row i of a class switched on and in `classes` (bit =
-    /// [`RowClass`] as u8), in order, `at` ω̇.
+    /// Calls `f(i, slack_i)` for every row i of a group switched on and in `groups` (bit =
+    /// `Group as u8`), in order, `at` ω̇.
     #[inline(always)]
-    fn each_slack(&self, (dw, loads, swing): At, classes: u8, mut f: impl FnMut(usize, f64)) {
+    fn each_slack(&self, (dw, loads, swing): At, groups: u8, mut f: impl FnMut(usize, f64)) {
         let (inputs, set) = (self.inputs, self.set);
         let config = &set.config;
-        let has = |class: RowClass| classes & (1 << class as u8) != 0;
+        let has = |group: Group| groups & (1 << group as u8) != 0;
         let (moment, vertical) = (loads.moment, loads.vertical);
-        if has(RowClass::Contact) {
+        if has(Group::Contact) {
             f(0, moment - inputs.footprint[0] * vertical);
             f(1, inputs.footprint[1] * vertical - moment);
             f(2, vertical - set.min_force);
         }
-        if has(RowClass::Friction) && config.friction.is_finite() {
+        if has(Group::Friction) && config.friction.is_finite() {
             let horizontal = loads.horizontal;
             f(3, config.friction * vertical - horizontal);
             f(4, config.friction * vertical + horizontal);
         }
-        if has(RowClass::Torques) && config.torques {
+        if has(Group::Torques) && config.torques {
             for k in 0..DOF {
                 let t = loads.torques[k];
                 let [lo, hi] = self.torque_bounds(k);
@@ -491,16 +538,11 @@ impl<'i, 'a> TickRows<'i, 'a> {
                 f(6 + 2 * k, hi - t);
             }
         }
-        let gains = set.barrier;
-        if !has(RowClass::Kinematics) {
-            return;
-        }
-        if config.joint_angles {
-            let (k_v, k_p) = (gains.rate, gains.stiffness);
+        if has(Group::JointAngles) && config.joint_angles {
             for k in 0..DOF {
                 // q̈ + k_v q̇ + k_p q ≥ k_p q_min and ≤ k_p q_max; the anatomical lower bound is
                 // q's lower bound where s = 1, its upper where s = −1
-                let b = dw[k] + (k_v * inputs.w[k] + k_p * inputs.q[k]);
+                let b = dw[k] + self.joint_state[k];
                 let [lo, hi] = set.joint_bounds[k];
                 let (above, below) = (b - lo, hi - b);
                 if JointLimits::anatomical_sign(k) > 0.0 {
@@ -512,10 +554,11 @@ impl<'i, 'a> TickRows<'i, 'a> {
                 }
             }
         }
-        if config.floor_clearance {
+        if has(Group::Sole) && config.floor_clearance {
             // ḧ + k_v ḣ + k_p h is affine in the sole point x: heel and toe from one pair
             let swing = swing.unwrap_or_else(|| swing_acceleration(inputs, dw));
-            let [at_ankle, per_metre] = SoleKinematics::new(inputs, self.foot, swing).slack(gains);
+            let slack = SoleKinematics::new(inputs, self.foot, swing).slack(set.barrier);
+            let [at_ankle, per_metre] = slack;
             f(29, at_ankle + set.sole[0] * per_metre);
             f(30, at_ankle + set.sole[1] * per_metre);
         }
@@ -767,18 +810,18 @@ pub fn constrained_ctrl(
     // the solver's tolerance on its row: rows at their bound to rounding (a swing foot at rest
     // on the floor, its height's rounding amplified by λ²) are no violation
     let rows = TickRows::new(inputs, set);
-    let lowest = rows.lowest_by_class((dw, &loads, inputs.swing_acceleration));
+    let lowest = rows.lowest_by_group((dw, &loads, inputs.swing_acceleration));
     if least_of(&lowest) >= UNIT {
         // the common tick: built in place, nothing moved
         return ConstrainedControl::unchanged(dw, loads);
     }
-    // the classes with a slack below the threshold, the only ones searched for violated rows
-    let classes = (0..4).fold(0u8, |c, k| c | (u8::from(lowest[k] < UNIT) << k));
-    violated((inputs, set), dw, loads, hint, classes)
+    // the groups with a slack below the threshold, the only ones searched for violated rows
+    let groups = (0..GROUPS).fold(0u8, |c, k| c | (u8::from(lowest[k] < UNIT) << k));
+    violated((inputs, set), dw, loads, hint, groups)
 }
 
 /// [`constrained_ctrl`] once the quick check has found a row below its bound at `dw` (whose
-/// loads are `loads`) in the classes `classes` (bit = [`RowClass`] as u8). Not inlined: the
+/// loads are `loads`) in the row groups `groups` (bit = `Group as u8`). Not inlined: the
 /// common tick does not carry its frame (nor stores its rows' state for it).
 #[inline(never)]
 fn violated(
@@ -786,48 +829,76 @@ fn violated(
     dw: &[f64; DOF],
     loads: Loads,
     hint: u32,
-    classes: u8,
+    groups: u8,
 ) -> ConstrainedControl {
     let rows = &TickRows::new(inputs, set);
     // the weight's factor first: its divisions depend on J alone and run beside the search
     let metric = Metric::new(set, &inputs.terms.jacobian);
-    let mut out = ConstrainedControl::unchanged(dw, loads);
-    let negative = rows.below((dw, &loads, inputs.swing_acceleration), UNIT, classes);
+    let negative = rows.below((dw, &loads, inputs.swing_acceleration), UNIT, groups);
     // the rows of the warm start's active set, built once: a violated row is most often one
     // of them (the request pushes against the limit it pushed against a tick ago)
-    let hinted = HintRows::new(rows, hint);
+    let hinted = HintRows::new(rows, hint, dw);
     let mut bits = negative;
+    let dw_size = size(dw);
+    let mut violated = 0u32;
     while bits != 0 {
         let i = bits.trailing_zeros() as usize;
         bits &= bits - 1;
-        let (c, d) = hinted.row(i).unwrap_or_else(|| rows.row(i));
-        if !holds_to_rounding(&c, d, dw) {
-            out.violated |= 1 << i;
+        let holds = match hinted.row(i) {
+            // its slack at the request is minus its residual there
+            Some((c, d, residual)) => holds_to_rounding_at(c, d, -residual, dw_size),
+            None => {
+                let (c, d) = rows.row(i);
+                holds_to_rounding_at(&c, d, dot(&c, dw) - d, dw_size)
+            }
+        };
+        if !holds {
+            violated |= 1 << i;
         }
     }
-    if out.violated != 0 {
-        out.solve(rows, &metric, &hinted, dw);
+    let out = ConstrainedControl {
+        violated,
+        ..ConstrainedControl::unchanged(dw, loads)
+    };
+    if violated == 0 {
+        return out;
     }
-    out
+    // warm start: the previous tick's active set, if it is still this tick's (KKT: its
+    // multipliers ≥ 0 and every row holds at its solution), is the answer without a QP
+    if let Some((x, loads)) = warm_start(rows, &metric, dw, &hinted) {
+        return ConstrainedControl {
+            dw: x,
+            active: hinted.hint,
+            loads,
+            ..out
+        };
+    }
+    out.solved(rows, &metric, hinted.hint, dw)
 }
 
-/// The rows of a warm start's active set (at most six; none when the hint has more).
+/// The rows of a warm start's active set (at most six; none when the hint has more), with
+/// their residuals at the request.
 struct HintRows {
     hint: u32,
     /// The rows' indices (0..31), in the order of `normals`.
     index: [u8; DOF],
     normals: [[f64; DOF]; DOF],
     bounds: [f64; DOF],
+    /// d_a − c_a·ω̇ at the request ω̇: the violation check's slack (negated) and the
+    /// equality solve's right-hand side.
+    residual: [f64; DOF],
     len: usize,
 }
 
 impl HintRows {
-    fn new(rows: &TickRows, hint: u32) -> HintRows {
+    /// The rows of `hint` and their residuals at the request `dw`.
+    fn new(rows: &TickRows, hint: u32, dw: &[f64; DOF]) -> HintRows {
         let mut out = HintRows {
             hint: 0,
             index: [0; DOF],
             normals: [[0.0; DOF]; DOF],
             bounds: [0.0; DOF],
+            residual: [0.0; DOF],
             len: 0,
         };
         if hint.count_ones() as usize > DOF {
@@ -838,20 +909,47 @@ impl HintRows {
         while bits != 0 {
             let i = bits.trailing_zeros() as usize;
             bits &= bits - 1;
-            (out.normals[out.len], out.bounds[out.len]) = rows.row(i);
+            let (c, d) = rows.row(i);
+            out.residual[out.len] = d - dot(&c, dw);
+            (out.normals[out.len], out.bounds[out.len]) = (c, d);
             out.index[out.len] = i as u8;
             out.len += 1;
         }
         out
     }
 
-    /// Row `i`, if it is one of the hint's.
-    fn row(&self, i: usize) -> Option<([f64; DOF], f64)> {
+    /// Row `i` and its residual at the request, if it is one of the hint's.
+    fn row(&self, i: usize) -> Option<(&[f64; DOF], f64, f64)> {
         if self.hint & (1 << i) == 0 {
             return None;
         }
         let k = (self.hint & ((1 << i) - 1)).count_ones() as usize;
-        Some((self.normals[k], self.bounds[k]))
+        Some((&self.normals[k], self.bounds[k], self.residual[k]))
+    }
+}
+
+/// The hint's rows as the warm start's equality solve reads them, J₀ᵀ c by
+/// [`transposed_row`] in the tick's metric.
+struct WarmRows<'h, 'i, 'a> {
+    hinted: &'h HintRows,
+    rows: &'h TickRows<'i, 'a>,
+    metric: &'h Metric<'h>,
+}
+
+impl EqualityRows for WarmRows<'_, '_, '_> {
+    fn len(&self) -> usize {
+        self.hinted.len
+    }
+
+    #[inline(always)]
+    fn residual(&self, a: usize) -> f64 {
+        self.hinted.residual[a]
+    }
+
+    #[inline(always)]
+    fn transposed(&self, a: usize) -> [f64; DOF] {
+        let h = self.hinted;
+        transposed_row(self.rows, self.metric, h.index[a], &h.normals[a])
     }
 }
 
@@ -884,17 +982,19 @@ fn warm_start(
     if hinted.hint == 0 {
         return None;
     }
-    let n = hinted.len;
-    let transposed = |a: usize, c: &[f64; DOF]| transposed_row(rows, metric, hinted.index[a], c);
-    let (normals, bounds) = (&hinted.normals[..n], &hinted.bounds[..n]);
-    let (x, true) = solve_on_rows(metric, dw, normals, bounds, transposed)? else {
+    let warm = WarmRows {
+        hinted,
+        rows,
+        metric,
+    };
+    let (x, true) = solve_on_rows(metric, dw, &warm)? else {
         return None;
     };
     // as in the quick check, a slack above −1e-9 of the row's unit holds (the active rows are
     // at their bounds to rounding); one below is checked against its own rounding
     let loads = Loads::new(rows.inputs, &x);
     if rows.lowest((&x, &loads, None)) < UNIT {
-        let mut negative = rows.below((&x, &loads, None), UNIT, ALL_CLASSES);
+        let mut negative = rows.below((&x, &loads, None), UNIT, ALL_GROUPS);
         while negative != 0 {
             let i = negative.trailing_zeros() as usize;
             negative &= negative - 1;
@@ -909,21 +1009,19 @@ fn warm_start(
 }
 
 impl ConstrainedControl {
-    /// The QP of the module docs for the request `dw`, relaxing classes in order (inlined into
-    /// its one caller, [`violated`]).
-    #[inline(always)]
-    fn solve(&mut self, tick: &TickRows, metric: &Metric, hinted: &HintRows, dw: &[f64; DOF]) {
-        let hint = hinted.hint;
-        let out = self;
+    /// The QP of the module docs for the request `dw` (warm-started from the active set
+    /// `hint`), relaxing classes in order: `self` (the request unchanged, its violated rows
+    /// marked) made the block's result.
+    #[inline(never)]
+    fn solved(
+        mut self,
+        tick: &TickRows,
+        metric: &Metric,
+        hint: u32,
+        dw: &[f64; DOF],
+    ) -> ConstrainedControl {
+        let out = &mut self;
         let inputs = tick.inputs;
-        // warm start: the previous tick's active set, if it is still this tick's (KKT: its
-        // multipliers ≥ 0 and every row holds at its solution), is the answer without a QP
-        if let Some((x, loads)) = warm_start(tick, metric, dw, hinted) {
-            out.dw = x;
-            out.active = hint;
-            out.loads = loads;
-            return;
-        }
         let w = metric.weight();
         let raw = tick.all();
         let order = [RowClass::Kinematics, RowClass::Torques, RowClass::Friction];
@@ -936,7 +1034,7 @@ impl ConstrainedControl {
                     out.active = s.active;
                     out.relaxed = relaxed as u8;
                     out.loads = Loads::new(inputs, &out.dw);
-                    return;
+                    return self;
                 }
                 Err(QpError::Infeasible { .. }) | Err(QpError::IterationLimit) => {
                     if let Some(class) = order.get(relaxed) {
@@ -961,6 +1059,7 @@ impl ConstrainedControl {
             out.dw = core::array::from_fn(|k| dw[k] - s * c[k] / dot(c, c));
         }
         out.loads = Loads::new(inputs, &out.dw);
+        self
     }
 }
 

@@ -249,8 +249,8 @@ impl ActiveSet {
         r
     }
 
-    /// Makes row `p` (with Jᵀ c_p = `d` and multiplier `u`) active: rotates d[q+1..] to zero.
-    /// `false` when c_p depends on the active normals (no rotation leaves d[q] ≠ 0).
+    /// Makes row `p` (with Jᵀ c_p = `d` and multiplier `u`) active: rotates `d[q+1..]` to zero.
+    /// `false` when c_p depends on the active normals (no rotation leaves `d[q]` ≠ 0).
     fn add(&mut self, p: usize, mut d: [f64; DOF], u: f64) -> bool {
         for k in (self.q + 1..DOF).rev() {
             let (a, b) = (d[k - 1], d[k]);

@@ -400,16 +400,19 @@ enum Group {
     Sole,
 }
 
+/// The first of the swing sole's rows (29, 30: the kinematic class's last two).
+const SOLE_ROW: usize = 29;
+
 impl Group {
     /// The group of row `i`.
     #[inline(always)]
     fn of(i: usize) -> Group {
-        match i {
-            0..3 => Group::Contact,
-            3..5 => Group::Friction,
-            5..17 => Group::Torques,
-            17..29 => Group::JointAngles,
-            _ => Group::Sole,
+        match RowClass::of(i) {
+            RowClass::Contact => Group::Contact,
+            RowClass::Friction => Group::Friction,
+            RowClass::Torques => Group::Torques,
+            RowClass::Kinematics if i < SOLE_ROW => Group::JointAngles,
+            RowClass::Kinematics => Group::Sole,
         }
     }
 
@@ -417,11 +420,11 @@ impl Group {
     #[inline(always)]
     fn start(self) -> usize {
         match self {
-            Group::Contact => 0,
-            Group::Friction => 3,
-            Group::Torques => 5,
-            Group::JointAngles => 17,
-            Group::Sole => 29,
+            Group::Contact => RowClass::Contact.rows().start,
+            Group::Friction => RowClass::Friction.rows().start,
+            Group::Torques => RowClass::Torques.rows().start,
+            Group::JointAngles => RowClass::Kinematics.rows().start,
+            Group::Sole => SOLE_ROW,
         }
     }
 }

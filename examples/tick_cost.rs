@@ -4,7 +4,10 @@
 //! violated), `constrained-active` (two or more rows active). Prints the best mean of 200
 //! rounds of N ticks. Under `valgrind --tool=callgrind --toggle-collect='*tick_loop*'` the
 //! instructions divided by 200 N are the tick's instruction count, which a noisy machine does
-//! not change (benches/README.md).
+//! not change (benches/README.md). CASE `ratios`: the three cases' rounds interleaved in one
+//! process (inactive, none, active, inactive, …), so that a slow spell of the machine slows all
+//! three alike; prints each case's best and median and the medians of the per-round ratios
+//! none / inactive and active / inactive.
 
 #[path = "common/states.rs"]
 mod states;
@@ -34,43 +37,43 @@ fn main() {
     let active = |c: &Controller<'_, Paper>, r: &simulation::Record| {
         c.tick(r.t, &r.q, &r.w).zmp.active.is_some()
     };
+    let free = records
+        .iter()
+        .find(|r| !active(&paper, r) && !active(&constrained, r))
+        .expect("a tick with nothing to project");
+    let limited = records
+        .iter()
+        .find(|r| {
+            constrained
+                .tick(r.t, &r.q, &r.w)
+                .constraints
+                .active
+                .count_ones()
+                >= 2
+        })
+        .expect("a tick with two rows active");
     let (controller, record) = match case.as_str() {
-        "inactive" | "constrained-none" => {
-            let r = records
-                .iter()
-                .find(|r| !active(&paper, r) && !active(&constrained, r))
-                .expect("a tick with nothing to project");
-            let c = if case == "inactive" {
-                &paper
-            } else {
-                &constrained
-            };
-            (c, r)
-        }
-        "constrained-active" => {
-            let r = records
-                .iter()
-                .find(|r| {
-                    constrained
-                        .tick(r.t, &r.q, &r.w)
-                        .constraints
-                        .active
-                        .count_ones()
-                        >= 2
-                })
-                .expect("a tick with two rows active");
-            (&constrained, r)
+        "inactive" => (&paper, free),
+        "constrained-none" => (&constrained, free),
+        "constrained-active" => (&constrained, limited),
+        "ratios" => {
+            let cases = [
+                (&paper, free),
+                (&constrained, free),
+                (&constrained, limited),
+            ];
+            return interleaved(&cases, n);
         }
         other => {
-            eprintln!("unknown case {other:?}: inactive, constrained-none or constrained-active");
+            eprintln!(
+                "unknown case {other:?}: inactive, constrained-none, constrained-active or ratios"
+            );
             std::process::exit(2);
         }
     };
     let mut best = f64::INFINITY;
     for _ in 0..ROUNDS {
-        let start = Instant::now();
-        tick_loop(controller, record.t, &record.q, &record.w, n);
-        best = best.min(start.elapsed().as_secs_f64() / n.max(1) as f64);
+        best = best.min(round(controller, record, n));
     }
     let c = controller.tick(record.t, &record.q, &record.w).constraints;
     println!(
@@ -78,5 +81,41 @@ fn main() {
         best * 1e9,
         c.violated,
         c.active
+    );
+}
+
+/// One round: the mean time of `n` ticks of `controller` on `record`, s.
+fn round(controller: &Controller<'_, Paper>, record: &simulation::Record, n: usize) -> f64 {
+    let start = Instant::now();
+    tick_loop(controller, record.t, &record.q, &record.w, n);
+    start.elapsed().as_secs_f64() / n.max(1) as f64
+}
+
+/// The three cases' rounds interleaved ([`ROUNDS`] of each, `n` ticks a round): each case's
+/// best and median, and the medians of the per-round ratios to the first case.
+fn interleaved(cases: &[(&Controller<'_, Paper>, &simulation::Record); 3], n: usize) {
+    // rounds[k][c]: round k of case c, s a tick
+    let mut rounds = [[0.0; 3]; ROUNDS];
+    for times in rounds.iter_mut() {
+        for (time, (controller, record)) in times.iter_mut().zip(cases) {
+            *time = round(controller, record, n);
+        }
+    }
+    let median = |mut v: [f64; ROUNDS]| {
+        v.sort_by(f64::total_cmp);
+        v[ROUNDS / 2]
+    };
+    let of = |c: usize| -> [f64; ROUNDS] { core::array::from_fn(|k| rounds[k][c]) };
+    let ratio = |c: usize| median(core::array::from_fn(|k| rounds[k][c] / rounds[k][0]));
+    let names = ["inactive", "constrained-none", "constrained-active"];
+    for (c, name) in names.iter().enumerate() {
+        let best = of(c).iter().fold(f64::INFINITY, |m, t| m.min(*t));
+        let (best, mid) = (best * 1e9, median(of(c)) * 1e9);
+        println!("{name}: best {best:.1} ns, median {mid:.1} ns");
+    }
+    let (none, active) = (ratio(1), ratio(2));
+    println!(
+        "median per-round ratio to inactive ({ROUNDS} rounds of {n} ticks each): none {none:.3}, \
+         active {active:.3}"
     );
 }

@@ -24,6 +24,16 @@ fn tick_loop(c: &Controller<'_, Paper>, t: f64, q: &[f64; DOF], w: &[f64; DOF], 
     }
 }
 
+/// A case: its name, the controller and the recorded state it ticks on.
+type Case<'a> = (
+    &'static str,
+    &'a Controller<'a, Paper>,
+    &'a simulation::Record,
+);
+
+/// The three cases, in the order `ratios` interleaves them (the first is the ratios' base).
+type Cases<'a> = [Case<'a>; 3];
+
 /// Rounds of N ticks; the fastest is reported (a noisy machine only slows rounds down).
 const ROUNDS: usize = 200;
 
@@ -52,24 +62,18 @@ fn main() {
                 >= 2
         })
         .expect("a tick with two rows active");
-    let (controller, record) = match case.as_str() {
-        "inactive" => (&paper, free),
-        "constrained-none" => (&constrained, free),
-        "constrained-active" => (&constrained, limited),
-        "ratios" => {
-            let cases = [
-                (&paper, free),
-                (&constrained, free),
-                (&constrained, limited),
-            ];
-            return interleaved(&cases, n);
-        }
-        other => {
-            eprintln!(
-                "unknown case {other:?}: inactive, constrained-none, constrained-active or ratios"
-            );
-            std::process::exit(2);
-        }
+    let cases: Cases = [
+        ("inactive", &paper, free),
+        ("constrained-none", &constrained, free),
+        ("constrained-active", &constrained, limited),
+    ];
+    if case == "ratios" {
+        return interleaved(&cases, n);
+    }
+    let Some(&(_, controller, record)) = cases.iter().find(|(name, ..)| *name == case) else {
+        let names: Vec<&str> = cases.iter().map(|(name, ..)| *name).collect();
+        eprintln!("unknown case {case:?}: {} or ratios", names.join(", "));
+        std::process::exit(2);
     };
     let mut best = f64::INFINITY;
     for _ in 0..ROUNDS {
@@ -93,11 +97,11 @@ fn round(controller: &Controller<'_, Paper>, record: &simulation::Record, n: usi
 
 /// The three cases' rounds interleaved ([`ROUNDS`] of each, `n` ticks a round): each case's
 /// best and median, and the medians of the per-round ratios to the first case.
-fn interleaved(cases: &[(&Controller<'_, Paper>, &simulation::Record); 3], n: usize) {
+fn interleaved(cases: &Cases, n: usize) {
     // rounds[k][c]: round k of case c, s a tick
     let mut rounds = [[0.0; 3]; ROUNDS];
     for times in rounds.iter_mut() {
-        for (time, (controller, record)) in times.iter_mut().zip(cases) {
+        for (time, (_, controller, record)) in times.iter_mut().zip(cases) {
             *time = round(controller, record, n);
         }
     }
@@ -107,8 +111,7 @@ fn interleaved(cases: &[(&Controller<'_, Paper>, &simulation::Record); 3], n: us
     };
     let of = |c: usize| -> [f64; ROUNDS] { core::array::from_fn(|k| rounds[k][c]) };
     let ratio = |c: usize| median(core::array::from_fn(|k| rounds[k][c] / rounds[k][0]));
-    let names = ["inactive", "constrained-none", "constrained-active"];
-    for (c, name) in names.iter().enumerate() {
+    for (c, (name, ..)) in cases.iter().enumerate() {
         let best = of(c).iter().fold(f64::INFINITY, |m, t| m.min(*t));
         let (best, mid) = (best * 1e9, median(of(c)) * 1e9);
         println!("{name}: best {best:.1} ns, median {mid:.1} ns");

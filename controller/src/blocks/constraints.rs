@@ -560,8 +560,8 @@ impl<'i, 'a> TickRows<'i, 'a> {
         if has(Group::Sole) && config.floor_clearance {
             // ḧ + k_v ḣ + k_p h is affine in the sole point x: heel and toe from one pair
             let swing = swing.unwrap_or_else(|| swing_acceleration(inputs, dw));
-            let slack = SoleKinematics::new(inputs, self.foot, swing).slack(set.barrier);
-            let [at_ankle, per_metre] = slack;
+            let [at_ankle, per_metre] =
+                SoleKinematics::new(inputs, self.foot, swing).slack(set.barrier);
             f(29, at_ankle + set.sole[0] * per_metre);
             f(30, at_ankle + set.sole[1] * per_metre);
         }
@@ -1017,13 +1017,13 @@ impl ConstrainedControl {
     /// marked) made the block's result.
     #[inline(never)]
     fn solved(
-        mut self,
+        self,
         tick: &TickRows,
         metric: &Metric,
         hint: u32,
         dw: &[f64; DOF],
     ) -> ConstrainedControl {
-        let out = &mut self;
+        let mut out = self;
         let inputs = tick.inputs;
         let w = metric.weight();
         let raw = tick.all();
@@ -1037,7 +1037,7 @@ impl ConstrainedControl {
                     out.active = s.active;
                     out.relaxed = relaxed as u8;
                     out.loads = Loads::new(inputs, &out.dw);
-                    return self;
+                    return out;
                 }
                 Err(QpError::Infeasible { .. }) | Err(QpError::IterationLimit) => {
                     if let Some(class) = order.get(relaxed) {
@@ -1062,7 +1062,7 @@ impl ConstrainedControl {
             out.dw = core::array::from_fn(|k| dw[k] - s * c[k] / dot(c, c));
         }
         out.loads = Loads::new(inputs, &out.dw);
-        self
+        out
     }
 }
 

@@ -1,7 +1,8 @@
-//! The control tick on the three states of the criterion bench (`benches/tick.rs`), in a
-//! loop: `cargo run --release --example tick_cost -- CASE N` with CASE one of `inactive`
-//! (paper's projection, nothing to project), `constrained-none` (the constraint block, no row
-//! violated), `constrained-active` (two or more rows active). Prints the best mean of 200
+//! The control tick on the states of the criterion bench (`benches/tick.rs`), in a loop:
+//! `cargo run --release --example tick_cost -- CASE N` with CASE one of `inactive` (paper's
+//! projection, nothing to project), `constrained-none` (the constraint block, no row violated),
+//! `constrained-active` (two or more rows active), `projected` (the paper's perpendicular
+//! projection acting), `protected` (the swing-protected projection acting). Prints the best mean of 200
 //! rounds of N ticks. Under `valgrind --tool=callgrind --toggle-collect='*tick_loop*'` the
 //! instructions divided by 200 N are the tick's instruction count, which a noisy machine does
 //! not change (benches/README.md). CASE `ratios`: the three cases' rounds interleaved in one
@@ -70,8 +71,19 @@ fn main() {
     if case == "ratios" {
         return interleaved(&cases, n);
     }
-    let Some(&(_, controller, record)) = cases.iter().find(|(name, ..)| *name == case) else {
-        let names: Vec<&str> = cases.iter().map(|(name, ..)| *name).collect();
+    // the paper's operators acting, on the bench's state where both act
+    let protected = states::planned(Projection::SwingProtected);
+    let projected = records
+        .iter()
+        .find(|r| active(&paper, r) && active(&protected, r))
+        .expect("a tick where both projections act");
+    let single: [Case; 2] = [
+        ("projected", &paper, projected),
+        ("protected", &protected, projected),
+    ];
+    let all = || cases.iter().chain(&single);
+    let Some(&(_, controller, record)) = all().find(|(name, ..)| *name == case) else {
+        let names: Vec<&str> = all().map(|(name, ..)| *name).collect();
         eprintln!("unknown case {case:?}: {} or ratios", names.join(", "));
         std::process::exit(2);
     };

@@ -465,7 +465,26 @@ fn oversized_runs_and_bad_overrides_are_refused_before_the_run() {
             "task-ramp-file",
             simulation::PAPER.replace("task_ramp = 0.0 ", "task_ramp = 5.0 "),
             vec![],
-            vec!["field `task_ramp` = 5", "speed change per step"],
+            vec![
+                "field `task_ramp` = 5.0 is invalid",
+                "speed change per step",
+            ],
+        ),
+        (
+            // a huge number is shown as 1e300, not as its 301 digits
+            "duration-huge",
+            simulation::PAPER.replace("duration = 13.0 ", "duration = 1e300 "),
+            vec![],
+            vec![
+                "field `duration` = 1e300 is invalid",
+                "between 0.001 and 3600",
+            ],
+        ),
+        (
+            "rate-huge",
+            simulation::PAPER.to_string(),
+            vec!["--rate", "1e300"],
+            vec!["--rate 1e300: invalid", "field `rate`"],
         ),
     ];
     for (name, text, extra, expect) in cases {
@@ -483,6 +502,7 @@ fn oversized_runs_and_bad_overrides_are_refused_before_the_run() {
         let started = std::time::Instant::now();
         let (ok, _, err) = biped(&args);
         assert!(!ok, "{name}: should fail");
+        assert!(err.len() < 600, "{name}: a message of {} bytes", err.len());
         assert!(
             started.elapsed().as_secs_f64() < 5.0,
             "{name}: refused before the run"

@@ -251,7 +251,8 @@ impl Checker<'_> {
         ModelError::Invalid {
             file: self.file.to_path_buf(),
             field: field.to_string(),
-            value: value.to_string(),
+            // Debug: exponent form (1e300) where Display's decimal would be hundreds of digits
+            value: format!("{value:?}"),
             reason: reason.to_string(),
         }
     }

@@ -10,6 +10,7 @@ fn check(text: &str, expect: &[&str]) {
         .expect_err("must be rejected")
         .to_string();
     assert!(err.starts_with("models/bad.toml: "), "{err}");
+    assert!(err.len() < 400, "a message of {} bytes: {err}", err.len());
     for e in expect {
         assert!(err.contains(e), "message {err:?} should mention {e:?}");
     }
@@ -61,6 +62,12 @@ fn bad_model_files_are_named_in_the_message() {
             &["footprint", "x_min must be smaller"],
         ),
         ("gravity = 9.81", "gravity = inf", &["gravity", "finite"]),
+        // a huge number is shown as 1e300, not as its 301 digits
+        (
+            "mass = 5.0\nlength = 0.5\nradius = 0.05",
+            "mass = 1e300\nlength = 0.5\nradius = 0.05",
+            &["shank.mass` = 1e300 is invalid"],
+        ),
         ("gravity = 9.81", "gravity = 9.81 9", &["line", "column"]),
         (
             "name = \"paper\"",

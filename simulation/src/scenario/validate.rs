@@ -53,7 +53,9 @@ impl Check<'_> {
         if v.is_finite() && v >= lo && v <= hi {
             Ok(v)
         } else {
-            Err(self.invalid(field, v.to_string(), what.to_string()))
+            // Debug: the shortest decimal that reads back as `v`, in exponent form (1e300) where
+            // Display's would be hundreds of digits long
+            Err(self.invalid(field, format!("{v:?}"), what.to_string()))
         }
     }
 

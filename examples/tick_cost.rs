@@ -2,10 +2,11 @@
 //! `cargo run --release --example tick_cost -- CASE N` with CASE one of `inactive` (paper's
 //! projection, nothing to project), `constrained-none` (the constraint block, no row violated),
 //! `constrained-active` (two or more rows active), `projected` (the paper's perpendicular
-//! projection acting), `protected` (the swing-protected projection acting). Prints the best mean of 200
-//! rounds of N ticks. Under `valgrind --tool=callgrind --toggle-collect='*tick_loop*'` the
-//! instructions divided by 200 N are the tick's instruction count, which a noisy machine does
-//! not change (benches/README.md). CASE `ratios`: the three cases' rounds interleaved in one
+//! projection acting), `protected` (the swing-protected projection acting). Prints the best
+//! mean of 200 rounds of N ticks. Under
+//! `valgrind --tool=callgrind --toggle-collect='*tick_loop*'` the instructions divided by 200 N
+//! are the tick's instruction count, which a noisy machine does not change
+//! (benches/README.md). CASE `ratios`: the three cases' rounds interleaved in one
 //! process (inactive, none, active, inactive, …), so that a slow spell of the machine slows all
 //! three alike; prints each case's best and median and the medians of the per-round ratios
 //! none / inactive and active / inactive.

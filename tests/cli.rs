@@ -4,6 +4,15 @@ mod common;
 
 use common::biped;
 
+/// The longest run of decimal digits in `s`: a number in a message is at most the 17
+/// significant digits of an f64 and a few zeros, never the hundreds of 1e300 spelt out.
+fn digit_run(s: &str) -> usize {
+    s.split(|c: char| !c.is_ascii_digit())
+        .map(str::len)
+        .max()
+        .unwrap_or(0)
+}
+
 #[test]
 fn eval_prints_the_model_terms_of_both_models() {
     for model in ["paper", "heavy"] {
@@ -292,6 +301,12 @@ fn bad_input_ends_in_a_message_naming_the_problem() {
             vec!["contact.slip_velocity", "\"regularised\" only"],
         ),
         (
+            // a number checked for its law only, not its range: shown as 1e300, not 301 digits
+            "other-laws-parameter-huge",
+            paper.replace("# slip_velocity = 0.01", "slip_velocity = 1e300"),
+            vec!["field `contact.slip_velocity` = 1e300 is invalid"],
+        ),
+        (
             "stiction-parameter",
             paper.replace(
                 "friction_law = \"stiction\"",
@@ -316,6 +331,7 @@ fn bad_input_ends_in_a_message_naming_the_problem() {
             dir.join("o").to_str().unwrap(),
         ]);
         assert!(!ok, "{name}: should fail");
+        assert!(digit_run(&err) < 24, "{name}: a number spelt out in {err}");
         assert!(err.contains(path.to_str().unwrap()), "{name}: {err}");
         for e in expect {
             assert!(err.contains(e), "{name}: {err:?} should mention {e:?}");
@@ -502,7 +518,7 @@ fn oversized_runs_and_bad_overrides_are_refused_before_the_run() {
         let started = std::time::Instant::now();
         let (ok, _, err) = biped(&args);
         assert!(!ok, "{name}: should fail");
-        assert!(err.len() < 600, "{name}: a message of {} bytes", err.len());
+        assert!(digit_run(&err) < 24, "{name}: a number spelt out in {err}");
         assert!(
             started.elapsed().as_secs_f64() < 5.0,
             "{name}: refused before the run"

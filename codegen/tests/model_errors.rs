@@ -10,7 +10,9 @@ fn check(text: &str, expect: &[&str]) {
         .expect_err("must be rejected")
         .to_string();
     assert!(err.starts_with("models/bad.toml: "), "{err}");
-    assert!(err.len() < 400, "a message of {} bytes: {err}", err.len());
+    // a number is at most an f64's 17 significant digits and a few zeros, never 1e300 spelt out
+    let digits = err.split(|c: char| !c.is_ascii_digit()).map(str::len).max();
+    assert!(digits < Some(24), "a number spelt out in {err}");
     for e in expect {
         assert!(err.contains(e), "message {err:?} should mention {e:?}");
     }

@@ -636,7 +636,7 @@ impl Check<'_> {
         let foreign = |field: &str, value: Option<f64>, law: &str| match value {
             Some(x) => Err(self.invalid(
                 field,
-                x.to_string(),
+                format!("{x:?}"),
                 format!("applies to friction_law = \"{law}\" only"),
             )),
             None => Ok(()),

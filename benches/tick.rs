@@ -7,21 +7,9 @@ mod states;
 use std::hint::black_box;
 
 use controller::models::paper::Paper;
-use controller::{BipedModel, Controller, ControllerConfig, DOF, Projection, Trig};
+use controller::{BipedModel, ControllerConfig, DOF, Projection, Trig};
 use criterion::{Criterion, criterion_group, criterion_main};
 use simulation::{JointState, Ldlt, Scenario, forward_dynamics, rkn_step, simulate};
-
-/// The first record whose state makes `pick` true.
-fn state_where(
-    records: &[simulation::Record],
-    pick: impl Fn(&JointState, f64) -> bool,
-) -> (JointState, f64) {
-    records
-        .iter()
-        .map(|r| (JointState { q: r.q, w: r.w }, r.t))
-        .find(|(s, t)| pick(s, *t))
-        .expect("a tick of this kind")
-}
 
 fn bench(c: &mut Criterion) {
     let scenario = Scenario::paper();
@@ -32,53 +20,37 @@ fn bench(c: &mut Criterion) {
     // the default scenario's operator: perpendicular in the null space of the swing foot
     let protected = planned(Projection::SwingProtected);
     let constrained = planned(Projection::Constrained);
-    let active = |c: &Controller<'_, Paper>, s: &JointState, t: f64| {
-        c.tick(t, &s.q, &s.w).zmp.active.is_some()
-    };
-    let (free, t_free) = state_where(&records, |s, t| {
-        !active(&controller, s, t) && !active(&constrained, s, t)
-    });
-    let (projected, t_proj) = state_where(&records, |s, t| {
-        active(&controller, s, t) && active(&protected, s, t)
-    });
-    // several rows of the constraint block active at once
-    let (limited, t_limited) = state_where(&records, |s, t| {
-        constrained
-            .tick(t, &s.q, &s.w)
-            .constraints
-            .active
-            .count_ones()
-            >= 2
-    });
+    let states::BenchStates {
+        free,
+        projected,
+        limited,
+    } = states::bench_states(&records);
     let mut g = c.benchmark_group("control tick");
-    for (name, ctl, state, t) in [
-        ("tick, projection inactive", &controller, &free, t_free),
-        ("tick, projection active", &controller, &projected, t_proj),
+    for (name, ctl, state) in [
+        ("tick, projection inactive", &controller, free),
+        ("tick, projection active", &controller, projected),
         (
             "tick, swing-protected projection active",
             &protected,
-            &projected,
-            t_proj,
+            projected,
         ),
-        (
-            "tick, constrained, no row violated",
-            &constrained,
-            &free,
-            t_free,
-        ),
+        ("tick, constrained, no row violated", &constrained, free),
         (
             "tick, constrained, several rows active",
             &constrained,
-            &limited,
-            t_limited,
+            limited,
         ),
     ] {
         g.bench_function(name, |b| {
-            b.iter(|| ctl.tick(black_box(t), black_box(&state.q), black_box(&state.w)))
+            b.iter(|| ctl.tick(black_box(state.t), black_box(&state.q), black_box(&state.w)))
         });
     }
     g.finish();
 
+    let free = JointState {
+        q: free.q,
+        w: free.w,
+    };
     let trig = Trig::new(&free.q);
     let w = free.w;
     let mut g = c.benchmark_group("dynamics");

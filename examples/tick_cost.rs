@@ -46,24 +46,11 @@ fn main() {
     let records = states::walk_records();
     let paper = states::planned(ControllerConfig::default().projection);
     let constrained = states::planned(Projection::Constrained);
-    let active = |c: &Controller<'_, Paper>, r: &simulation::Record| {
-        c.tick(r.t, &r.q, &r.w).zmp.active.is_some()
-    };
-    let free = records
-        .iter()
-        .find(|r| !active(&paper, r) && !active(&constrained, r))
-        .expect("a tick with nothing to project");
-    let limited = records
-        .iter()
-        .find(|r| {
-            constrained
-                .tick(r.t, &r.q, &r.w)
-                .constraints
-                .active
-                .count_ones()
-                >= 2
-        })
-        .expect("a tick with two rows active");
+    let states::BenchStates {
+        free,
+        projected,
+        limited,
+    } = states::bench_states(&records);
     let cases: Cases = [
         ("inactive", &paper, free),
         ("constrained-none", &constrained, free),
@@ -72,12 +59,8 @@ fn main() {
     if case == "ratios" {
         return interleaved(&cases, n);
     }
-    // the paper's operators acting, on the bench's state where both act
+    // the paper's operators acting
     let protected = states::planned(Projection::SwingProtected);
-    let projected = records
-        .iter()
-        .find(|r| active(&paper, r) && active(&protected, r))
-        .expect("a tick where both projections act");
     let single: [Case; 2] = [
         ("projected", &paper, projected),
         ("protected", &protected, projected),
@@ -88,6 +71,8 @@ fn main() {
         eprintln!("unknown case {case:?}: {} or ratios", names.join(", "));
         std::process::exit(2);
     };
+    // one tick first: the constraint block's warm start then has its hint, as in a walk
+    controller.tick(record.t, &record.q, &record.w);
     let mut best = f64::INFINITY;
     for _ in 0..ROUNDS {
         best = best.min(round(controller, record, n));

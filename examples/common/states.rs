@@ -41,3 +41,40 @@ pub fn planned(projection: Projection) -> Controller<'static, Paper> {
     }
     c
 }
+
+/// The benchmarks' three states among `records` (of [`walk_records`]), the first of each kind.
+pub struct BenchStates<'r> {
+    /// Neither the paper's ZMP check nor the constraint block acts.
+    pub free: &'r Record,
+    /// The perpendicular and the swing-protected projections both act.
+    pub projected: &'r Record,
+    /// Two or more rows of the constraint block are active.
+    pub limited: &'r Record,
+}
+
+/// The states of [`BenchStates`], each chosen by running the controllers of [`planned`] on the
+/// recorded states.
+pub fn bench_states(records: &[Record]) -> BenchStates<'_> {
+    let paper = planned(ControllerConfig::default().projection);
+    let protected = planned(Projection::SwingProtected);
+    let constrained = planned(Projection::Constrained);
+    let acts = |c: &Controller<'_, Paper>, r: &Record| c.tick(r.t, &r.q, &r.w).zmp.active.is_some();
+    let first = |pick: &dyn Fn(&Record) -> bool| {
+        records
+            .iter()
+            .find(|r| pick(r))
+            .expect("a tick of this kind")
+    };
+    BenchStates {
+        free: first(&|r| !acts(&paper, r) && !acts(&constrained, r)),
+        projected: first(&|r| acts(&paper, r) && acts(&protected, r)),
+        limited: first(&|r| {
+            constrained
+                .tick(r.t, &r.q, &r.w)
+                .constraints
+                .active
+                .count_ones()
+                >= 2
+        }),
+    }
+}

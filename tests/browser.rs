@@ -4,7 +4,12 @@
 //! Skips with a message where no Chromium is installed, except under CI (`CI` set), where a
 //! missing browser is a failure: `.ci/run` installs Debian's `chromium`.
 
+#[path = "support/scratch.rs"]
+mod scratch;
+
 use std::process::Command;
+
+use scratch::Scratch;
 
 fn chromium() -> Option<String> {
     if let Ok(path) = std::env::var("CHROMIUM") {
@@ -33,8 +38,7 @@ fn walk_html_plays_and_the_slider_moves_the_figure() {
         );
         return;
     };
-    let dir = std::env::temp_dir().join(format!("biped-browser-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = Scratch::new("browser");
     let out = Command::new(env!("CARGO_BIN_EXE_biped"))
         .args(["walk", "--out", dir.to_str().unwrap()])
         .output()

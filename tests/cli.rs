@@ -1,8 +1,11 @@
 //! The `biped` command line: outputs and error messages.
 
 mod common;
+#[path = "support/scratch.rs"]
+mod scratch;
 
 use common::biped;
+use scratch::Scratch;
 
 /// The longest run of decimal digits in `s`: a number in a message is at most the 17
 /// significant digits of an f64 and a few zeros, never the hundreds of 1e300 spelt out.
@@ -90,7 +93,8 @@ fn eval_prints_the_floating_base_equations() {
 /// it), the stability map written as SVG and PNG; bad ranges refused naming the flag.
 #[test]
 fn sweep_writes_a_row_per_run_and_the_stability_map() {
-    let dir = std::env::temp_dir().join(format!("biped-sweep-{}", std::process::id()));
+    let scratch = Scratch::new("sweep");
+    let dir = scratch.join("out");
     let (ok, out, err) = biped(&[
         "sweep",
         "--step",
@@ -141,7 +145,8 @@ fn sweep_writes_a_row_per_run_and_the_stability_map() {
 /// labels; unknown and repeated axes are refused naming the flag.
 #[test]
 fn sweep_over_rate_and_push_writes_their_map() {
-    let dir = std::env::temp_dir().join(format!("biped-sweep-axes-{}", std::process::id()));
+    let scratch = Scratch::new("sweep-axes");
+    let dir = scratch.join("out");
     let (ok, out, err) = biped(&[
         "sweep",
         "--x",
@@ -192,14 +197,14 @@ fn sweep_over_rate_and_push_writes_their_map() {
         let (ok, _, err) = biped(&all);
         assert!(!ok && err.contains(want), "{args:?}: {err}");
     }
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// `biped sweep --starts N --seed S`: the base experiment from random standing starts, one row
 /// each with its four values, the same rows for the same seed, the scatter map written.
 #[test]
 fn sweep_over_random_starts_writes_a_row_per_start() {
-    let dir = std::env::temp_dir().join(format!("biped-sweep-starts-{}", std::process::id()));
+    let scratch = Scratch::new("sweep-starts");
+    let dir = scratch.join("out");
     let run = |seed: &str| {
         let (ok, out, err) = biped(&[
             "sweep",
@@ -234,7 +239,6 @@ fn sweep_over_random_starts_writes_a_row_per_start() {
     assert_ne!(run("4").1, csv, "another seed draws other starts");
     let svg = std::fs::read_to_string(dir.join("stability_map.svg")).unwrap();
     assert!(svg.contains("Random standing starts") && svg.contains("swing ankle x"));
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -246,8 +250,7 @@ fn the_default_scenario_printed_is_a_valid_scenario() {
 
 #[test]
 fn bad_input_ends_in_a_message_naming_the_problem() {
-    let dir = std::env::temp_dir().join(format!("biped-cli-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = Scratch::new("cli");
     let paper = simulation::PAPER;
     let cases: Vec<(&str, String, Vec<&str>)> = vec![
         (
@@ -355,7 +358,8 @@ fn bad_input_ends_in_a_message_naming_the_problem() {
 
 #[test]
 fn walk_writes_trajectory_summary_figures_and_page() {
-    let dir = std::env::temp_dir().join(format!("biped-walk-{}", std::process::id()));
+    let scratch = Scratch::new("walk");
+    let dir = scratch.join("out");
     let (ok, out, err) = biped(&["walk", "--out", dir.to_str().unwrap()]);
     assert!(ok, "{err}");
     assert!(out.contains("did not fall"), "{out}");
@@ -417,7 +421,8 @@ fn walk_writes_trajectory_summary_figures_and_page() {
 #[test]
 fn an_unwritable_output_folder_is_named() {
     // a folder inside a regular file cannot be created, even by root
-    let file = std::env::temp_dir().join(format!("biped-file-{}", std::process::id()));
+    let scratch = Scratch::new("file");
+    let file = scratch.join("file");
     std::fs::write(&file, "x").unwrap();
     let out = file.join("out");
     let (ok, _, err) = biped(&["walk", "--out", out.to_str().unwrap(), "--no-figures"]);
@@ -433,8 +438,7 @@ fn an_unwritable_output_folder_is_named() {
 /// pass the file's validation.
 #[test]
 fn oversized_runs_and_bad_overrides_are_refused_before_the_run() {
-    let dir = std::env::temp_dir().join(format!("biped-bounds-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = Scratch::new("bounds");
     let hour = simulation::PAPER.replace("duration = 13.0", "duration = 3600.0");
     let cases = [
         (
@@ -536,7 +540,8 @@ fn oversized_runs_and_bad_overrides_are_refused_before_the_run() {
 /// `--record-every N` writes one row in N ticks; the summary still sees every tick.
 #[test]
 fn record_every_decimates_the_trajectory_only() {
-    let dir = std::env::temp_dir().join(format!("biped-every-{}", std::process::id()));
+    let scratch = Scratch::new("every");
+    let dir = scratch.join("out");
     let (ok, _, err) = biped(&[
         "walk",
         "--out",
@@ -564,7 +569,8 @@ fn record_every_decimates_the_trajectory_only() {
 /// flag is refused with its name and value.
 #[test]
 fn robustness_measures_the_table() {
-    let dir = std::env::temp_dir().join(format!("biped-robustness-{}", std::process::id()));
+    let scratch = Scratch::new("robustness");
+    let dir = scratch.join("out");
     let (ok, out, err) = biped(&[
         "robustness",
         "--samples",
@@ -601,5 +607,4 @@ fn robustness_measures_the_table() {
         !ok && err.contains("--push-duration") && err.contains('9'),
         "{err}"
     );
-    let _ = std::fs::remove_dir_all(&dir);
 }

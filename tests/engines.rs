@@ -11,12 +11,15 @@
 //! that has them).
 
 mod common;
+#[path = "support/scratch.rs"]
+mod scratch;
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use common::{Rng, models};
 use controller::{BipedModel, DOF, ModelParameters, Trig, sin_cos, sin_cos_n};
+use scratch::Scratch;
 use serde_json::{Value, json};
 
 /// Writes `format`/`base` of `model` to `path` with the `biped` command.
@@ -36,10 +39,8 @@ fn export(model: &str, format: &str, base: &str, path: &Path) {
     );
 }
 
-fn folder(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("biped-engines-{}-{name}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+fn folder(name: &str) -> Scratch {
+    Scratch::new(&format!("engines-{name}"))
 }
 
 /// The Python with Pinocchio and MuJoCo, or `None` (skip) where they are not installed and not
@@ -163,7 +164,6 @@ fn pinocchio_and_mujoco_agree_with_the_generated_model() {
         }
     }
     assert_eq!(checked, 7 * models().len());
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// The numbers of `text` in attribute `attr` of the elements named `tag` whose attribute
@@ -272,7 +272,6 @@ fn the_urdf_gives_back_every_number_of_the_model() {
         assert_eq!(sphere("stance_heel"), p.footprint_min);
         assert_eq!(sphere("swing_toe"), p.footprint_max);
     }
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// The MJCF parsed back: gravity, every body's inertial data and joint range, the heels' and
@@ -329,7 +328,6 @@ fn the_mjcf_gives_back_every_number_of_the_model() {
         assert_eq!((heel[0], toe[0]), (p.footprint_min, p.footprint_max));
         assert_eq!(attr(&doc, "geom", "name", "floor", "friction")[0], 0.6);
     }
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// (link, mass, centre of mass [x, z] in the link frame, I_yy) of the model's seven bodies, as
@@ -387,5 +385,4 @@ fn export_refuses_bad_flags() {
         }
         assert!(!out.exists());
     }
-    let _ = std::fs::remove_dir_all(&dir);
 }

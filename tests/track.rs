@@ -4,12 +4,15 @@
 //! the file, line and column named.
 
 mod common;
+#[path = "support/scratch.rs"]
+mod scratch;
 
 use std::path::Path;
 use std::sync::Arc;
 
 use common::biped;
 use controller::DOF;
+use scratch::Scratch;
 use simulation::{
     Outcome, Record, Recorded, Reference, ReferenceError, Scenario, Statistics, Summary, simulate,
 };
@@ -112,7 +115,7 @@ fn track(scenario: &Scenario, csv: &str, name: &str) -> (Outcome, Vec<Record>, S
 /// 13 s (the CSV keeps nine decimals).
 #[test]
 fn tracking_the_walks_trajectory_csv_reproduces_the_walk() {
-    let dir = std::env::temp_dir().join(format!("biped-track-{}", std::process::id()));
+    let dir = Scratch::new("track");
     let (walk, tracked) = (dir.join("walk"), dir.join("track"));
     let (ok, _, err) = biped(&["walk", "--out", walk.to_str().unwrap(), "--no-figures"]);
     assert!(ok, "{err}");
@@ -153,7 +156,6 @@ fn tracking_the_walks_trajectory_csv_reproduces_the_walk() {
     let max = summary["tracking"]["max"].as_array().expect("tracking.max");
     assert!(max.iter().all(|e| e.as_f64().unwrap() < 1e-6), "{max:?}");
     assert!(hb.iter().any(|h| h == "ref_pelvis_x"));
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// The same in memory on a reference the test writes with its own kinematics: the columns
@@ -402,7 +404,8 @@ fn bad_references_name_the_file_line_and_column() {
         "{e}"
     );
     // and through the command line, with the file's path
-    let path = std::env::temp_dir().join(format!("biped-bad-ref-{}.csv", std::process::id()));
+    let scratch = Scratch::new("bad-ref");
+    let path = scratch.join("reference.csv");
     std::fs::write(
         &path,
         file(&[row("0", "0", "0", "0"), row("-1", "0", "0", "0")]),
@@ -419,7 +422,6 @@ fn bad_references_name_the_file_line_and_column() {
         err.contains(&format!("{}: line 3, column `t`", path.display())),
         "{err}"
     );
-    let _ = std::fs::remove_file(&path);
 }
 
 /// A reference sampled at 100 Hz (`walk --record-every 10`: the stance changes between its
@@ -429,9 +431,8 @@ fn bad_references_name_the_file_line_and_column() {
 /// the motion most, and the errors there are larger (README, "Local control").
 #[test]
 fn a_reference_sampled_at_100_hz_is_followed() {
-    let dir = std::env::temp_dir().join(format!("biped-track-100hz-{}", std::process::id()));
+    let dir = Scratch::new("track-100hz");
     let (walk, tracked) = (dir.join("walk"), dir.join("track"));
-    std::fs::create_dir_all(&dir).unwrap();
     let paper_height = dir.join("paper_height.toml");
     assert!(simulation::PAPER.contains("leg_reach = 0.96 "));
     std::fs::write(
@@ -479,15 +480,13 @@ fn a_reference_sampled_at_100_hz_is_followed() {
             "coordinate {k}: max {max}, RMS {rms}"
         );
     }
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// `biped track` writes walk's figures and fig10_tracking (SVG, PNG) with the reference in
 /// them, and refuses a bad `--time-scale` and an output that would overwrite the reference.
 #[test]
 fn track_writes_its_figures_and_refuses_bad_flags() {
-    let dir = std::env::temp_dir().join(format!("biped-track-figures-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = Scratch::new("track-figures");
     let short = dir.join("short.toml");
     std::fs::write(
         &short,
@@ -562,5 +561,4 @@ fn track_writes_its_figures_and_refuses_bad_flags() {
         let (ok, _, err) = biped(&all);
         assert!(!ok && err.contains(want), "{args:?}: {err}");
     }
-    let _ = std::fs::remove_dir_all(&dir);
 }

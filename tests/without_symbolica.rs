@@ -6,8 +6,13 @@
 //! The copy builds in its own target folder (a cold build of the runtime's dependencies, about
 //! two minutes on two cores); nothing of it runs Symbolica.
 
-use std::path::{Path, PathBuf};
+#[path = "support/scratch.rs"]
+mod scratch;
+
+use std::path::Path;
 use std::process::{Command, Output};
+
+use scratch::Scratch;
 
 const TREE: &[&str] = &[
     "Cargo.toml",
@@ -78,9 +83,7 @@ fn walk(biped: &Path, out: &Path) {
 #[test]
 fn the_runtime_builds_from_the_committed_code_and_refuses_stale_code() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let copy: PathBuf =
-        std::env::temp_dir().join(format!("biped-committed-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&copy);
+    let copy = Scratch::new("committed");
     for item in TREE {
         copy_dir(&root.join(item), &copy.join(item));
     }
@@ -172,5 +175,4 @@ fn the_runtime_builds_from_the_committed_code_and_refuses_stale_code() {
 
     // restored: builds again
     assert!(build(&copy).status.success());
-    let _ = std::fs::remove_dir_all(&copy);
 }

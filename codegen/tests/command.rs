@@ -1,12 +1,18 @@
 //! The `biped-codegen` command on both model files (it runs Symbolica in a child process; the
 //! tests here run one after another so that only one Symbolica thread exists at a time).
 
+#[path = "../../tests/support/scratch.rs"]
+mod scratch;
+
 use std::process::Command;
+
+use scratch::Scratch;
 
 #[test]
 fn writes_the_generated_code_of_any_model_file_with_stats() {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
-    let dir = std::env::temp_dir().join(format!("biped-codegen-{}", std::process::id()));
+    let scratch = Scratch::new("codegen");
+    let dir = scratch.join("out");
     for model in ["paper", "heavy"] {
         let out = dir.join(format!("{model}.rs"));
         let run = Command::new(env!("CARGO_BIN_EXE_biped-codegen"))
@@ -57,8 +63,7 @@ fn writes_the_generated_code_of_any_model_file_with_stats() {
 #[test]
 fn exports_a_model_file_as_urdf_and_mjcf() {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
-    let dir = std::env::temp_dir().join(format!("biped-codegen-export-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = Scratch::new("codegen-export");
     let text = std::fs::read_to_string(root.join("models/paper.toml")).unwrap();
     let custom = text
         .replacen("name = \"paper\"", "name = \"custom\"", 1)
@@ -103,5 +108,4 @@ fn exports_a_model_file_as_urdf_and_mjcf() {
         !run.status.success() && stderr.contains("--friction") && stderr.contains("-1"),
         "{stderr}"
     );
-    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -47,6 +47,7 @@ pub mod models;
 mod qp;
 mod trig;
 
+pub use blocks::angle_filter::AngleFilter;
 pub use blocks::barrier::BarrierGains;
 pub use blocks::capture_step::{
     CaptureState, CaptureStep, EarlyLanding, GAIT_SAMPLES, GaitMemory, REACH_LONGEST,

@@ -3,12 +3,14 @@
 //! [`ctrl`] (eq. 5, the pelvis's time to go shortened by [`dwell`]) →
 //! [`inverse_kinematics`] (accelerations) → [`nonlinear_ctrl`] (ZMP check and projection,
 //! sec. 4) → [`inverse_dynamics`] (eq. 1) → robot; [`forward_kinematics`] closes the loop, and
-//! [`model_observer`] corrects the model's terms for what the robot's rates and feet measure;
+//! [`model_observer`] corrects the model's terms for what the robot's rates and feet measure
+//! and [`angle_filter`] the measured angles for their noise;
 //! at a leg exchange [`push_off`] hands the trailing ankle's torque over as its foot unloads. Along an
 //! existing trajectory [`tracking`] takes the place of the geometric parameters and ctrl.
 //! Between ticks [`capture_step`] may move the step's targets (an addition to sec. 5), as
 //! [`task_change`] chooses the next step's task parameters.
 
+pub(crate) mod angle_filter;
 pub(crate) mod barrier;
 pub(crate) mod capture_step;
 pub(crate) mod constraints;

@@ -30,7 +30,7 @@ fn records(s: &Scenario, seconds: f64) -> (Outcome, Vec<Record>) {
 }
 
 /// Bad values name the field and the value: negative noise, a delay beyond the sensor's
-/// history or not a whole number of ticks.
+/// history or not a whole number of ticks, an angle filter's time constant out of [0, 1] s.
 #[test]
 fn bad_sensor_settings_are_refused_with_the_field() {
     for (sensor, field, value) in [
@@ -38,6 +38,8 @@ fn bad_sensor_settings_are_refused_with_the_field() {
         ("rate_noise = 50.0", "sensor.rate_noise", "50"),
         ("delay = 0.5", "sensor.delay", "0.5"),
         ("delay = 0.0015", "sensor.delay", "0.0015"),
+        ("angle_filter = -0.01", "sensor.angle_filter", "-0.01"),
+        ("angle_filter = 5.0", "sensor.angle_filter", "5"),
         ("lag = 1", "lag", "lag"),
     ] {
         let e = scenario("scenarios/paper.toml", sensor)
@@ -79,4 +81,37 @@ fn a_one_tick_delay_still_walks_on_the_rigid_foot() {
     let (outcome, rec) = records(&s, s.duration);
     assert_eq!(outcome, Outcome::Completed, "{outcome:?}");
     assert_eq!(rec.len(), s.ticks() + 1);
+}
+
+/// Angle noise of 2 mrad, an IMU's: the default experiment on the rigid foot tips over the
+/// footprint's edge with the angles as measured (`angle_filter = 0`, every seed tried) and
+/// completes through the controller's angle filter (the default τ), the plant's ZMP inside the
+/// footprint at every tick (the rigid foot's fall check) and the walk's speed kept.
+#[test]
+fn angle_noise_of_2_mrad_tips_the_walk_over_unless_the_angles_are_filtered() {
+    for seed in 1..=3 {
+        let noisy = format!("angle_noise = 0.002\nseed = {seed}");
+        let raw = scenario(
+            "scenarios/paper.toml",
+            &format!("{noisy}\nangle_filter = 0.0"),
+        );
+        let (outcome, _) = records(&raw.unwrap(), 13.0);
+        assert!(
+            matches!(
+                outcome,
+                Outcome::Fell {
+                    fall: simulation::Fall::Tipping { .. },
+                    ..
+                }
+            ),
+            "seed {seed}, unfiltered: {outcome:?}"
+        );
+        let s = scenario("scenarios/paper.toml", &noisy).unwrap();
+        let (outcome, rec) = records(&s, s.duration);
+        assert_eq!(outcome, Outcome::Completed, "seed {seed}, filtered");
+        // the second phase's 0.8 m/s, its settling step (from 6 s) left out, as tests/walk.rs
+        let fast: Vec<&Record> = rec.iter().filter(|r| r.t > 7.0 && r.t < 10.0).collect();
+        let speed = fast.iter().map(|r| r.cm[2]).sum::<f64>() / fast.len() as f64;
+        assert!((speed / 0.8 - 1.0).abs() < 0.05, "seed {seed}: {speed} m/s");
+    }
 }

@@ -40,8 +40,8 @@ pub use robot::plant::{
 };
 pub use robot::touch_down::{TouchDown, touch_down};
 pub use run::{
-    BodyPoint, Edge, Fall, FeetRecord, MAX_DELAY, Observer, Outcome, Record, Recorded, Run, Sensor,
-    SensorSettings, TouchDownEvent, initial_state, measured, simulate,
+    ANGLE_FILTER, BodyPoint, Edge, Fall, FeetRecord, MAX_DELAY, Observer, Outcome, Record,
+    Recorded, Run, Sensor, SensorSettings, TouchDownEvent, initial_state, measured, simulate,
 };
 pub use scenario::{
     AIRBORNE_WAIT, ContactPlant, MAX_INTEGRATOR_STEPS, Overrides, PAPER, Phase, PlantType,

@@ -157,7 +157,8 @@ impl<'s> ContactSimulation<'s> {
             run: Run::new(vec![state.x[0]]),
             // one generated model (a perturbed plant's masses differ from its file's)
             same_model: scenario.model.parameters() == scenario.plant.parameters(),
-            sensor: (!scenario.sensor.is_perfect()).then(|| super::Sensor::new(scenario.sensor)),
+            sensor: (!scenario.sensor.is_perfect())
+                .then(|| super::Sensor::new(scenario.sensor, 1.0 / scenario.rate)),
         }
     }
 

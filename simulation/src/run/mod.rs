@@ -17,7 +17,7 @@ pub use contact::{initial_state, measured};
 pub use fall::{BodyPoint, Edge, Fall, Outcome};
 pub use push::{Push, PushPoint};
 pub use record::{FeetRecord, Observer, Record, Recorded};
-pub use sensor::{MAX_DELAY, Sensor, SensorSettings};
+pub use sensor::{ANGLE_FILTER, MAX_DELAY, Sensor, SensorSettings};
 
 use controller::{BipedModel, Controller, DOF, TaskSample, Tick, TickTerms, Trig, dot, sigma_min};
 
@@ -208,7 +208,8 @@ impl<'s> Simulation<'s> {
             run: Run::new(vec![0.0]),
             // one generated model (a perturbed plant's masses differ from its file's)
             same_model: scenario.model.parameters() == scenario.plant.parameters(),
-            sensor: (!scenario.sensor.is_perfect()).then(|| Sensor::new(scenario.sensor)),
+            sensor: (!scenario.sensor.is_perfect())
+                .then(|| Sensor::new(scenario.sensor, 1.0 / scenario.rate)),
             foot_load: None,
         }
     }

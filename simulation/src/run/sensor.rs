@@ -7,14 +7,21 @@
 //! delayed measurement taken before a leg exchange is read in the labelling after it — as a
 //! robot's software relabels its sensors when it changes the stance leg. Memory is bounded:
 //! at most [`MAX_DELAY`] + 1 states.
+//!
+//! The controller's side filters the angles it is given ([`controller::AngleFilter`], time
+//! constant `angle_filter`, restarted at every leg exchange); a perfect sensor has nothing to
+//! filter and the controller sees the plant's state itself.
 
-use controller::DOF;
+use controller::{AngleFilter, DOF};
 
 /// The longest delay, ticks.
 pub const MAX_DELAY: usize = 100;
 
-/// The sensors' imperfections (a scenario's `[sensor]`).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+/// The default time constant of the controller's angle filter, s.
+pub const ANGLE_FILTER: f64 = 0.05;
+
+/// The sensors' imperfections (a scenario's `[sensor]`) and the controller's filter of them.
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SensorSettings {
     /// Standard deviation of the noise on every angle, rad.
     pub angle_noise: f64,
@@ -29,6 +36,23 @@ pub struct SensorSettings {
     /// plant's at the tick, the rigid-foot plant's welded stance foot's vertical reaction over
     /// the last tick (the other foot carries nothing; none right after a leg exchange).
     pub foot_force: bool,
+    /// Time constant τ of the controller's [`AngleFilter`] on the measured angles, s (0: the
+    /// measurement as it is).
+    pub angle_filter: f64,
+}
+
+impl Default for SensorSettings {
+    /// A perfect sensor, no foot force sensors, the angle filter's τ = [`ANGLE_FILTER`].
+    fn default() -> Self {
+        SensorSettings {
+            angle_noise: 0.0,
+            rate_noise: 0.0,
+            delay: 0,
+            seed: 0,
+            foot_force: false,
+            angle_filter: ANGLE_FILTER,
+        }
+    }
 }
 
 impl SensorSettings {
@@ -55,11 +79,16 @@ pub struct Sensor {
     /// Entries written so far (saturating at the history's length).
     written: usize,
     rng: u64,
+    /// The controller's angle filter and its period (s).
+    filter: AngleFilter,
+    period: f64,
+    /// The stance labelling of the last measurement (the filter restarts when it changes).
+    stance: Option<u8>,
 }
 
 impl Sensor {
-    /// Sensors with `settings` (the delay clipped to [`MAX_DELAY`]).
-    pub fn new(settings: SensorSettings) -> Sensor {
+    /// Sensors with `settings` (the delay clipped to [`MAX_DELAY`]) read every `period` s.
+    pub fn new(settings: SensorSettings, period: f64) -> Sensor {
         Sensor {
             settings: SensorSettings {
                 delay: settings.delay.min(MAX_DELAY),
@@ -69,13 +98,16 @@ impl Sensor {
             newest: 0,
             written: 0,
             rng: settings.seed ^ 0x9E37_79B9_7F4A_7C15,
+            filter: AngleFilter::new(settings.angle_filter),
+            period,
+            stance: None,
         }
     }
 
     /// Takes the plant's bodies at this tick — absolute angles `angle` θ0..θ6 and rates `rate`
     /// in the labelling of stance foot `stance` (0: foot A, 1: foot B) — and returns what the
     /// controller measures in that labelling: the state `delay` ticks old (the oldest kept
-    /// before that), with noise.
+    /// before that), with noise, the angles through the controller's filter.
     pub fn measure(
         &mut self,
         stance: u8,
@@ -106,7 +138,11 @@ impl Sensor {
             q[k] = theta[k + 1] - prev + self.settings.angle_noise * self.normal();
             w[k] = omega[k + 1] - prev_rate + self.settings.rate_noise * self.normal();
         }
-        (q, w)
+        if self.stance != Some(stance) {
+            self.filter.reset();
+            self.stance = Some(stance);
+        }
+        (self.filter.filter(self.period, &q, &w), w)
     }
 
     /// A standard normal number (Box–Muller on two splitmix64 uniforms).
@@ -149,7 +185,7 @@ mod tests {
     /// A perfect sensor gives q1 = θ1 and the joint differences of the tick's own state.
     #[test]
     fn a_perfect_sensor_measures_the_state_itself() {
-        let mut s = Sensor::new(SensorSettings::default());
+        let mut s = Sensor::new(SensorSettings::default(), 1e-3);
         let a = bodies(3);
         let (q, w) = s.measure(0, &a, &a);
         assert_eq!(q[0], a[1]);
@@ -163,10 +199,14 @@ mod tests {
     /// now: after a leg exchange the old bodies come back in the new order.
     #[test]
     fn a_delayed_sensor_reads_old_states_in_the_new_labelling() {
-        let mut s = Sensor::new(SensorSettings {
-            delay: 2,
-            ..SensorSettings::default()
-        });
+        let mut s = Sensor::new(
+            SensorSettings {
+                delay: 2,
+                angle_filter: 0.0,
+                ..SensorSettings::default()
+            },
+            1e-3,
+        );
         let states: Vec<_> = (0..5).map(bodies).collect();
         let mut seen = Vec::new();
         for (k, a) in states.iter().enumerate() {
@@ -193,8 +233,9 @@ mod tests {
             delay: 0,
             seed: 7,
             foot_force: false,
+            angle_filter: 0.0,
         };
-        let (mut a, mut b) = (Sensor::new(settings), Sensor::new(settings));
+        let (mut a, mut b) = (Sensor::new(settings, 1e-3), Sensor::new(settings, 1e-3));
         let zero = [0.0; DOF + 1];
         let mut sum2 = 0.0;
         for _ in 0..10_000 {
@@ -204,5 +245,46 @@ mod tests {
         }
         let sigma = (sum2 / (10_000.0 * DOF as f64)).sqrt();
         assert!((sigma - 0.01).abs() < 3e-4, "{sigma}");
+    }
+
+    /// The controller's filter on the noisy angles: at rest their scatter is cut to
+    /// σ √(k / (2 − k)), k = Δt / (τ + Δt) (10 000 draws, to 5 %), and a leg exchange restarts
+    /// it: the first measurement in the new labelling is passed as it is.
+    #[test]
+    fn the_angle_filter_cuts_the_noise_and_restarts_at_a_leg_exchange() {
+        let (sigma, tau, dt) = (0.01, ANGLE_FILTER, 1e-3);
+        let settings = SensorSettings {
+            angle_noise: sigma,
+            seed: 3,
+            ..SensorSettings::default()
+        };
+        let (mut filtered, mut raw) = (
+            Sensor::new(settings, dt),
+            Sensor::new(
+                SensorSettings {
+                    angle_filter: 0.0,
+                    ..settings
+                },
+                dt,
+            ),
+        );
+        let zero = [0.0; DOF + 1];
+        let mut sum2 = 0.0;
+        for n in 0..11_000 {
+            let (q, _) = filtered.measure(0, &zero, &zero);
+            raw.measure(0, &zero, &zero);
+            if n >= 1_000 {
+                sum2 += q.iter().map(|x| x * x).sum::<f64>();
+            }
+        }
+        let k = dt / (tau + dt);
+        let expected = sigma * (k / (2.0 - k)).sqrt();
+        let got = (sum2 / (10_000.0 * DOF as f64)).sqrt();
+        assert!((got / expected - 1.0).abs() < 0.05, "{got} vs {expected}");
+        // the same draws: the exchange's first measurement is the raw sensor's
+        assert_eq!(
+            filtered.measure(1, &zero, &zero),
+            raw.measure(1, &zero, &zero)
+        );
     }
 }

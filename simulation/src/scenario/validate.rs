@@ -16,7 +16,7 @@ use super::{ContactPlant, PlantType, TouchDownRule};
 use crate::error::ScenarioError;
 use crate::robot::contact::{ContactModel, FrictionLaw};
 use crate::robot::perturbed::{BodyFactors, MAX_PERTURBED_MODELS, MassError, PerturbedModel};
-use crate::run::{MAX_DELAY, Push, PushPoint, SensorSettings};
+use crate::run::{ANGLE_FILTER, MAX_DELAY, Push, PushPoint, SensorSettings};
 
 /// The stiffest barrier rate a scenario may ask for, 1/s (sampled barriers tend to the
 /// dead-beat gains 1/T², 3/(2T) as λT grows; 1e4 /s is within 1e-4 of them at 1 kHz).
@@ -693,8 +693,6 @@ impl Check<'_> {
         }
     }
 
-    /// The `[sensor]` section: noise (standard deviations) and delay (s, a whole number of
-    /// ticks at `rate` Hz, at most [`MAX_DELAY`] ticks); none by default.
     /// The `[plant_error]` section: the plant's mass and inertia factors per body kind
     /// (an inertia factor defaults to its body's mass factor: a uniformly denser body).
     pub fn plant_error(
@@ -743,6 +741,9 @@ impl Check<'_> {
         }
     }
 
+    /// The `[sensor]` section: noise (standard deviations) and delay (s, a whole number of
+    /// ticks at `rate` Hz, at most [`MAX_DELAY`] ticks), none by default; the controller's
+    /// angle filter (τ, s, [`ANGLE_FILTER`] by default).
     pub fn sensor(
         &self,
         raw: Option<&SensorFile>,
@@ -784,12 +785,20 @@ impl Check<'_> {
                 ),
             ));
         }
+        let angle_filter = self.number(
+            "sensor.angle_filter",
+            s.angle_filter.unwrap_or(ANGLE_FILTER),
+            0.0,
+            1.0,
+            "must be the angle filter's time constant in s between 0 (off) and 1",
+        )?;
         Ok(SensorSettings {
             angle_noise,
             rate_noise,
             delay: ticks.round() as usize,
             seed: s.seed.unwrap_or(1),
             foot_force: s.foot_force.unwrap_or(false),
+            angle_filter,
         })
     }
 

@@ -1,7 +1,7 @@
 //! `biped robustness`: the robustness table of a scenario, measured — the largest push at the
 //! trunk survived forwards and backwards (bisection to 0.1 N s), the lowest controller rate
 //! that walks, the share of random standing starts (CM inside the footprint) that complete the
-//! experiment, and the largest sensor delay and angle noise survived. Every run is the
+//! experiment, and the largest sensor delay, angle noise and rate noise survived. Every run is the
 //! scenario file with one field changed, validated as any scenario; the numbers go to
 //! robustness.json.
 
@@ -13,6 +13,12 @@ use serde::Serialize;
 use simulation::{Outcome, Scenario, simulate};
 
 use crate::error::CliError;
+
+/// The angle noises tried (standard deviations, rad): from an encoder's to a cheap IMU's.
+pub const ANGLE_NOISES: [f64; 8] = [0.0, 1e-4, 2e-4, 5e-4, 1e-3, 2e-3, 5e-3, 1e-2];
+
+/// The rate noises tried (standard deviations, rad/s).
+pub const RATE_NOISES: [f64; 7] = [0.0, 1e-3, 2e-3, 5e-3, 1e-2, 2e-2, 5e-2];
 
 /// Arguments of `biped robustness`.
 #[derive(Args, Debug)]
@@ -59,8 +65,10 @@ pub struct Robustness {
     pub starts_failed: Vec<([f64; 4], String)>,
     /// Largest sensor delay survived, ticks (of 0..=10).
     pub delay_ticks: Option<usize>,
-    /// Largest angle noise survived, rad (of 0, 0.1, 0.2, 0.5, 1, 2 mrad).
+    /// Largest angle noise survived, rad (of [`ANGLE_NOISES`]).
     pub angle_noise: Option<f64>,
+    /// Largest rate noise survived, rad/s (of [`RATE_NOISES`]).
+    pub rate_noise: Option<f64>,
     /// The plant's trunk mass (and inertia) factors tried against the controller's model
     /// (`[plant_error]`), and whether each walked.
     pub trunk_mass: Vec<(f64, bool)>,
@@ -191,11 +199,15 @@ pub fn run(args: &RobustnessArgs) -> Result<(), CliError> {
             (f, s.is_some_and(|s| walks(&s)))
         })
         .collect();
-    let noises = [0.0, 1e-4, 2e-4, 5e-4, 1e-3, 2e-3];
-    let noisy: Vec<bool> = noises
-        .par_iter()
-        .map(|&n| sensed("angle_noise", n.into()))
-        .collect();
+    let largest = |key: &str, levels: &[f64]| {
+        let ok: Vec<bool> = levels.par_iter().map(|&n| sensed(key, n.into())).collect();
+        levels
+            .iter()
+            .zip(&ok)
+            .take_while(|(_, ok)| **ok)
+            .last()
+            .map(|(n, _)| *n)
+    };
     let r = Robustness {
         scenario: file.display().to_string(),
         push_forwards,
@@ -210,12 +222,8 @@ pub fn run(args: &RobustnessArgs) -> Result<(), CliError> {
             .filter_map(|(s, e)| e.clone().map(|e| (*s, e)))
             .collect(),
         delay_ticks: delays.iter().take_while(|&&ok| ok).count().checked_sub(1),
-        angle_noise: noises
-            .iter()
-            .zip(&noisy)
-            .take_while(|(_, ok)| **ok)
-            .last()
-            .map(|(n, _)| *n),
+        angle_noise: largest("angle_noise", &ANGLE_NOISES),
+        rate_noise: largest("rate_noise", &RATE_NOISES),
         trunk_mass_range: contiguous(&trunk_mass),
         trunk_mass,
     };
@@ -322,7 +330,8 @@ fn text_of(r: &Robustness) -> String {
         "scenario {}\nlargest push at the trunk survived: forwards {}, backwards {}\n\
          controller rates that walk: {} (lowest {} Hz)\n\
          random standing starts with the CM inside the footprint: {} of {} drawn, {} complete\n\
-         largest sensor delay survived: {} ticks; largest angle noise survived: {} rad\n\
+         largest sensor delay survived: {} ticks; largest noise survived: angles {} rad, \
+         rates {} rad/s\n\
          plant trunk mass × {}: every factor from {} to {} walks\n",
         r.scenario,
         n(r.push_forwards, "N s"),
@@ -338,6 +347,7 @@ fn text_of(r: &Robustness) -> String {
         r.starts_completed,
         r.delay_ticks.map_or("none".into(), |d| d.to_string()),
         r.angle_noise.map_or("none".into(), |v| format!("{v}")),
+        r.rate_noise.map_or("none".into(), |v| format!("{v}")),
         r.trunk_mass
             .iter()
             .map(|(f, ok)| format!("{f} {}", if *ok { "yes" } else { "no" }))

@@ -596,6 +596,17 @@ fn robustness_measures_the_table() {
         json["starts_completed"].as_u64(),
     );
     assert!(inside.is_some_and(|n| n <= 6) && done <= inside, "{json}");
+    // through the controller's angle filter the rigid foot walks with an IMU's noise
+    assert!(
+        json["angle_noise"].as_f64().is_some_and(|v| v >= 2e-3),
+        "{}",
+        json["angle_noise"]
+    );
+    assert!(
+        json["rate_noise"].as_f64().is_some(),
+        "{}",
+        json["rate_noise"]
+    );
     let (ok, _, err) = biped(&[
         "robustness",
         "--push-duration",

@@ -199,6 +199,65 @@ fn sweep_over_rate_and_push_writes_their_map() {
     }
 }
 
+/// The sensors on the map's axes: angle noise × speed, one walking phase from standing each.
+/// At 0.4 m/s 2 mrad walks (through the controller's angle filter: tests/sensor.rs), a
+/// negative noise is a row the scenario check refused, naming the field; and the delay's and
+/// the rate noise's axes write their columns.
+#[test]
+fn sweep_over_the_sensors_writes_their_map() {
+    let scratch = Scratch::new("sweep-sensors");
+    let dir = scratch.join("out");
+    let (ok, out, err) = biped(&[
+        "sweep",
+        "--x",
+        "angle_noise=-0.002:0.002:0.002",
+        "--y",
+        "speed=0.4:0.4:0.1",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(ok, "{err}");
+    assert!(out.contains("3 runs"), "{out}");
+    let csv = std::fs::read_to_string(dir.join("sweep.csv")).unwrap();
+    assert!(
+        csv.starts_with("speed_mps,angle_noise_rad,outcome,"),
+        "{csv}"
+    );
+    let row = |noise: &str| {
+        csv.lines()
+            .find(|r| r.starts_with(&format!("0.4,{noise},")))
+            .unwrap_or_else(|| panic!("no row {noise}: {csv}"))
+            .to_string()
+    };
+    assert!(row("0").contains(",walks,"), "{csv}");
+    // noise keeps a standing robot jittering: it walks, not at rest to the exact run's 1e-6
+    assert!(row("0.002").contains(",\"walks"), "{csv}");
+    assert!(
+        row("-0.002").contains(",refused,") && row("-0.002").contains("sensor.angle_noise"),
+        "{csv}"
+    );
+    let svg = std::fs::read_to_string(dir.join("stability_map.svg")).unwrap();
+    assert!(svg.contains("angle noise"), "the axis label");
+    for (axis, column) in [
+        ("delay=0:0.001:0.001", "delay_s"),
+        ("rate_noise=0:0.01:0.01", "rate_noise_radps"),
+    ] {
+        let (ok, _, err) = biped(&[
+            "sweep",
+            "--x",
+            axis,
+            "--y",
+            "speed=0.4:0.4:0.1",
+            "--out",
+            dir.to_str().unwrap(),
+        ]);
+        assert!(ok, "{axis}: {err}");
+        let csv = std::fs::read_to_string(dir.join("sweep.csv")).unwrap();
+        assert!(csv.starts_with(&format!("speed_mps,{column},")), "{csv}");
+        assert_eq!(csv.lines().count(), 3, "{csv}");
+    }
+}
+
 /// `biped sweep --starts N --seed S`: the base experiment from random standing starts, one row
 /// each with its four values, the same rows for the same seed, the scatter map written.
 #[test]

@@ -19,16 +19,25 @@ pub enum Axis {
     TrunkMass,
     /// The task ramp, m/s per step.
     TaskRamp,
+    /// The sensors' angle noise (`[sensor] angle_noise`), rad.
+    AngleNoise,
+    /// The sensors' rate noise (`[sensor] rate_noise`), rad/s.
+    RateNoise,
+    /// The sensors' delay (`[sensor] delay`), s: a whole number of controller ticks.
+    Delay,
 }
 
 /// Every axis, in the order of [`Axis::name`]s listed in messages.
-pub const AXES: [Axis; 6] = [
+pub const AXES: [Axis; 9] = [
     Axis::Step,
     Axis::Speed,
     Axis::Rate,
     Axis::Push,
     Axis::TrunkMass,
     Axis::TaskRamp,
+    Axis::AngleNoise,
+    Axis::RateNoise,
+    Axis::Delay,
 ];
 
 impl Axis {
@@ -41,6 +50,9 @@ impl Axis {
             Axis::Push => "push",
             Axis::TrunkMass => "trunk_mass",
             Axis::TaskRamp => "task_ramp",
+            Axis::AngleNoise => "angle_noise",
+            Axis::RateNoise => "rate_noise",
+            Axis::Delay => "delay",
         }
     }
 
@@ -53,6 +65,9 @@ impl Axis {
             Axis::Push => "push_ns",
             Axis::TrunkMass => "trunk_mass_factor",
             Axis::TaskRamp => "task_ramp_mps",
+            Axis::AngleNoise => "angle_noise_rad",
+            Axis::RateNoise => "rate_noise_radps",
+            Axis::Delay => "delay_s",
         }
     }
 
@@ -65,6 +80,9 @@ impl Axis {
             Axis::Push => "push at the trunk, 0.1 s (N s, + forwards)",
             Axis::TrunkMass => "plant's trunk mass / model's",
             Axis::TaskRamp => "task ramp (m/s per step)",
+            Axis::AngleNoise => "sensors' angle noise σ (rad)",
+            Axis::RateNoise => "sensors' rate noise σ (rad/s)",
+            Axis::Delay => "sensors' delay (s)",
         }
     }
 
@@ -124,6 +142,14 @@ impl Axis {
             }
             Axis::TaskRamp => {
                 doc.insert("task_ramp".into(), value.into());
+            }
+            Axis::AngleNoise | Axis::RateNoise | Axis::Delay => {
+                let sensor = doc
+                    .entry("sensor")
+                    .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+                if let Some(t) = sensor.as_table_mut() {
+                    t.insert(self.name().into(), value.into());
+                }
             }
         }
     }

@@ -23,7 +23,7 @@
 //! Data flow: `models/*.toml` → `build.rs` (biped-codegen, Symbolica) → [`models`] (generated
 //! functions behind [`BipedModel`]) → the blocks of Fig. 2 (one file each: geometric
 //! parameters, eq. (5), forward and inverse kinematics, non-linear ctrl, inverse dynamics) →
-//! [`Controller`] (one tick). The simulated robot and the experiment are the `simulation`
+//! [`Controller`] (one tick); noisy measured angles through an [`AngleFilter`] first. The simulated robot and the experiment are the `simulation`
 //! crate's.
 //!
 //! Conventions: +x forward, +y up, angles counter-clockwise positive, SI units; positions

@@ -19,6 +19,27 @@
 //! the next measurement, with the gain 1/(n + 1) of the n-th measurement since (the mean of
 //! the measurements' offsets from the rates' path, a Kalman filter's start from an unknown
 //! angle) until it falls to k.
+//!
+//! In a robot's loop it sits between the sensors and the tick:
+//!
+//! ```
+//! use controller::{AngleFilter, Controller, ControllerConfig, DOF, TaskParameters, standing_pose};
+//! use controller::models::paper::Paper;
+//!
+//! let task = TaskParameters { step_size: 0.4, speed: 0.4, pelvis_height: 0.9, swing_height: 0.0 };
+//! let controller = Controller::new(&Paper, ControllerConfig::default(), task, 0.0);
+//! let mut filter = AngleFilter::new(0.05);
+//! let (dt, w) = (1e-3, [0.0; DOF]);
+//! let q = standing_pose(&Paper, [0.0, 0.88], 0.05, 0.0).expect("reachable");
+//! for k in 0..3 {
+//!     // an encoder's and an IMU's reading: the pose with noise
+//!     let measured: [f64; DOF] = core::array::from_fn(|i| q[i] + 1e-3 * ((k + i) % 3) as f64);
+//!     let tick = controller.tick(k as f64 * dt, &filter.filter(dt, &measured, &w), &w);
+//!     assert!(tick.torques.iter().all(|t| t.is_finite()));
+//! }
+//! // at a leg exchange (the step's end), with the labels of the joints:
+//! filter.reset();
+//! ```
 
 use crate::model::{DOF, all_finite};
 

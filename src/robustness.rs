@@ -20,6 +20,9 @@ pub const ANGLE_NOISES: [f64; 8] = [0.0, 1e-4, 2e-4, 5e-4, 1e-3, 2e-3, 5e-3, 1e-
 /// The rate noises tried (standard deviations, rad/s).
 pub const RATE_NOISES: [f64; 7] = [0.0, 1e-3, 2e-3, 5e-3, 1e-2, 2e-2, 5e-2];
 
+/// Noise seeds tried per noise level (a level survives when every seed completes).
+pub const NOISE_SEEDS: u64 = 3;
+
 /// Arguments of `biped robustness`.
 #[derive(Args, Debug)]
 pub struct RobustnessArgs {
@@ -35,7 +38,8 @@ pub struct RobustnessArgs {
     /// Random standing starts drawn.
     #[arg(long, default_value_t = 50, value_parser = clap::value_parser!(u32).range(1..=10_000))]
     samples: u32,
-    /// Seed of the random starts.
+    /// Seed of the random starts; the sensor noise is tried with the seeds SEED, SEED + 1 and
+    /// SEED + 2 (their low 63 bits).
     #[arg(long, default_value_t = 1)]
     seed: u64,
     /// Output folder, created if missing.
@@ -65,9 +69,10 @@ pub struct Robustness {
     pub starts_failed: Vec<([f64; 4], String)>,
     /// Largest sensor delay survived, ticks (of 0..=10).
     pub delay_ticks: Option<usize>,
-    /// Largest angle noise survived, rad (of [`ANGLE_NOISES`]).
+    /// Largest angle noise survived, rad (of [`ANGLE_NOISES`]): it and every smaller level
+    /// complete with each of the [`NOISE_SEEDS`] seeds.
     pub angle_noise: Option<f64>,
-    /// Largest rate noise survived, rad/s (of [`RATE_NOISES`]).
+    /// Largest rate noise survived, rad/s (of [`RATE_NOISES`]), as `angle_noise`.
     pub rate_noise: Option<f64>,
     /// The plant's trunk mass (and inertia) factors tried against the controller's model
     /// (`[plant_error]`), and whether each walked.
@@ -200,11 +205,30 @@ pub fn run(args: &RobustnessArgs) -> Result<(), CliError> {
         })
         .collect();
     let largest = |key: &str, levels: &[f64]| {
-        let ok: Vec<bool> = levels.par_iter().map(|&n| sensed(key, n.into())).collect();
+        let runs: Vec<(f64, u64)> = levels
+            .iter()
+            .flat_map(|&n| (0..NOISE_SEEDS).map(move |i| (n, args.seed.wrapping_add(i))))
+            .collect();
+        let ok: Vec<bool> = runs
+            .par_iter()
+            .map(|&(n, seed)| {
+                derived(&text, &file, |doc| {
+                    set(doc, "sensor", key, n.into());
+                    // a TOML integer is an i64: the seed's low 63 bits
+                    set(
+                        doc,
+                        "sensor",
+                        "seed",
+                        ((seed & i64::MAX as u64) as i64).into(),
+                    );
+                })
+                .is_some_and(|s| walks(&s))
+            })
+            .collect();
         levels
             .iter()
-            .zip(&ok)
-            .take_while(|(_, ok)| **ok)
+            .zip(ok.chunks(NOISE_SEEDS as usize))
+            .take_while(|(_, seeds)| seeds.iter().all(|&ok| ok))
             .last()
             .map(|(n, _)| *n)
     };

@@ -23,7 +23,8 @@
 //! Data flow: `models/*.toml` → `build.rs` (biped-codegen, Symbolica) → [`models`] (generated
 //! functions behind [`BipedModel`]) → the blocks of Fig. 2 (one file each: geometric
 //! parameters, eq. (5), forward and inverse kinematics, non-linear ctrl, inverse dynamics) →
-//! [`Controller`] (one tick); noisy measured angles through an [`AngleFilter`] first. The simulated robot and the experiment are the `simulation`
+//! [`Controller`] (one tick); noisy measured angles through an [`AngleFilter`] first, a
+//! delayed measurement through a [`DelayPredictor`]. The simulated robot and the experiment are the `simulation`
 //! crate's.
 //!
 //! Conventions: +x forward, +y up, angles counter-clockwise positive, SI units; positions
@@ -58,6 +59,7 @@ pub use blocks::constraints::{
     slacks,
 };
 pub use blocks::ctrl::{DT_MIN, Horizon, time_law};
+pub use blocks::delay_predictor::{DelayPredictor, MAX_PREDICTED_TICKS};
 pub use blocks::dwell::{dwell_go, dwell_horizon, dwell_point, dwells};
 pub use blocks::exchange_speed::exchange_speed;
 pub use blocks::forward_kinematics::{TASK_COLUMNS, TaskState, forward_kinematics};

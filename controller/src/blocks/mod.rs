@@ -4,7 +4,8 @@
 //! [`inverse_kinematics`] (accelerations) → [`nonlinear_ctrl`] (ZMP check and projection,
 //! sec. 4) → [`inverse_dynamics`] (eq. 1) → robot; [`forward_kinematics`] closes the loop, and
 //! [`model_observer`] corrects the model's terms for what the robot's rates and feet measure
-//! and [`angle_filter`] the measured angles for their noise;
+//! and [`angle_filter`] the measured angles for their noise, [`delay_predictor`] the measured
+//! state for its delay;
 //! at a leg exchange [`push_off`] hands the trailing ankle's torque over as its foot unloads. Along an
 //! existing trajectory [`tracking`] takes the place of the geometric parameters and ctrl.
 //! Between ticks [`capture_step`] may move the step's targets (an addition to sec. 5), as
@@ -15,6 +16,7 @@ pub(crate) mod barrier;
 pub(crate) mod capture_step;
 pub(crate) mod constraints;
 pub(crate) mod ctrl;
+pub(crate) mod delay_predictor;
 pub(crate) mod dwell;
 pub(crate) mod exchange_speed;
 pub(crate) mod forward_kinematics;

@@ -9,14 +9,18 @@ use simulation::{Outcome, Record, Recorded, Scenario, ScenarioError, simulate};
 /// `file` with its `[sensor]` section (the last one, if any) replaced by `sensor`.
 fn scenario(file: &str, sensor: &str) -> Result<Scenario, ScenarioError> {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(file);
-    let text = std::fs::read_to_string(&path).unwrap();
+    with_sensor(&std::fs::read_to_string(&path).unwrap(), &path, sensor)
+}
+
+/// The scenario `text` (of file `path`) with its `[sensor]` section replaced by `sensor`.
+fn with_sensor(text: &str, path: &Path, sensor: &str) -> Result<Scenario, ScenarioError> {
     // the file's [sensor] section (its last) replaced by `sensor`, its foot force sensors kept
-    let (text, old) = text.split_once("\n[sensor]\n").unwrap_or((&text[..], ""));
+    let (text, old) = text.split_once("\n[sensor]\n").unwrap_or((text, ""));
     let feet = old
         .lines()
         .find(|l| l.starts_with("foot_force"))
         .unwrap_or("");
-    Scenario::from_toml(&format!("{text}\n[sensor]\n{feet}\n{sensor}\n"), &path)
+    Scenario::from_toml(&format!("{text}\n[sensor]\n{feet}\n{sensor}\n"), path)
 }
 
 fn records(s: &Scenario, seconds: f64) -> (Outcome, Vec<Record>) {
@@ -40,6 +44,16 @@ fn bad_sensor_settings_are_refused_with_the_field() {
         ("delay = 0.0015", "sensor.delay", "0.0015"),
         ("angle_filter = -0.01", "sensor.angle_filter", "-0.01"),
         ("angle_filter = 5.0", "sensor.angle_filter", "5"),
+        (
+            "delay_prediction = -0.001",
+            "sensor.delay_prediction",
+            "-0.001",
+        ),
+        (
+            "delay_prediction = 0.0025",
+            "sensor.delay_prediction",
+            "0.0025",
+        ),
         ("lag = 1", "lag", "lag"),
     ] {
         let e = scenario("scenarios/paper.toml", sensor)
@@ -73,14 +87,66 @@ fn a_perfect_sensor_changes_nothing_and_noise_repeats_with_its_seed() {
 }
 
 /// A delay of d ticks: the controller acts on the state d ticks old. With 1 ms the default
-/// experiment on the rigid-foot plant still completes (measured: 2 ms tips it over the toe at
-/// 5.8 s, see README); its torques lag those of the undelayed run.
+/// experiment on the rigid-foot plant still completes with the measurement as it arrives
+/// (`delay_prediction = 0`; measured: 2 ms tips it over the toe at 5.9 s, see README).
 #[test]
-fn a_one_tick_delay_still_walks_on_the_rigid_foot() {
-    let s = scenario("scenarios/paper.toml", "delay = 0.001").unwrap();
+fn a_one_tick_delay_still_walks_on_the_rigid_foot_unpredicted() {
+    let s = scenario(
+        "scenarios/paper.toml",
+        "delay = 0.001\ndelay_prediction = 0.0",
+    )
+    .unwrap();
     let (outcome, rec) = records(&s, s.duration);
     assert_eq!(outcome, Outcome::Completed, "{outcome:?}");
     assert_eq!(rec.len(), s.ticks() + 1);
+}
+
+/// A sensor delay of 5 ms: the default experiment on the rigid foot tips over the toe with the
+/// measurement as it arrives (`delay_prediction = 0`), and with the controller's delay
+/// predictor (the default: over the sensor's delay) completes at 0.8 m/s ±5 % — also where the
+/// plant is not the controller's model, a trunk 20 % lighter or heavier than the model file,
+/// where the commanded accelerations the prediction uses are not the robot's; and with 20 ms
+/// on the nominal robot.
+#[test]
+fn a_sensor_delay_of_5_ms_tips_the_walk_over_unless_the_state_is_predicted() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/paper.toml");
+    let text = std::fs::read_to_string(&path).unwrap();
+    for (trunk, delay) in [(1.0, 0.005), (0.8, 0.005), (1.2, 0.005), (1.0, 0.02)] {
+        let text = text.replacen(
+            "\ntrunk_mass = 1.0 ",
+            &format!("\ntrunk_mass = {trunk} "),
+            1,
+        );
+        assert!(text.contains(&format!("\ntrunk_mass = {trunk} ")));
+        let sensor = format!("delay = {delay}");
+        if delay == 0.005 {
+            let raw = with_sensor(&text, &path, &format!("{sensor}\ndelay_prediction = 0.0"));
+            let (outcome, _) = records(&raw.unwrap(), 13.0);
+            assert!(
+                matches!(
+                    outcome,
+                    Outcome::Fell {
+                        fall: simulation::Fall::Tipping { .. },
+                        ..
+                    }
+                ),
+                "trunk ×{trunk}, {delay} s unpredicted: {outcome:?}"
+            );
+        }
+        let s = with_sensor(&text, &path, &sensor).unwrap();
+        let (outcome, rec) = records(&s, s.duration);
+        assert_eq!(
+            outcome,
+            Outcome::Completed,
+            "trunk ×{trunk}, {delay} s predicted"
+        );
+        let fast: Vec<&Record> = rec.iter().filter(|r| r.t > 7.0 && r.t < 10.0).collect();
+        let speed = fast.iter().map(|r| r.cm[2]).sum::<f64>() / fast.len() as f64;
+        assert!(
+            (speed / 0.8 - 1.0).abs() < 0.05,
+            "trunk ×{trunk}, {delay} s: {speed} m/s"
+        );
+    }
 }
 
 /// Angle noise of 2 mrad, an IMU's: the default experiment on the rigid foot tips over the
@@ -114,4 +180,35 @@ fn angle_noise_of_2_mrad_tips_the_walk_over_unless_the_angles_are_filtered() {
         let speed = fast.iter().map(|r| r.cm[2]).sum::<f64>() / fast.len() as f64;
         assert!((speed / 0.8 - 1.0).abs() < 0.05, "seed {seed}: {speed} m/s");
     }
+}
+
+/// Regression: on the contact plant with 5 ms of delay and no foot force sensors the
+/// constraint block gives the torque rows up (their ω̇* beyond the actuators, 10⁴–10⁶ rad/s²)
+/// and the plant saturates the torques; carried into the prediction as commanded, those
+/// accelerations ran it away (rates of 10³⁵ rad/s) and the controller's torques were NaN at
+/// 2.003 s. The predictor is told what the saturated torques do: the run ends as the robot
+/// does (it slips), never in non-finite torques.
+#[test]
+fn saturated_torques_do_not_run_the_prediction_away() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/contact.toml");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let text = text.replacen("\nfoot_force = true", "\nfoot_force = false", 1);
+    let s = with_sensor(&text, &path, "delay = 0.005").unwrap();
+    assert!(!s.sensor.foot_force);
+    assert!(s.saturate_torques);
+    let (outcome, rec) = records(&s, 2.5);
+    assert!(
+        !matches!(
+            outcome,
+            Outcome::Fell {
+                fall: simulation::Fall::NonFiniteTorques,
+                ..
+            }
+        ),
+        "{outcome:?}"
+    );
+    assert!(
+        rec.iter()
+            .all(|r| r.q.iter().chain(&r.w).all(|v| v.abs() < 1e3))
+    );
 }

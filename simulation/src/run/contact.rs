@@ -196,8 +196,12 @@ impl<'s> ContactSimulation<'s> {
         if !controller::all_finite(&tick.torques) {
             return Err(Fall::NonFiniteTorques);
         }
+        let asked = tick.torques;
         if self.scenario.saturate_torques {
             super::saturate(&mut tick.torques, self.scenario.plant);
+        }
+        if let (Some(sensor), Some((q, _))) = (self.sensor.as_mut(), sensed.as_ref()) {
+            super::tell_predictor(self.scenario, sensor, q, &tick, &asked);
         }
         let mut window = Window::new();
         window.include(&contact, self.state.x[0]);

@@ -272,8 +272,12 @@ impl<'s> Simulation<'s> {
         if !controller::all_finite(&tick.torques) {
             return Err(Fall::NonFiniteTorques);
         }
+        let asked = tick.torques;
         if self.scenario.saturate_torques {
             saturate(&mut tick.torques, self.scenario.plant);
+        }
+        if let (Some(sensor), Some((q, _))) = (self.sensor.as_mut(), sensed.as_ref()) {
+            tell_predictor(self.scenario, sensor, q, &tick, &asked);
         }
         // a push adds its generalized force to the torques' (held over the tick like them)
         let push = push::pushes_on_joints(
@@ -552,6 +556,25 @@ fn control(
 fn with_foot(q: &[f64; DOF]) -> [f64; DOF + 1] {
     let a = controller::absolute(q);
     core::array::from_fn(|k| if k == 0 { 0.0 } else { a[k - 1] })
+}
+
+/// The controller's delay predictor (in `sensor`) told what the tick asked for, `asked` (N m),
+/// and what the robot applies, `tick.torques` (saturated): their difference is answered by the
+/// controller's model at the measured angles `q`. The push-off hand-over's change of T₆ is not
+/// a difference here: it acts while the trailing foot is on the floor, where the floor, not the
+/// single-support model, takes it up (with it counted, contact_landing.toml's delayed runs fell
+/// more often: README, "Robustness").
+fn tell_predictor(
+    scenario: &Scenario,
+    sensor: &mut Sensor,
+    q: &[f64; DOF],
+    tick: &Tick,
+    asked: &[f64; DOF],
+) {
+    let change: [f64; DOF] = core::array::from_fn(|k| tick.torques[k] - asked[k]);
+    sensor.applied(&tick.zmp.dw, &change, || {
+        scenario.model.mass_matrix(&Trig::new(q))
+    });
 }
 
 /// The robot's actuators: each torque clipped to the plant model's T_max,i (what the

@@ -9,13 +9,15 @@
 //! at most [`MAX_DELAY`] + 1 states.
 //!
 //! The controller's side filters the angles it is given ([`controller::AngleFilter`], time
-//! constant `angle_filter`, restarted at every leg exchange); a perfect sensor has nothing to
-//! filter and the controller sees the plant's state itself.
+//! constant `angle_filter`, restarted at every leg exchange) and carries the filtered state
+//! over `prediction` ticks with its own commands ([`controller::DelayPredictor`], relabelled
+//! at every leg exchange); a perfect sensor has nothing to filter or predict and the controller
+//! sees the plant's state itself.
 
-use controller::{AngleFilter, DOF};
+use controller::{AngleFilter, DOF, DelayPredictor, MAX_PREDICTED_TICKS};
 
-/// The longest delay, ticks.
-pub const MAX_DELAY: usize = 100;
+/// The longest delay, ticks (the longest the controller's predictor carries the state over).
+pub const MAX_DELAY: usize = MAX_PREDICTED_TICKS;
 
 /// The default time constant of the controller's angle filter, s.
 pub const ANGLE_FILTER: f64 = 0.05;
@@ -39,18 +41,23 @@ pub struct SensorSettings {
     /// Time constant τ of the controller's [`AngleFilter`] on the measured angles, s (0: the
     /// measurement as it is).
     pub angle_filter: f64,
+    /// Ticks the controller's [`DelayPredictor`] carries the filtered measurement over with
+    /// its commands (≤ [`MAX_DELAY`]; 0: none). A scenario's default is `delay`.
+    pub prediction: usize,
 }
 
 impl Default for SensorSettings {
-    /// A perfect sensor, no foot force sensors, the angle filter's τ = [`ANGLE_FILTER`].
+    /// A perfect sensor, no foot force sensors, the angle filter's τ = [`ANGLE_FILTER`], no
+    /// prediction, the noise's seed 1 (a scenario file's default).
     fn default() -> Self {
         SensorSettings {
             angle_noise: 0.0,
             rate_noise: 0.0,
             delay: 0,
-            seed: 0,
+            seed: 1,
             foot_force: false,
             angle_filter: ANGLE_FILTER,
+            prediction: 0,
         }
     }
 }
@@ -82,16 +89,21 @@ pub struct Sensor {
     /// The controller's angle filter and its period (s).
     filter: AngleFilter,
     period: f64,
+    /// The controller's delay predictor (none: nothing to predict over, or a bad period).
+    predictor: Option<DelayPredictor>,
     /// The stance labelling of the last measurement (the filter restarts when it changes).
     stance: Option<u8>,
 }
 
 impl Sensor {
-    /// Sensors with `settings` (the delay clipped to [`MAX_DELAY`]) read every `period` s.
+    /// Sensors with `settings` (the delay and the prediction clipped to [`MAX_DELAY`]) read
+    /// every `period` s (> 0; otherwise nothing is predicted).
     pub fn new(settings: SensorSettings, period: f64) -> Sensor {
+        let prediction = settings.prediction.min(MAX_DELAY);
         Sensor {
             settings: SensorSettings {
                 delay: settings.delay.min(MAX_DELAY),
+                prediction,
                 ..settings
             },
             history: [Bodies::default(); MAX_DELAY + 1],
@@ -100,14 +112,35 @@ impl Sensor {
             rng: settings.seed ^ 0x9E37_79B9_7F4A_7C15,
             filter: AngleFilter::new(settings.angle_filter),
             period,
+            predictor: DelayPredictor::new(prediction, period).filter(|p| p.ticks() > 0),
             stance: None,
+        }
+    }
+
+    /// The tick just measured, for the controller's delay predictor: its ω̇* (`dw`, rad/s²)
+    /// and how much the torques the robot applies differ from those of ω̇* (`torque_change`,
+    /// N m), with the model's mass matrix there (`mass`, evaluated only when they differ).
+    pub fn applied(
+        &mut self,
+        dw: &[f64; DOF],
+        torque_change: &[f64; DOF],
+        mass: impl FnOnce() -> [[f64; DOF]; DOF],
+    ) {
+        let Some(predictor) = self.predictor.as_mut() else {
+            return;
+        };
+        if torque_change.iter().all(|&t| t == 0.0) {
+            predictor.commanded(dw);
+        } else {
+            predictor.applied(dw, &mass(), torque_change);
         }
     }
 
     /// Takes the plant's bodies at this tick — absolute angles `angle` θ0..θ6 and rates `rate`
     /// in the labelling of stance foot `stance` (0: foot A, 1: foot B) — and returns what the
     /// controller measures in that labelling: the state `delay` ticks old (the oldest kept
-    /// before that), with noise, the angles through the controller's filter.
+    /// before that), with noise, the angles through the controller's filter, carried over
+    /// `prediction` ticks by the controller's predictor.
     pub fn measure(
         &mut self,
         stance: u8,
@@ -140,9 +173,16 @@ impl Sensor {
         }
         if self.stance != Some(stance) {
             self.filter.reset();
+            if let (Some(predictor), Some(_)) = (self.predictor.as_mut(), self.stance) {
+                predictor.exchange();
+            }
             self.stance = Some(stance);
         }
-        (self.filter.filter(self.period, &q, &w), w)
+        let q = self.filter.filter(self.period, &q, &w);
+        match &self.predictor {
+            Some(predictor) => predictor.predict(&q, &w),
+            None => (q, w),
+        }
     }
 
     /// A standard normal number (Box–Muller on two splitmix64 uniforms).
@@ -223,6 +263,59 @@ mod tests {
         assert_eq!(seen[0], seen[1]);
     }
 
+    /// With the controller's predictor over the delay, a robot that moves as commanded (each
+    /// body at a constant acceleration, both feet level) is measured as it is now, at every
+    /// tick: across the leg exchange too, where the labels reverse.
+    #[test]
+    fn a_predicted_delayed_sensor_measures_the_state_now_across_a_leg_exchange() {
+        let dt = 1e-3;
+        let mut s = Sensor::new(
+            SensorSettings {
+                delay: 3,
+                prediction: 3,
+                angle_filter: 0.0,
+                ..SensorSettings::default()
+            },
+            dt,
+        );
+        // body order foot A … foot B; the feet stay level
+        let (c, v, a) = (
+            [0.0, 0.2, -0.1, 0.3, -0.2, 0.4, 0.0],
+            [0.0, 1.0, -2.0, 0.5, 3.0, -1.5, 0.0],
+            [0.0, 30.0, -20.0, 10.0, -40.0, 25.0, 0.0],
+        );
+        for k in 0..8 {
+            let t = k as f64 * dt;
+            let angle: [f64; DOF + 1] =
+                core::array::from_fn(|b| c[b] + v[b] * t + 0.5 * a[b] * t * t);
+            let rate: [f64; DOF + 1] = core::array::from_fn(|b| v[b] + a[b] * t);
+            let stance = u8::from(k >= 4);
+            let (theta, omega, alpha) = (
+                in_body_order(stance, &angle),
+                in_body_order(stance, &rate),
+                in_body_order(stance, &a),
+            );
+            let (q, w) = s.measure(stance, &theta, &omega);
+            for j in 0..DOF {
+                let (q_now, w_now) = (theta[j + 1] - theta[j], omega[j + 1] - omega[j]);
+                assert!(
+                    (q[j] - q_now).abs() < 1e-13,
+                    "tick {k} q{}: {} vs {q_now}",
+                    j + 1,
+                    q[j]
+                );
+                assert!(
+                    (w[j] - w_now).abs() < 1e-11,
+                    "tick {k} w{}: {} vs {w_now}",
+                    j + 1,
+                    w[j]
+                );
+            }
+            let dw: [f64; DOF] = core::array::from_fn(|j| alpha[j + 1] - alpha[j]);
+            s.applied(&dw, &[0.0; DOF], || unreachable!("no torque change"));
+        }
+    }
+
     /// Noise of standard deviation σ: the measured angles scatter with σ about the true ones
     /// (10 000 draws, to 3 %), and the same seed repeats them.
     #[test]
@@ -234,6 +327,7 @@ mod tests {
             seed: 7,
             foot_force: false,
             angle_filter: 0.0,
+            prediction: 0,
         };
         let (mut a, mut b) = (Sensor::new(settings, 1e-3), Sensor::new(settings, 1e-3));
         let zero = [0.0; DOF + 1];

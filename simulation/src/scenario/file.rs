@@ -77,6 +77,7 @@ pub(crate) struct SensorFile {
     pub seed: Option<u64>,
     pub foot_force: Option<bool>,
     pub angle_filter: Option<f64>,
+    pub delay_prediction: Option<f64>,
 }
 
 /// The contact plant's floor and its fall thresholds (`plant_type = "contact"`).

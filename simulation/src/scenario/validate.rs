@@ -743,7 +743,8 @@ impl Check<'_> {
 
     /// The `[sensor]` section: noise (standard deviations) and delay (s, a whole number of
     /// ticks at `rate` Hz, at most [`MAX_DELAY`] ticks), none by default; the controller's
-    /// angle filter (τ, s, [`ANGLE_FILTER`] by default).
+    /// angle filter (τ, s, [`ANGLE_FILTER`] by default) and its delay prediction (s, whole
+    /// ticks, the sensor's delay by default).
     pub fn sensor(
         &self,
         raw: Option<&SensorFile>,
@@ -774,17 +775,18 @@ impl Check<'_> {
             max,
             &format!("must be a delay in s between 0 and {max} ({MAX_DELAY} ticks at {rate} Hz)"),
         )?;
-        let ticks = delay * rate;
-        if (ticks - ticks.round()).abs() > 1e-6 {
-            return Err(self.invalid(
-                "sensor.delay",
-                delay.to_string(),
-                format!(
-                    "must be a whole number of controller ticks ({} s at {rate} Hz)",
-                    1.0 / rate
-                ),
-            ));
-        }
+        let ticks = self.whole_ticks("sensor.delay", delay, rate)?;
+        let prediction = self.number(
+            "sensor.delay_prediction",
+            s.delay_prediction.unwrap_or(delay),
+            0.0,
+            max,
+            &format!(
+                "must be the delay in s the controller predicts over, between 0 (none) and \
+                 {max} ({MAX_DELAY} ticks at {rate} Hz)"
+            ),
+        )?;
+        let prediction = self.whole_ticks("sensor.delay_prediction", prediction, rate)?;
         let angle_filter = self.number(
             "sensor.angle_filter",
             s.angle_filter.unwrap_or(ANGLE_FILTER),
@@ -795,11 +797,28 @@ impl Check<'_> {
         Ok(SensorSettings {
             angle_noise,
             rate_noise,
-            delay: ticks.round() as usize,
+            delay: ticks,
             seed: s.seed.unwrap_or(1),
             foot_force: s.foot_force.unwrap_or(false),
             angle_filter,
+            prediction,
         })
+    }
+
+    /// `seconds` of field `field` as a whole number of ticks at `rate` Hz.
+    fn whole_ticks(&self, field: &str, seconds: f64, rate: f64) -> Result<usize, ScenarioError> {
+        let ticks = seconds * rate;
+        if (ticks - ticks.round()).abs() > 1e-6 {
+            return Err(self.invalid(
+                field,
+                seconds.to_string(),
+                format!(
+                    "must be a whole number of controller ticks ({} s at {rate} Hz)",
+                    1.0 / rate
+                ),
+            ));
+        }
+        Ok(ticks.round() as usize)
     }
 
     /// The `[[push]]` entries: each within the run, at most 10 kN for at most 5 s, on the

@@ -23,6 +23,10 @@ pub const RATE_NOISES: [f64; 7] = [0.0, 1e-3, 2e-3, 5e-3, 1e-2, 2e-2, 5e-2];
 /// Noise seeds tried per noise level (a level survives when every seed completes).
 pub const NOISE_SEEDS: u64 = 3;
 
+/// The sensor delays tried, ticks, smallest first (a delay survives when it and every smaller
+/// one walk); at most [`simulation::MAX_DELAY`].
+pub const DELAYS: [usize; 14] = [0, 1, 2, 3, 4, 5, 7, 10, 15, 20, 30, 50, 70, 100];
+
 /// Arguments of `biped robustness`.
 #[derive(Args, Debug)]
 pub struct RobustnessArgs {
@@ -67,7 +71,8 @@ pub struct Robustness {
     /// The starts that did not complete: [pelvis x, pelvis y, trunk, swing ankle x] (m, rad)
     /// and how the run ended.
     pub starts_failed: Vec<([f64; 4], String)>,
-    /// Largest sensor delay survived, ticks (of 0..=10).
+    /// Largest sensor delay survived, ticks (of [`DELAYS`]; the controller's delay predictor
+    /// as the scenario sets it, by default over the delay).
     pub delay_ticks: Option<usize>,
     /// Largest angle noise survived, rad (of [`ANGLE_NOISES`]): it and every smaller level
     /// complete with each of the [`NOISE_SEEDS`] seeds.
@@ -191,9 +196,9 @@ pub fn run(args: &RobustnessArgs) -> Result<(), CliError> {
     let sensed = |key: &str, v: toml::Value| {
         derived(&text, &file, |doc| set(doc, "sensor", key, v)).is_some_and(|s| walks(&s))
     };
-    let delays: Vec<bool> = (0..=10usize)
-        .into_par_iter()
-        .map(|d| sensed("delay", (d as f64 / base.rate).into()))
+    let delays: Vec<bool> = DELAYS
+        .par_iter()
+        .map(|&d| sensed("delay", (d as f64 / base.rate).into()))
         .collect();
     let trunk_mass: Vec<(f64, bool)> = TRUNK_MASS
         .par_iter()
@@ -245,7 +250,12 @@ pub fn run(args: &RobustnessArgs) -> Result<(), CliError> {
             .zip(&endings)
             .filter_map(|(s, e)| e.clone().map(|e| (*s, e)))
             .collect(),
-        delay_ticks: delays.iter().take_while(|&&ok| ok).count().checked_sub(1),
+        delay_ticks: delays
+            .iter()
+            .take_while(|&&ok| ok)
+            .count()
+            .checked_sub(1)
+            .map(|i| DELAYS[i]),
         angle_noise: largest("angle_noise", &ANGLE_NOISES),
         rate_noise: largest("rate_noise", &RATE_NOISES),
         trunk_mass_range: contiguous(&trunk_mass),

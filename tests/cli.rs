@@ -624,8 +624,9 @@ fn record_every_decimates_the_trajectory_only() {
 
 /// `biped robustness` measures the table on the default scenario and writes it as JSON: the
 /// pushes survived both ways (at least 10 N s — measured 14.8 and 33.5), 1000 Hz walks, the
-/// random starts counted (all inside the footprint, some completing), the sensor limits; a bad
-/// flag is refused with its name and value.
+/// random starts counted (all inside the footprint, some completing), the sensor limits (noise
+/// through the angle filter, delay through the delay predictor); a bad flag is refused with
+/// its name and value.
 #[test]
 fn robustness_measures_the_table() {
     let scratch = Scratch::new("robustness");
@@ -665,6 +666,12 @@ fn robustness_measures_the_table() {
         json["rate_noise"].as_f64().is_some(),
         "{}",
         json["rate_noise"]
+    );
+    // through the controller's delay predictor it walks with 10 ms of sensor delay
+    assert!(
+        json["delay_ticks"].as_u64().is_some_and(|d| d >= 10),
+        "{}",
+        json["delay_ticks"]
     );
     let (ok, _, err) = biped(&[
         "robustness",

@@ -230,12 +230,7 @@ pub fn run(args: &RobustnessArgs) -> Result<(), CliError> {
                 .is_some_and(|s| walks(&s))
             })
             .collect();
-        levels
-            .iter()
-            .zip(ok.chunks(NOISE_SEEDS as usize))
-            .take_while(|(_, seeds)| seeds.iter().all(|&ok| ok))
-            .last()
-            .map(|(n, _)| *n)
+        survived(levels, &ok, NOISE_SEEDS as usize)
     };
     let r = Robustness {
         scenario: file.display().to_string(),
@@ -250,12 +245,7 @@ pub fn run(args: &RobustnessArgs) -> Result<(), CliError> {
             .zip(&endings)
             .filter_map(|(s, e)| e.clone().map(|e| (*s, e)))
             .collect(),
-        delay_ticks: delays
-            .iter()
-            .take_while(|&&ok| ok)
-            .count()
-            .checked_sub(1)
-            .map(|i| DELAYS[i]),
+        delay_ticks: survived(&DELAYS, &delays, 1),
         angle_noise: largest("angle_noise", &ANGLE_NOISES),
         rate_noise: largest("rate_noise", &RATE_NOISES),
         trunk_mass_range: contiguous(&trunk_mass),
@@ -270,6 +260,17 @@ pub fn run(args: &RobustnessArgs) -> Result<(), CliError> {
     crate::say(&text_of(&r));
     crate::say(&format!("wrote {}\n", path.display()));
     Ok(())
+}
+
+/// The largest of `levels` (smallest first) that survived: it and every smaller level walked
+/// in each of its `runs` runs (`walked`: `runs` per level, in the levels' order).
+fn survived<T: Copy>(levels: &[T], walked: &[bool], runs: usize) -> Option<T> {
+    levels
+        .iter()
+        .zip(walked.chunks(runs.max(1)))
+        .take_while(|(_, level)| level.iter().all(|&ok| ok))
+        .last()
+        .map(|(n, _)| *n)
 }
 
 /// The widest [lo, hi] around 1 such that every factor of `tried` inside it walked (1 itself
@@ -390,4 +391,33 @@ fn text_of(r: &Robustness) -> String {
         r.trunk_mass_range[0],
         r.trunk_mass_range[1],
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::survived;
+
+    /// A level survives when every run of it and of each smaller level walked: one seed that
+    /// falls at a level ends the count there, whatever larger levels did.
+    #[test]
+    fn a_level_survives_only_when_every_run_of_it_and_below_walked() {
+        let levels = [0.0, 1.0, 2.0, 5.0];
+        let (t, f) = (true, false);
+        assert_eq!(
+            survived(&levels, &[t, t, t, t, t, t, t, t, t, t, t, t], 3),
+            Some(5.0)
+        );
+        // the second seed of level 2 falls: 1 survived, though 5 walked in every seed
+        assert_eq!(
+            survived(&levels, &[t, t, t, t, t, t, t, f, t, t, t, t], 3),
+            Some(1.0)
+        );
+        // the first level's third seed falls: none survived
+        assert_eq!(
+            survived(&levels, &[t, t, f, t, t, t, t, t, t, t, t, t], 3),
+            None
+        );
+        // one run a level (the delays)
+        assert_eq!(survived(&[0usize, 1, 2, 3], &[t, t, f, t], 1), Some(1));
+    }
 }

@@ -1,6 +1,7 @@
 //! Property tests: the control tick (walking, and along a reference) and the capture rule on
 //! random finite states and task parameters never panic, and on physically meaningful states
-//! the torques are always finite.
+//! the torques are always finite, with every projection (the constraint block's too); the
+//! delay predictor returns finite states on any finite input.
 
 use controller::Projection;
 use controller::TaskParameters;
@@ -29,7 +30,7 @@ proptest! {
         speed in 0.05f64..1.5,
         height in 0.5f64..0.99,
         t in 0.0f64..3.0,
-        op in projection(),
+        op in prop_oneof![projection(), Just(Projection::Constrained)],
         which in 0usize..2,
     ) {
         let model = models::ALL[which % models::ALL.len()];
@@ -68,7 +69,7 @@ proptest! {
         q in prop::array::uniform6(-1e6f64..1e6),
         w in prop::array::uniform6(-1e100f64..1e100),
         t in -1e9f64..1e9,
-        op in projection(),
+        op in prop_oneof![projection(), Just(Projection::Constrained)],
     ) {
         let task = TaskParameters { step_size: 0.4, speed: 0.4, pelvis_height: 0.9, swing_height: 0.05 };
         let config = ControllerConfig { projection: op, model_observer: 0.05, ..ControllerConfig::default() };
@@ -147,5 +148,34 @@ proptest! {
         let c = Controller::new(models::ALL[0], ControllerConfig::default(), task, 0.0);
         let r = controller::TaskSample { position, velocity: position, acceleration };
         let _ = c.track(0.0, &q, &w, &r, horizon);
+    }
+
+    /// The delay predictor on any finite input: delays up to its longest, any period, commands
+    /// and torque changes of any size, leg exchanges between them — no panic, and a finite
+    /// measurement comes back finite (predicted, or as it was where the prediction overflows).
+    #[test]
+    fn the_delay_predictor_is_finite_on_any_finite_input(
+        ticks in 0usize..=controller::MAX_PREDICTED_TICKS,
+        dt in 1e-6f64..1.0,
+        commands in prop::collection::vec(prop::array::uniform6(-1.7e308f64..1.7e308), 1..40),
+        change in prop::array::uniform6(-1.7e308f64..1.7e308),
+        exchange_every in 1usize..10,
+        q in prop::array::uniform6(-1e6f64..1e6),
+        w in prop::array::uniform6(-1e100f64..1e100),
+    ) {
+        let mut p = controller::DelayPredictor::new(ticks, dt).expect("a valid delay and period");
+        let mass = models::ALL[0].mass_matrix(&controller::Trig::new(&q));
+        for (k, dw) in commands.iter().enumerate() {
+            if k % 2 == 0 {
+                p.commanded(dw);
+            } else {
+                p.applied(dw, &mass, &change);
+            }
+            if k % exchange_every == 0 {
+                p.exchange();
+            }
+            let (qp, wp) = p.predict(&q, &w);
+            prop_assert!(qp.iter().chain(&wp).all(|x| x.is_finite()), "{qp:?} {wp:?}");
+        }
     }
 }

@@ -685,8 +685,10 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
 
     /// One control tick at time `t` (s) for joint angles `q` (rad) and rates `w` (rad/s).
     ///
-    /// Allocation-free. On finite input the torques are finite: the acceleration solve is
-    /// damped near singular legs and the projection never divides by zero.
+    /// Allocation-free, and it never panics on finite input. On physically meaningful input
+    /// (tested: |q_i| ≤ 3.2 rad, |ω_i| ≤ 30 rad/s, every projection) the torques are finite:
+    /// the acceleration solve is damped near singular legs and the projection never divides by
+    /// zero. Far beyond they may not be (angles of 10³¹ rad with rates of 10³⁵ rad/s gave NaN).
     pub fn tick(&self, t: f64, q: &[f64; DOF], w: &[f64; DOF]) -> Tick {
         let trig = Trig::new(q);
         self.tick_with_terms_mut(t, q, &trig, &mut self.model.tick_terms(&trig, w), w)

@@ -24,7 +24,7 @@
 //! functions behind [`BipedModel`]) → the blocks of Fig. 2 (one file each: geometric
 //! parameters, eq. (5), forward and inverse kinematics, non-linear ctrl, inverse dynamics) →
 //! [`Controller`] (one tick); noisy measured angles through an [`AngleFilter`] first, a
-//! delayed measurement through a [`DelayPredictor`]. The simulated robot and the experiment are the `simulation`
+//! delayed measurement through a [`DelayPredictor`], noisy rates through a [`RateFilter`]. The simulated robot and the experiment are the `simulation`
 //! crate's.
 //!
 //! Conventions: +x forward, +y up, angles counter-clockwise positive, SI units; positions
@@ -67,7 +67,7 @@ pub use blocks::geometric_parameters::{
     GaitTargets, TaskParameters, TrunkRule, equilibrium_trunk_angle, geometric_parameters,
     leg_angles, standing_pose, task_pose,
 };
-pub use blocks::inverse_dynamics::inverse_dynamics;
+pub use blocks::inverse_dynamics::{applied_accelerations, inverse_dynamics};
 pub use blocks::inverse_kinematics::{
     EPSILON, JointAccelerations, TaskJacobianInverse, joint_accelerations, sigma_min,
 };
@@ -75,6 +75,7 @@ pub use blocks::leg_reach::{ankle_reach_height, leg_reach_height};
 pub use blocks::model_observer::{ModelError, ModelObserver};
 pub use blocks::nonlinear_ctrl::{Projection, ZmpControl, nonlinear_ctrl};
 pub use blocks::push_off::{HANDOVER_END, HANDOVER_TICKS, push_off_torque};
+pub use blocks::rate_filter::{RATE_JUMP, RateFilter};
 pub use blocks::task_change::TaskChange;
 pub use blocks::tracking::{TRACKING_HORIZON, TaskSample, tracking_law};
 pub use controller::{CAPTURE_SETTLE, CaptureKind, Controller, ControllerConfig, StepPlan, Tick};

@@ -38,8 +38,8 @@
 //! predictor.exchange();
 //! ```
 
+use crate::blocks::inverse_dynamics::applied_accelerations;
 use crate::model::{DOF, all_finite};
-use crate::qp::{InverseFactor, Weight};
 
 /// The longest delay a [`DelayPredictor`] carries the state over, ticks.
 pub const MAX_PREDICTED_TICKS: usize = 100;
@@ -104,27 +104,20 @@ impl DelayPredictor {
 
     /// Remember the tick's accelerations where the torques the robot applies differ from those
     /// of its ω̇* (`dw`, rad/s²) by `torque_change` = T_applied − T (N m; actuators that clip
-    /// them, a push-off hand-over): ω̇* + M⁻¹ ΔT, the model's response to the change, with
-    /// `mass` the model's M(q) at the tick (kg m²; its lower triangle read). Where nothing
-    /// changed, [`Self::commanded`]. Without it, commands beyond the actuators would be carried
-    /// into the prediction, and the controller's answer to that prediction beyond them again.
-    /// An `M` that is not positive definite, or input that is not finite, empties the memory.
+    /// them): [`crate::applied_accelerations`], ω̇* + M⁻¹ ΔT, with `mass` the model's M(q) at
+    /// the tick (kg m²). Without it, commands beyond the actuators would be carried into the
+    /// prediction, and the controller's answer to that prediction beyond them again. An `M`
+    /// that is not positive definite, or input that is not finite, empties the memory.
     pub fn applied(
         &mut self,
         dw: &[f64; DOF],
         mass: &[[f64; DOF]; DOF],
         torque_change: &[f64; DOF],
     ) {
-        if torque_change.iter().all(|&t| t == 0.0) {
-            return self.commanded(dw);
+        match applied_accelerations(mass, dw, torque_change) {
+            Some(a) => self.commanded(&a),
+            None => self.kept = 0,
         }
-        let Some(inverse) = Weight::new(mass) else {
-            self.kept = 0;
-            return;
-        };
-        // M⁻¹ = J₀ J₀ᵀ
-        let response = inverse.apply(&inverse.apply_transposed(torque_change));
-        self.commanded(&core::array::from_fn(|k| dw[k] + response[k]));
     }
 
     /// At a leg exchange: the remembered commands relabelled (the chain's bodies in reverse

@@ -5,7 +5,7 @@
 //! sec. 4) → [`inverse_dynamics`] (eq. 1) → robot; [`forward_kinematics`] closes the loop, and
 //! [`model_observer`] corrects the model's terms for what the robot's rates and feet measure
 //! and [`angle_filter`] the measured angles for their noise, [`delay_predictor`] the measured
-//! state for its delay;
+//! state for its delay, [`rate_filter`] the rates for their noise;
 //! at a leg exchange [`push_off`] hands the trailing ankle's torque over as its foot unloads. Along an
 //! existing trajectory [`tracking`] takes the place of the geometric parameters and ctrl.
 //! Between ticks [`capture_step`] may move the step's targets (an addition to sec. 5), as
@@ -27,5 +27,6 @@ pub(crate) mod leg_reach;
 pub(crate) mod model_observer;
 pub(crate) mod nonlinear_ctrl;
 pub(crate) mod push_off;
+pub(crate) mod rate_filter;
 pub(crate) mod task_change;
 pub(crate) mod tracking;

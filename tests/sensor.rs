@@ -34,7 +34,7 @@ fn records(s: &Scenario, seconds: f64) -> (Outcome, Vec<Record>) {
 }
 
 /// Bad values name the field and the value: negative noise, a delay beyond the sensor's
-/// history or not a whole number of ticks, an angle filter's time constant out of [0, 1] s.
+/// history or not a whole number of ticks, a filter's time constant out of [0, 1] s.
 #[test]
 fn bad_sensor_settings_are_refused_with_the_field() {
     for (sensor, field, value) in [
@@ -44,6 +44,8 @@ fn bad_sensor_settings_are_refused_with_the_field() {
         ("delay = 0.0015", "sensor.delay", "0.0015"),
         ("angle_filter = -0.01", "sensor.angle_filter", "-0.01"),
         ("angle_filter = 5.0", "sensor.angle_filter", "5"),
+        ("rate_filter = -0.01", "sensor.rate_filter", "-0.01"),
+        ("rate_filter = 5.0", "sensor.rate_filter", "5"),
         (
             "delay_prediction = -0.001",
             "sensor.delay_prediction",
@@ -99,6 +101,38 @@ fn a_one_tick_delay_still_walks_on_the_rigid_foot_unpredicted() {
     let (outcome, rec) = records(&s, s.duration);
     assert_eq!(outcome, Outcome::Completed, "{outcome:?}");
     assert_eq!(rec.len(), s.ticks() + 1);
+}
+
+/// Rate noise of 0.02 rad/s (differenced encoders) with 1 mrad on the angles: the default
+/// experiment on the rigid foot tips over the toe with the rates as measured
+/// (`rate_filter = 0`, every seed tried) and completes through the controller's rate filter
+/// (the default τ) at 0.8 m/s ±5 %.
+#[test]
+fn rate_noise_of_20_mrad_per_s_tips_the_walk_over_unless_the_rates_are_filtered() {
+    for seed in 1..=3 {
+        let noisy = format!("angle_noise = 0.001\nrate_noise = 0.02\nseed = {seed}");
+        let raw = scenario(
+            "scenarios/paper.toml",
+            &format!("{noisy}\nrate_filter = 0.0"),
+        );
+        let (outcome, _) = records(&raw.unwrap(), 13.0);
+        assert!(
+            matches!(
+                outcome,
+                Outcome::Fell {
+                    fall: simulation::Fall::Tipping { .. },
+                    ..
+                }
+            ),
+            "seed {seed}, unfiltered: {outcome:?}"
+        );
+        let s = scenario("scenarios/paper.toml", &noisy).unwrap();
+        let (outcome, rec) = records(&s, s.duration);
+        assert_eq!(outcome, Outcome::Completed, "seed {seed}, filtered");
+        let fast: Vec<&Record> = rec.iter().filter(|r| r.t > 7.0 && r.t < 10.0).collect();
+        let speed = fast.iter().map(|r| r.cm[2]).sum::<f64>() / fast.len() as f64;
+        assert!((speed / 0.8 - 1.0).abs() < 0.05, "seed {seed}: {speed} m/s");
+    }
 }
 
 /// A sensor delay of 5 ms: the default experiment on the rigid foot tips over the toe with the

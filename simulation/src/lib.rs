@@ -40,8 +40,9 @@ pub use robot::plant::{
 };
 pub use robot::touch_down::{TouchDown, touch_down};
 pub use run::{
-    ANGLE_FILTER, BodyPoint, Edge, Fall, FeetRecord, MAX_DELAY, Observer, Outcome, Record,
-    Recorded, Run, Sensor, SensorSettings, TouchDownEvent, initial_state, measured, simulate,
+    ANGLE_FILTER, BodyPoint, Edge, Fall, FeetRecord, MAX_DELAY, Observer, Outcome, RATE_FILTER,
+    Record, Recorded, Run, Sensor, SensorSettings, TouchDownEvent, initial_state, measured,
+    simulate,
 };
 pub use scenario::{
     AIRBORNE_WAIT, ContactPlant, MAX_INTEGRATOR_STEPS, Overrides, PAPER, Phase, PlantType,

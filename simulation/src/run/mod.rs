@@ -17,7 +17,7 @@ pub use contact::{initial_state, measured};
 pub use fall::{BodyPoint, Edge, Fall, Outcome};
 pub use push::{Push, PushPoint};
 pub use record::{FeetRecord, Observer, Record, Recorded};
-pub use sensor::{ANGLE_FILTER, MAX_DELAY, Sensor, SensorSettings};
+pub use sensor::{ANGLE_FILTER, MAX_DELAY, RATE_FILTER, Sensor, SensorSettings};
 
 use controller::{BipedModel, Controller, DOF, TaskSample, Tick, TickTerms, Trig, dot, sigma_min};
 

@@ -11,16 +11,23 @@
 //! The controller's side filters the angles it is given ([`controller::AngleFilter`], time
 //! constant `angle_filter`, restarted at every leg exchange) and carries the filtered state
 //! over `prediction` ticks with its own commands ([`controller::DelayPredictor`], relabelled
-//! at every leg exchange); a perfect sensor has nothing to filter or predict and the controller
-//! sees the plant's state itself.
+//! at every leg exchange), then filters the rates with those commands
+//! ([`controller::RateFilter`], time constant `rate_filter`, restarted at every leg exchange);
+//! a perfect sensor has nothing to filter or predict and the controller sees the plant's state
+//! itself.
 
-use controller::{AngleFilter, DOF, DelayPredictor, MAX_PREDICTED_TICKS};
+use controller::{
+    AngleFilter, DOF, DelayPredictor, MAX_PREDICTED_TICKS, RateFilter, applied_accelerations,
+};
 
 /// The longest delay, ticks (the longest the controller's predictor carries the state over).
 pub const MAX_DELAY: usize = MAX_PREDICTED_TICKS;
 
 /// The default time constant of the controller's angle filter, s.
 pub const ANGLE_FILTER: f64 = 0.05;
+
+/// The default time constant of the controller's rate filter, s.
+pub const RATE_FILTER: f64 = 0.015;
 
 /// The sensors' imperfections (a scenario's `[sensor]`) and the controller's filter of them.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -44,11 +51,15 @@ pub struct SensorSettings {
     /// Ticks the controller's [`DelayPredictor`] carries the filtered measurement over with
     /// its commands (≤ [`MAX_DELAY`]; 0: none). A scenario's default is `delay`.
     pub prediction: usize,
+    /// Time constant τ of the controller's [`RateFilter`] on the measured rates, s (0: the
+    /// measurement as it is).
+    pub rate_filter: f64,
 }
 
 impl Default for SensorSettings {
-    /// A perfect sensor, no foot force sensors, the angle filter's τ = [`ANGLE_FILTER`], no
-    /// prediction, the noise's seed 1 (a scenario file's default).
+    /// A perfect sensor, no foot force sensors, the angle filter's τ = [`ANGLE_FILTER`], the
+    /// rate filter's [`RATE_FILTER`], no prediction, the noise's seed 1 (a scenario file's
+    /// default).
     fn default() -> Self {
         SensorSettings {
             angle_noise: 0.0,
@@ -58,6 +69,7 @@ impl Default for SensorSettings {
             foot_force: false,
             angle_filter: ANGLE_FILTER,
             prediction: 0,
+            rate_filter: RATE_FILTER,
         }
     }
 }
@@ -91,6 +103,8 @@ pub struct Sensor {
     period: f64,
     /// The controller's delay predictor (none: nothing to predict over, or a bad period).
     predictor: Option<DelayPredictor>,
+    /// The controller's rate filter.
+    rates: RateFilter,
     /// The stance labelling of the last measurement (the filter restarts when it changes).
     stance: Option<u8>,
 }
@@ -113,34 +127,40 @@ impl Sensor {
             filter: AngleFilter::new(settings.angle_filter),
             period,
             predictor: DelayPredictor::new(prediction, period).filter(|p| p.ticks() > 0),
+            rates: RateFilter::new(settings.rate_filter),
             stance: None,
         }
     }
 
-    /// The tick just measured, for the controller's delay predictor: its ω̇* (`dw`, rad/s²)
-    /// and how much the torques the robot applies differ from those of ω̇* (`torque_change`,
-    /// N m), with the model's mass matrix there (`mass`, evaluated only when they differ).
+    /// The tick just measured, for the controller's delay predictor and rate filter: its ω̇*
+    /// (`dw`, rad/s²) and how much the torques the robot applies differ from those of ω̇*
+    /// (`torque_change`, N m), answered by the model's mass matrix there (`mass`, evaluated
+    /// only when they differ; [`applied_accelerations`]).
     pub fn applied(
         &mut self,
         dw: &[f64; DOF],
         torque_change: &[f64; DOF],
         mass: impl FnOnce() -> [[f64; DOF]; DOF],
     ) {
-        let Some(predictor) = self.predictor.as_mut() else {
-            return;
-        };
-        if torque_change.iter().all(|&t| t == 0.0) {
-            predictor.commanded(dw);
+        let accelerations = if torque_change.iter().all(|&t| t == 0.0) {
+            Some(*dw)
         } else {
-            predictor.applied(dw, &mass(), torque_change);
+            applied_accelerations(&mass(), dw, torque_change)
+        };
+        // none (M not positive definite): the predictor's memory emptied by a command that is
+        // not finite, the rate filter's next measurement taken as it is
+        let a = accelerations.unwrap_or([f64::NAN; DOF]);
+        if let Some(predictor) = self.predictor.as_mut() {
+            predictor.commanded(&a);
         }
+        self.rates.commanded(&a);
     }
 
     /// Takes the plant's bodies at this tick — absolute angles `angle` θ0..θ6 and rates `rate`
     /// in the labelling of stance foot `stance` (0: foot A, 1: foot B) — and returns what the
     /// controller measures in that labelling: the state `delay` ticks old (the oldest kept
     /// before that), with noise, the angles through the controller's filter, carried over
-    /// `prediction` ticks by the controller's predictor.
+    /// `prediction` ticks by the controller's predictor, the rates through its rate filter.
     pub fn measure(
         &mut self,
         stance: u8,
@@ -173,16 +193,18 @@ impl Sensor {
         }
         if self.stance != Some(stance) {
             self.filter.reset();
+            self.rates.reset();
             if let (Some(predictor), Some(_)) = (self.predictor.as_mut(), self.stance) {
                 predictor.exchange();
             }
             self.stance = Some(stance);
         }
         let q = self.filter.filter(self.period, &q, &w);
-        match &self.predictor {
+        let (q, w) = match &self.predictor {
             Some(predictor) => predictor.predict(&q, &w),
             None => (q, w),
-        }
+        };
+        (q, self.rates.filter(self.period, &w))
     }
 
     /// A standard normal number (Box–Muller on two splitmix64 uniforms).
@@ -328,6 +350,7 @@ mod tests {
             foot_force: false,
             angle_filter: 0.0,
             prediction: 0,
+            rate_filter: 0.0,
         };
         let (mut a, mut b) = (Sensor::new(settings, 1e-3), Sensor::new(settings, 1e-3));
         let zero = [0.0; DOF + 1];

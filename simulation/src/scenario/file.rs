@@ -78,6 +78,7 @@ pub(crate) struct SensorFile {
     pub foot_force: Option<bool>,
     pub angle_filter: Option<f64>,
     pub delay_prediction: Option<f64>,
+    pub rate_filter: Option<f64>,
 }
 
 /// The contact plant's floor and its fall thresholds (`plant_type = "contact"`).

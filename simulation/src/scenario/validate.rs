@@ -16,7 +16,7 @@ use super::{ContactPlant, PlantType, TouchDownRule};
 use crate::error::ScenarioError;
 use crate::robot::contact::{ContactModel, FrictionLaw};
 use crate::robot::perturbed::{BodyFactors, MAX_PERTURBED_MODELS, MassError, PerturbedModel};
-use crate::run::{ANGLE_FILTER, MAX_DELAY, Push, PushPoint, SensorSettings};
+use crate::run::{ANGLE_FILTER, MAX_DELAY, Push, PushPoint, RATE_FILTER, SensorSettings};
 
 /// The stiffest barrier rate a scenario may ask for, 1/s (sampled barriers tend to the
 /// dead-beat gains 1/T², 3/(2T) as λT grows; 1e4 /s is within 1e-4 of them at 1 kHz).
@@ -743,8 +743,9 @@ impl Check<'_> {
 
     /// The `[sensor]` section: noise (standard deviations) and delay (s, a whole number of
     /// ticks at `rate` Hz, at most [`MAX_DELAY`] ticks), none by default; the controller's
-    /// angle filter (τ, s, [`ANGLE_FILTER`] by default) and its delay prediction (s, whole
-    /// ticks, the sensor's delay by default).
+    /// angle filter (τ, s, [`ANGLE_FILTER`] by default), its delay prediction (s, whole
+    /// ticks, the sensor's delay by default) and its rate filter (τ, s, [`RATE_FILTER`] by
+    /// default).
     pub fn sensor(
         &self,
         raw: Option<&SensorFile>,
@@ -794,6 +795,13 @@ impl Check<'_> {
             1.0,
             "must be the angle filter's time constant in s between 0 (off) and 1",
         )?;
+        let rate_filter = self.number(
+            "sensor.rate_filter",
+            s.rate_filter.unwrap_or(RATE_FILTER),
+            0.0,
+            1.0,
+            "must be the rate filter's time constant in s between 0 (off) and 1",
+        )?;
         Ok(SensorSettings {
             angle_noise,
             rate_noise,
@@ -802,6 +810,7 @@ impl Check<'_> {
             foot_force: s.foot_force.unwrap_or(false),
             angle_filter,
             prediction,
+            rate_filter,
         })
     }
 

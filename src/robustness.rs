@@ -18,7 +18,7 @@ use crate::error::CliError;
 pub const ANGLE_NOISES: [f64; 8] = [0.0, 1e-4, 2e-4, 5e-4, 1e-3, 2e-3, 5e-3, 1e-2];
 
 /// The rate noises tried (standard deviations, rad/s).
-pub const RATE_NOISES: [f64; 7] = [0.0, 1e-3, 2e-3, 5e-3, 1e-2, 2e-2, 5e-2];
+pub const RATE_NOISES: [f64; 9] = [0.0, 1e-3, 2e-3, 5e-3, 1e-2, 2e-2, 5e-2, 0.1, 0.2];
 
 /// Noise seeds tried per noise level (a level survives when every seed completes).
 pub const NOISE_SEEDS: u64 = 3;

@@ -625,8 +625,8 @@ fn record_every_decimates_the_trajectory_only() {
 /// `biped robustness` measures the table on the default scenario and writes it as JSON: the
 /// pushes survived both ways (at least 10 N s — measured 14.8 and 33.5), 1000 Hz walks, the
 /// random starts counted (all inside the footprint, some completing), the sensor limits (noise
-/// through the angle filter, delay through the delay predictor); a bad flag is refused with
-/// its name and value.
+/// through the angle and rate filters, delay through the delay predictor); a bad flag is
+/// refused with its name and value.
 #[test]
 fn robustness_measures_the_table() {
     let scratch = Scratch::new("robustness");
@@ -662,8 +662,9 @@ fn robustness_measures_the_table() {
         "{}",
         json["angle_noise"]
     );
+    // and through the rate filter with differenced encoders' rate noise
     assert!(
-        json["rate_noise"].as_f64().is_some(),
+        json["rate_noise"].as_f64().is_some_and(|v| v >= 0.02),
         "{}",
         json["rate_noise"]
     );

@@ -1,7 +1,7 @@
 //! Property tests: the control tick (walking, and along a reference) and the capture rule on
 //! random finite states and task parameters never panic, and on physically meaningful states
 //! the torques are always finite, with every projection (the constraint block's too); the
-//! delay predictor returns finite states on any finite input.
+//! delay predictor and the rate filter return finite states on any finite input.
 
 use controller::Projection;
 use controller::TaskParameters;
@@ -176,6 +176,27 @@ proptest! {
             }
             let (qp, wp) = p.predict(&q, &w);
             prop_assert!(qp.iter().chain(&wp).all(|x| x.is_finite()), "{qp:?} {wp:?}");
+        }
+    }
+
+    /// The rate filter on any finite input: any τ and period, rates and commands of any size,
+    /// resets between them — no panic, and finite rates in give finite rates out.
+    #[test]
+    fn the_rate_filter_is_finite_on_any_finite_input(
+        tau in -1.0f64..10.0,
+        dt in 1e-6f64..1.0,
+        rates in prop::collection::vec(prop::array::uniform6(-1.7e308f64..1.7e308), 1..40),
+        commands in prop::collection::vec(prop::array::uniform6(-1.7e308f64..1.7e308), 1..40),
+        reset_every in 1usize..10,
+    ) {
+        let mut f = controller::RateFilter::new(tau);
+        for (k, w) in rates.iter().enumerate() {
+            let out = f.filter(dt, w);
+            prop_assert!(out.iter().all(|x| x.is_finite()), "{out:?}");
+            f.commanded(&commands[k % commands.len()]);
+            if k % reset_every == 0 {
+                f.reset();
+            }
         }
     }
 }

@@ -169,7 +169,8 @@ proptest! {
             if k % 2 == 0 {
                 p.commanded(dw);
             } else {
-                p.applied(dw, &mass, &change);
+                let applied = controller::applied_accelerations(&mass, dw, &change);
+                p.commanded(&applied.unwrap_or([f64::NAN; 6]));
             }
             if k % exchange_every == 0 {
                 p.exchange();

@@ -38,7 +38,6 @@
 //! predictor.exchange();
 //! ```
 
-use crate::blocks::inverse_dynamics::applied_accelerations;
 use crate::model::{DOF, all_finite};
 
 /// The longest delay a [`DelayPredictor`] carries the state over, ticks.
@@ -83,7 +82,9 @@ impl DelayPredictor {
     }
 
     /// Remember the tick's commanded joint accelerations ω̇* (rad/s², q1..q6: the tick's
-    /// `zmp.dw`). A command that is not finite empties the memory: the next predictions use
+    /// `zmp.dw`, or where the robot's actuators clip its torques what they make of it,
+    /// [`crate::applied_accelerations`]: without that, commands beyond the actuators would be
+    /// carried into the prediction, and the controller's answer to it beyond them again). A command that is not finite empties the memory: the next predictions use
     /// only the commands after it (the measurement itself until there are any).
     pub fn commanded(&mut self, dw: &[f64; DOF]) {
         if self.ticks == 0 {
@@ -100,24 +101,6 @@ impl DelayPredictor {
             a[k + 1] = a[k] + dw[k];
         }
         self.kept = (self.kept + 1).min(self.ticks);
-    }
-
-    /// Remember the tick's accelerations where the torques the robot applies differ from those
-    /// of its ω̇* (`dw`, rad/s²) by `torque_change` = T_applied − T (N m; actuators that clip
-    /// them): [`crate::applied_accelerations`], ω̇* + M⁻¹ ΔT, with `mass` the model's M(q) at
-    /// the tick (kg m²). Without it, commands beyond the actuators would be carried into the
-    /// prediction, and the controller's answer to that prediction beyond them again. An `M`
-    /// that is not positive definite, or input that is not finite, empties the memory.
-    pub fn applied(
-        &mut self,
-        dw: &[f64; DOF],
-        mass: &[[f64; DOF]; DOF],
-        torque_change: &[f64; DOF],
-    ) {
-        match applied_accelerations(mass, dw, torque_change) {
-            Some(a) => self.commanded(&a),
-            None => self.kept = 0,
-        }
     }
 
     /// At a leg exchange: the remembered commands relabelled (the chain's bodies in reverse
@@ -273,45 +256,6 @@ mod tests {
                 wb[k]
             );
         }
-    }
-
-    /// Where the actuators change the torques by ΔT, the tick is carried by ω̇* + M⁻¹ ΔT: the
-    /// acceleration read back from the prediction, less ω̇*, times M is ΔT (M a positive
-    /// definite matrix of a biped's size); an M that is not positive definite forgets.
-    #[test]
-    fn a_torque_change_is_carried_by_the_models_response() {
-        let dt = 1e-3;
-        let mut m = [[0.0; DOF]; DOF];
-        for i in 0..DOF {
-            for k in 0..DOF {
-                m[i][k] = 0.3 * libm::cos((i + 2 * k) as f64) * libm::cos((k + 2 * i) as f64);
-            }
-            m[i][i] += 4.0 - 0.5 * i as f64;
-        }
-        let (dw, change) = (command(3), [40.0, -25.0, 0.0, 12.0, -300.0, 7.0]);
-        let mut p = DelayPredictor::new(1, dt).unwrap();
-        p.applied(&dw, &m, &change);
-        let (q, w) = ([0.1; DOF], [0.5; DOF]);
-        let (qp, wp) = p.predict(&q, &w);
-        let a: [f64; DOF] = core::array::from_fn(|k| (wp[k] - w[k]) / dt - dw[k]);
-        for i in 0..DOF {
-            let t: f64 = (0..DOF).map(|k| m[i][k] * a[k]).sum();
-            assert!(
-                (t - change[i]).abs() < 1e-6,
-                "row {i}: {t} vs {}",
-                change[i]
-            );
-            let angle = q[i] + w[i] * dt + 0.5 * (dw[i] + a[i]) * dt * dt;
-            assert!((qp[i] - angle).abs() < 1e-14, "q{}", i + 1);
-        }
-        let mut none = p.clone();
-        none.applied(&dw, &m, &[0.0; DOF]);
-        let mut plain = DelayPredictor::new(1, dt).unwrap();
-        plain.commanded(&dw);
-        assert_eq!(none.predict(&q, &w), plain.predict(&q, &w));
-        m[2][2] = -1.0;
-        p.applied(&dw, &m, &change);
-        assert_eq!(p.predict(&q, &w), (q, w));
     }
 
     /// No delay, a bad period or too long a delay: nothing to predict or no predictor; a

@@ -42,3 +42,50 @@ pub fn applied_accelerations(
     let out: [f64; DOF] = core::array::from_fn(|k| dw[k] + response[k]);
     all_finite(&out).then_some(out)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A positive definite M of a biped's size (kg m²).
+    fn mass() -> [[f64; DOF]; DOF] {
+        let mut m = [[0.0; DOF]; DOF];
+        for i in 0..DOF {
+            for k in 0..DOF {
+                m[i][k] = 0.3 * libm::cos((i + 2 * k) as f64) * libm::cos((k + 2 * i) as f64);
+            }
+            m[i][i] += 4.0 - 0.5 * i as f64;
+        }
+        m
+    }
+
+    /// The accelerations of the changed torques: M (a − ω̇*) = ΔT, so that with the torques
+    /// T = M ω̇* − f of eq. (1) the inverse dynamics of a is T + ΔT; ω̇* itself without a
+    /// change; none for an M that is not positive definite.
+    #[test]
+    fn the_applied_accelerations_answer_the_torque_change() {
+        let m = mass();
+        let (dw, change) = (
+            [1.0, -2.0, 0.5, 3.0, -1.0, 0.25],
+            [40.0, -25.0, 0.0, 12.0, -300.0, 7.0],
+        );
+        let forces = [5.0, -3.0, 2.0, 1.0, 0.5, -0.5];
+        let a = applied_accelerations(&m, &dw, &change).unwrap();
+        let (t, t_changed) = (
+            inverse_dynamics(&m, &forces, &dw),
+            inverse_dynamics(&m, &forces, &a),
+        );
+        for i in 0..DOF {
+            assert!(
+                (t_changed[i] - t[i] - change[i]).abs() < 1e-9,
+                "row {i}: {} vs {}",
+                t_changed[i] - t[i],
+                change[i]
+            );
+        }
+        assert_eq!(applied_accelerations(&m, &dw, &[0.0; DOF]), Some(dw));
+        let mut indefinite = m;
+        indefinite[2][2] = -1.0;
+        assert_eq!(applied_accelerations(&indefinite, &dw, &change), None);
+    }
+}

@@ -201,7 +201,7 @@ impl<'s> ContactSimulation<'s> {
             super::saturate(&mut tick.torques, self.scenario.plant);
         }
         if let (Some(sensor), Some((q, _))) = (self.sensor.as_mut(), sensed.as_ref()) {
-            super::tell_predictor(self.scenario, sensor, q, &tick, &asked);
+            super::report_applied(self.scenario, sensor, q, &tick, &asked);
         }
         let mut window = Window::new();
         window.include(&contact, self.state.x[0]);

@@ -277,7 +277,7 @@ impl<'s> Simulation<'s> {
             saturate(&mut tick.torques, self.scenario.plant);
         }
         if let (Some(sensor), Some((q, _))) = (self.sensor.as_mut(), sensed.as_ref()) {
-            tell_predictor(self.scenario, sensor, q, &tick, &asked);
+            report_applied(self.scenario, sensor, q, &tick, &asked);
         }
         // a push adds its generalized force to the torques' (held over the tick like them)
         let push = push::pushes_on_joints(
@@ -558,13 +558,13 @@ fn with_foot(q: &[f64; DOF]) -> [f64; DOF + 1] {
     core::array::from_fn(|k| if k == 0 { 0.0 } else { a[k - 1] })
 }
 
-/// The controller's delay predictor (in `sensor`) told what the tick asked for, `asked` (N m),
-/// and what the robot applies, `tick.torques` (saturated): their difference is answered by the
-/// controller's model at the measured angles `q`. The push-off hand-over's change of T₆ is not
+/// The controller's delay predictor and rate filter (in `sensor`) told what the tick asked for,
+/// `asked` (N m), and what the robot applies, `tick.torques` (saturated): their difference is
+/// answered by the controller's model at the measured angles `q`. The push-off hand-over's change of T₆ is not
 /// a difference here: it acts while the trailing foot is on the floor, where the floor, not the
 /// single-support model, takes it up (with it counted, contact_landing.toml's delayed runs fell
 /// more often: README, "Robustness").
-fn tell_predictor(
+fn report_applied(
     scenario: &Scenario,
     sensor: &mut Sensor,
     q: &[f64; DOF],

@@ -33,6 +33,39 @@ fn records(s: &Scenario, seconds: f64) -> (Outcome, Vec<Record>) {
     (run.outcome, rec.records)
 }
 
+/// The rigid foot's experiment `text` (of file `path`) with `[sensor]` `sensor`: with `off`
+/// added (the remedy switched off) it tips over the footprint's edge (the plant's ZMP, the
+/// rigid foot's fall check); as it is it completes, at 0.8 m/s ±5 % in the second phase (its
+/// settling step, from 6 s, left out, as tests/walk.rs). `what` names the case in failures.
+fn tips_over_unless_remedied(text: &str, path: &Path, sensor: &str, off: Option<&str>, what: &str) {
+    if let Some(off) = off {
+        let raw = with_sensor(text, path, &format!("{sensor}\n{off}"));
+        let (outcome, _) = records(&raw.unwrap(), 13.0);
+        assert!(
+            matches!(
+                outcome,
+                Outcome::Fell {
+                    fall: simulation::Fall::Tipping { .. },
+                    ..
+                }
+            ),
+            "{what}, {off}: {outcome:?}"
+        );
+    }
+    let s = with_sensor(text, path, sensor).unwrap();
+    let (outcome, rec) = records(&s, s.duration);
+    assert_eq!(outcome, Outcome::Completed, "{what}");
+    let fast: Vec<&Record> = rec.iter().filter(|r| r.t > 7.0 && r.t < 10.0).collect();
+    let speed = fast.iter().map(|r| r.cm[2]).sum::<f64>() / fast.len() as f64;
+    assert!((speed / 0.8 - 1.0).abs() < 0.05, "{what}: {speed} m/s");
+}
+
+/// scenarios/paper.toml's text and path.
+fn paper() -> (String, std::path::PathBuf) {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/paper.toml");
+    (std::fs::read_to_string(&path).unwrap(), path)
+}
+
 /// Bad values name the field and the value: negative noise, a delay beyond the sensor's
 /// history or not a whole number of ticks, a filter's time constant out of [0, 1] s.
 #[test]
@@ -109,29 +142,11 @@ fn a_one_tick_delay_still_walks_on_the_rigid_foot_unpredicted() {
 /// (the default τ) at 0.8 m/s ±5 %.
 #[test]
 fn rate_noise_of_20_mrad_per_s_tips_the_walk_over_unless_the_rates_are_filtered() {
+    let (text, path) = paper();
     for seed in 1..=3 {
         let noisy = format!("angle_noise = 0.001\nrate_noise = 0.02\nseed = {seed}");
-        let raw = scenario(
-            "scenarios/paper.toml",
-            &format!("{noisy}\nrate_filter = 0.0"),
-        );
-        let (outcome, _) = records(&raw.unwrap(), 13.0);
-        assert!(
-            matches!(
-                outcome,
-                Outcome::Fell {
-                    fall: simulation::Fall::Tipping { .. },
-                    ..
-                }
-            ),
-            "seed {seed}, unfiltered: {outcome:?}"
-        );
-        let s = scenario("scenarios/paper.toml", &noisy).unwrap();
-        let (outcome, rec) = records(&s, s.duration);
-        assert_eq!(outcome, Outcome::Completed, "seed {seed}, filtered");
-        let fast: Vec<&Record> = rec.iter().filter(|r| r.t > 7.0 && r.t < 10.0).collect();
-        let speed = fast.iter().map(|r| r.cm[2]).sum::<f64>() / fast.len() as f64;
-        assert!((speed / 0.8 - 1.0).abs() < 0.05, "seed {seed}: {speed} m/s");
+        let off = Some("rate_filter = 0.0");
+        tips_over_unless_remedied(&text, &path, &noisy, off, &format!("seed {seed}"));
     }
 }
 
@@ -143,8 +158,7 @@ fn rate_noise_of_20_mrad_per_s_tips_the_walk_over_unless_the_rates_are_filtered(
 /// on the nominal robot.
 #[test]
 fn a_sensor_delay_of_5_ms_tips_the_walk_over_unless_the_state_is_predicted() {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/paper.toml");
-    let text = std::fs::read_to_string(&path).unwrap();
+    let (text, path) = paper();
     for (trunk, delay) in [(1.0, 0.005), (0.8, 0.005), (1.2, 0.005), (1.0, 0.02)] {
         let text = text.replacen(
             "\ntrunk_mass = 1.0 ",
@@ -152,34 +166,9 @@ fn a_sensor_delay_of_5_ms_tips_the_walk_over_unless_the_state_is_predicted() {
             1,
         );
         assert!(text.contains(&format!("\ntrunk_mass = {trunk} ")));
-        let sensor = format!("delay = {delay}");
-        if delay == 0.005 {
-            let raw = with_sensor(&text, &path, &format!("{sensor}\ndelay_prediction = 0.0"));
-            let (outcome, _) = records(&raw.unwrap(), 13.0);
-            assert!(
-                matches!(
-                    outcome,
-                    Outcome::Fell {
-                        fall: simulation::Fall::Tipping { .. },
-                        ..
-                    }
-                ),
-                "trunk ×{trunk}, {delay} s unpredicted: {outcome:?}"
-            );
-        }
-        let s = with_sensor(&text, &path, &sensor).unwrap();
-        let (outcome, rec) = records(&s, s.duration);
-        assert_eq!(
-            outcome,
-            Outcome::Completed,
-            "trunk ×{trunk}, {delay} s predicted"
-        );
-        let fast: Vec<&Record> = rec.iter().filter(|r| r.t > 7.0 && r.t < 10.0).collect();
-        let speed = fast.iter().map(|r| r.cm[2]).sum::<f64>() / fast.len() as f64;
-        assert!(
-            (speed / 0.8 - 1.0).abs() < 0.05,
-            "trunk ×{trunk}, {delay} s: {speed} m/s"
-        );
+        let off = (delay == 0.005).then_some("delay_prediction = 0.0");
+        let what = format!("trunk ×{trunk}, {delay} s");
+        tips_over_unless_remedied(&text, &path, &format!("delay = {delay}"), off, &what);
     }
 }
 
@@ -189,30 +178,11 @@ fn a_sensor_delay_of_5_ms_tips_the_walk_over_unless_the_state_is_predicted() {
 /// footprint at every tick (the rigid foot's fall check) and the walk's speed kept.
 #[test]
 fn angle_noise_of_2_mrad_tips_the_walk_over_unless_the_angles_are_filtered() {
+    let (text, path) = paper();
     for seed in 1..=3 {
         let noisy = format!("angle_noise = 0.002\nseed = {seed}");
-        let raw = scenario(
-            "scenarios/paper.toml",
-            &format!("{noisy}\nangle_filter = 0.0"),
-        );
-        let (outcome, _) = records(&raw.unwrap(), 13.0);
-        assert!(
-            matches!(
-                outcome,
-                Outcome::Fell {
-                    fall: simulation::Fall::Tipping { .. },
-                    ..
-                }
-            ),
-            "seed {seed}, unfiltered: {outcome:?}"
-        );
-        let s = scenario("scenarios/paper.toml", &noisy).unwrap();
-        let (outcome, rec) = records(&s, s.duration);
-        assert_eq!(outcome, Outcome::Completed, "seed {seed}, filtered");
-        // the second phase's 0.8 m/s, its settling step (from 6 s) left out, as tests/walk.rs
-        let fast: Vec<&Record> = rec.iter().filter(|r| r.t > 7.0 && r.t < 10.0).collect();
-        let speed = fast.iter().map(|r| r.cm[2]).sum::<f64>() / fast.len() as f64;
-        assert!((speed / 0.8 - 1.0).abs() < 0.05, "seed {seed}: {speed} m/s");
+        let off = Some("angle_filter = 0.0");
+        tips_over_unless_remedied(&text, &path, &noisy, off, &format!("seed {seed}"));
     }
 }
 

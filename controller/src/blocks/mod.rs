@@ -29,4 +29,6 @@ pub(crate) mod nonlinear_ctrl;
 pub(crate) mod push_off;
 pub(crate) mod rate_filter;
 pub(crate) mod task_change;
+#[cfg(test)]
+pub(crate) mod test_signals;
 pub(crate) mod tracking;

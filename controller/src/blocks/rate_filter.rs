@@ -124,32 +124,11 @@ impl RateFilter {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::blocks::test_signals::{Normal, swing};
 
-    /// A splitmix64 standard normal (Box–Muller).
-    struct Normal(u64);
-
-    impl Normal {
-        fn next(&mut self) -> f64 {
-            let mut u = || {
-                self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-                let mut z = self.0;
-                z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-                z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-                ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-            };
-            let (u1, u2) = (u(), u());
-            libm::sqrt(-2.0 * libm::log(1.0 - u1)) * libm::cos(core::f64::consts::TAU * u2)
-        }
-    }
-
-    /// A swinging leg's rates ω_i = a_i sin(2π f t + i) and their accelerations.
+    /// The test's motion: a swinging leg, amplitude 2.0.
     fn motion(t: f64) -> ([f64; DOF], [f64; DOF]) {
-        let (f, a) = (1.5, 2.0);
-        let phase = |i: usize| core::f64::consts::TAU * f * t + i as f64;
-        (
-            core::array::from_fn(|i| a * libm::sin(phase(i))),
-            core::array::from_fn(|i| a * core::f64::consts::TAU * f * libm::cos(phase(i))),
-        )
+        swing(t, 2.0)
     }
 
     /// With the accelerations commanded exactly and white rate noise σ, the estimate's error

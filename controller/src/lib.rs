@@ -24,8 +24,8 @@
 //! functions behind [`BipedModel`]) → the blocks of Fig. 2 (one file each: geometric
 //! parameters, eq. (5), forward and inverse kinematics, non-linear ctrl, inverse dynamics) →
 //! [`Controller`] (one tick); noisy measured angles through an [`AngleFilter`] first, a
-//! delayed measurement through a [`DelayPredictor`], noisy rates through a [`RateFilter`]. The simulated robot and the experiment are the `simulation`
-//! crate's.
+//! delayed measurement through a [`DelayPredictor`], noisy rates through a [`RateFilter`]. The
+//! simulated robot and the experiment are the `simulation` crate's.
 //!
 //! Conventions: +x forward, +y up, angles counter-clockwise positive, SI units; positions
 //! relative to the stance ankle O on the floor. Joints q1..q6: stance ankle, stance knee,

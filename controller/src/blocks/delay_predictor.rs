@@ -82,10 +82,11 @@ impl DelayPredictor {
     }
 
     /// Remember the tick's commanded joint accelerations ω̇* (rad/s², q1..q6: the tick's
-    /// `zmp.dw`, or where the robot's actuators clip its torques what they make of it,
-    /// [`crate::applied_accelerations`]: without that, commands beyond the actuators would be
-    /// carried into the prediction, and the controller's answer to it beyond them again). A command that is not finite empties the memory: the next predictions use
-    /// only the commands after it (the measurement itself until there are any).
+    /// `zmp.dw`, or, where the robot's actuators clip its torques, what they make of it,
+    /// [`crate::applied_accelerations`]; without that, commands beyond the actuators would be
+    /// carried into the prediction, and the controller's answer to it beyond them again). A
+    /// command that is not finite empties the memory: the next predictions use only the
+    /// commands after it (the measurement itself until there are any).
     pub fn commanded(&mut self, dw: &[f64; DOF]) {
         if self.ticks == 0 {
             return;

@@ -45,8 +45,8 @@ use crate::model::{DOF, all_finite};
 
 /// The residual |ω_m − ω⁻| beyond which a [`RateFilter`] restarts from the measurement,
 /// rad/s: 1000 rad/s² unexplained over a 1 ms tick, 20 standard deviations of 0.05 rad/s of
-/// rate noise. Chosen on the contact plant's noisy runs (README, "Robustness": 0.5 and 2 rad/s
-/// did about as well, none at all worse).
+/// rate noise (a noisier sensor restarts the filter more often). Chosen on the contact plant's
+/// noisy runs (README, "Robustness": 0.5 and 2 rad/s did about as well, no jump rule worse).
 pub const RATE_JUMP: f64 = 1.0;
 
 /// The rate filter of the module docs. `Copy`, allocation-free.
@@ -91,9 +91,9 @@ impl RateFilter {
     }
 
     /// The estimate ω̂ (rad/s) after the measurement `w` (rad/s), `dt` (s) after the last one.
-    /// Without a command since the last measurement, after a reset, on a measurement that is
-    /// not finite or jumps by more than [`RATE_JUMP`], a `dt` that is not > 0 or a τ that is not
-    /// > 0, the measurement is taken as it is and the filter restarts from it.
+    /// The measurement is taken as it is, and the filter restarts from it, without a command
+    /// since the last measurement, after a reset, on a measurement that is not finite or jumps
+    /// by more than [`RATE_JUMP`], and where `dt` or τ is not positive.
     pub fn filter(&mut self, dt: f64, w: &[f64; DOF]) -> [f64; DOF] {
         let theta = self.time_constant / (self.time_constant + dt);
         let command = self.command.take();

@@ -560,10 +560,10 @@ fn with_foot(q: &[f64; DOF]) -> [f64; DOF + 1] {
 
 /// The controller's delay predictor and rate filter (in `sensor`) told what the tick asked for,
 /// `asked` (N m), and what the robot applies, `tick.torques` (saturated): their difference is
-/// answered by the controller's model at the measured angles `q`. The push-off hand-over's change of T₆ is not
-/// a difference here: it acts while the trailing foot is on the floor, where the floor, not the
-/// single-support model, takes it up (with it counted, contact_landing.toml's delayed runs fell
-/// more often: README, "Robustness").
+/// answered by the controller's model at the measured angles `q`. The push-off hand-over's
+/// change of T₆ is not a difference here: it acts while the trailing foot is on the floor,
+/// where the floor, not the single-support model, takes it up (with it counted,
+/// contact_landing.toml's delayed runs fell more often: README, "Robustness").
 fn report_applied(
     scenario: &Scenario,
     sensor: &mut Sensor,

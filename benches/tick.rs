@@ -1,4 +1,5 @@
-//! Timing of the control tick, the dynamics terms, forward dynamics and a whole walk.
+//! Timing of the control tick, the sensor path's filters, the dynamics terms, forward dynamics
+//! and a whole walk.
 //! Run: `cargo bench --bench tick` (see benches/README.md).
 
 #[path = "../examples/common/states.rs"]
@@ -7,7 +8,10 @@ mod states;
 use std::hint::black_box;
 
 use controller::models::paper::Paper;
-use controller::{BipedModel, ControllerConfig, DOF, Projection, Trig};
+use controller::{
+    AngleFilter, BipedModel, ControllerConfig, DOF, DelayPredictor, Projection, RateFilter, Trig,
+    applied_accelerations,
+};
 use criterion::{Criterion, criterion_group, criterion_main};
 use simulation::{JointState, Ldlt, Scenario, forward_dynamics, rkn_step, simulate};
 
@@ -45,6 +49,38 @@ fn bench(c: &mut Criterion) {
             b.iter(|| ctl.tick(black_box(state.t), black_box(&state.q), black_box(&state.w)))
         });
     }
+    g.finish();
+
+    // what sits between a robot's sensors and the tick, per tick (state of the free case)
+    let mut g = c.benchmark_group("sensor path");
+    let dt = 1e-3;
+    let mut angles = AngleFilter::new(0.05);
+    angles.filter(dt, &free.q, &free.w);
+    g.bench_function("AngleFilter::filter", |b| {
+        b.iter(|| angles.filter(dt, black_box(&free.q), black_box(&free.w)))
+    });
+    let mut rates = RateFilter::new(0.015);
+    rates.filter(dt, &free.w);
+    g.bench_function("RateFilter::commanded + filter", |b| {
+        b.iter(|| {
+            rates.commanded(black_box(&[0.0; DOF]));
+            rates.filter(dt, black_box(&free.w))
+        })
+    });
+    for ticks in [5, 100] {
+        let mut predictor = DelayPredictor::new(ticks, dt).expect("within the ring");
+        for _ in 0..ticks {
+            predictor.commanded(&[1.0; DOF]);
+        }
+        g.bench_function(format!("DelayPredictor::predict, {ticks} ticks"), |b| {
+            b.iter(|| predictor.predict(black_box(&free.q), black_box(&free.w)))
+        });
+    }
+    let mass = Paper.mass_matrix(&Trig::new(&free.q));
+    let clipped = [0.0, 50.0, 0.0, 0.0, -20.0, 0.0];
+    g.bench_function("applied_accelerations (a clipped torque)", |b| {
+        b.iter(|| applied_accelerations(black_box(&mass), black_box(&free.w), black_box(&clipped)))
+    });
     g.finish();
 
     let free = JointState {

@@ -38,7 +38,7 @@
 //! predictor.exchange();
 //! ```
 
-use crate::model::{DOF, all_finite};
+use crate::model::{DOF, absolute, all_finite, relative};
 
 /// The longest delay a [`DelayPredictor`] carries the state over, ticks.
 pub const MAX_PREDICTED_TICKS: usize = 100;
@@ -97,10 +97,9 @@ impl DelayPredictor {
         }
         self.newest = (self.newest + 1) % self.ticks;
         let a = &mut self.commands[self.newest];
+        // the stance foot's 0, then θ̈*_1..θ̈*_6
         a[0] = 0.0;
-        for k in 0..DOF {
-            a[k + 1] = a[k] + dw[k];
-        }
+        a[1..].copy_from_slice(&absolute(dw));
         self.kept = (self.kept + 1).min(self.ticks);
     }
 
@@ -120,26 +119,20 @@ impl DelayPredictor {
         if self.kept == 0 {
             return (*q, *w);
         }
-        let (mut angle, mut rate) = ([0.0; BODIES], [0.0; BODIES]);
-        for k in 0..DOF {
-            angle[k + 1] = angle[k] + q[k];
-            rate[k + 1] = rate[k] + w[k];
-        }
+        // θ1..θ6 (the stance foot's angle is not measured: q1 is the shank's to the floor)
+        let (mut angle, mut rate) = (absolute(q), absolute(w));
         let (dt, half_dt2) = (self.dt, 0.5 * self.dt * self.dt);
         // oldest first: the command of the tick the measurement was taken at, then the later
         let oldest = self.newest + self.ticks - (self.kept - 1);
         for j in 0..self.kept {
             let a = &self.commands[(oldest + j) % self.ticks];
-            for k in 1..BODIES {
-                angle[k] += rate[k] * dt + a[k] * half_dt2;
-                rate[k] += a[k] * dt;
+            for k in 0..DOF {
+                angle[k] += rate[k] * dt + a[k + 1] * half_dt2;
+                rate[k] += a[k + 1] * dt;
             }
         }
-        // back to joint coordinates: q1 the shank's angle to the floor
-        let predicted: ([f64; DOF], [f64; DOF]) = (
-            core::array::from_fn(|k| angle[k + 1] - if k == 0 { 0.0 } else { angle[k] }),
-            core::array::from_fn(|k| rate[k + 1] - if k == 0 { 0.0 } else { rate[k] }),
-        );
+        // back to joint coordinates, q1 the shank's angle to the floor
+        let predicted = (relative(&angle), relative(&rate));
         // commands so large that the prediction overflows: the measurement, not ±∞
         if all_finite(&predicted.0) && all_finite(&predicted.1) {
             predicted

@@ -200,4 +200,24 @@ proptest! {
             }
         }
     }
+
+    /// The mass estimate on any input: any times (also backwards), forces missing or of any
+    /// size, any velocities, time constants and model weights — no panic, and π̂ finite and
+    /// within its range.
+    #[test]
+    fn the_mass_estimate_is_finite_and_in_its_range_on_any_input(
+        samples in prop::collection::vec(
+            (-1e6f64..1e6, prop::option::of(-1.7e308f64..1.7e308), -1.7e308f64..1.7e308),
+            1..60,
+        ),
+        tau in -1.0f64..10.0,
+        mass in -10.0f64..1e6,
+    ) {
+        let mut e = controller::MassEstimate::default();
+        let [lo, hi] = controller::MASS_SCALE_RANGE;
+        for (t, force, velocity) in samples {
+            let s = e.observe(t, force, velocity, (mass, 9.81), tau);
+            prop_assert!(s.is_finite() && (lo..=hi).contains(&s), "{s}");
+        }
+    }
 }

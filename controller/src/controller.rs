@@ -26,12 +26,13 @@ use crate::blocks::geometric_parameters::{
 use crate::blocks::inverse_dynamics::inverse_dynamics;
 use crate::blocks::inverse_kinematics::{EPSILON, joint_accelerations};
 use crate::blocks::leg_reach::{ankle_reach_height, leg_reach_height};
+use crate::blocks::mass_estimate::{MassDistribution, MassEstimate};
 use crate::blocks::model_observer::{ModelError, ModelObserver};
 use crate::blocks::nonlinear_ctrl::{Projection, ZmpControl, nonlinear_ctrl};
 use crate::blocks::push_off::{HANDOVER_TICKS, push_off_torque};
 use crate::blocks::task_change::TaskChange;
 use crate::blocks::tracking::{TaskSample, tracking_law};
-use crate::model::{BipedModel, DOF, TickTerms, Trig, zmp};
+use crate::model::{BipedModel, DOF, TickTerms, Trig, dot, zmp};
 
 /// The task coordinates of the posture ([`ControllerConfig::posture_horizon`]): pelvis y,
 /// trunk θ3, swing foot θ6.
@@ -98,6 +99,15 @@ pub struct ControllerConfig {
     /// the paper's inverse dynamics on the model alone. Without foot loads only the
     /// generalised force is estimated.
     pub model_observer: f64,
+    /// The mass estimate's time constant τ, s ([`MassEstimate`]: the robot's masses over the
+    /// model's, all bodies by one factor π̂, read from the feet's measured vertical force,
+    /// [`Controller::set_foot_loads`], against the model's weight and centre-of-mass motion;
+    /// M, f and the ground reaction's coefficients corrected by it, less a dead band
+    /// ([`MassEstimate::correction`]), in [`Controller::tick`] and [`Controller::track`], before
+    /// the model-error observer); 0: off, the model's masses. Without foot loads π̂ stays 1.
+    pub mass_estimate: f64,
+    /// Where the mass estimate puts the mass it finds beyond the model's.
+    pub mass_distribution: MassDistribution,
     /// The swing ankle's downward speed at the planned end of a walking step that lifts its
     /// foot (step size > 0, swing height > 0), m/s: eq. (5)'s end velocity of the swing
     /// ankle's height (task coordinate 4) is −`landing_speed`, so that the foot meets the floor
@@ -131,6 +141,8 @@ impl Default for ControllerConfig {
             dwell: false,
             posture_horizon: 0.0,
             model_observer: 0.0,
+            mass_estimate: 0.0,
+            mass_distribution: MassDistribution::Uniform,
             landing_speed: 0.0,
             push_off_handover: false,
         }
@@ -229,6 +241,10 @@ pub struct Controller<'m, M: BipedModel + ?Sized> {
     foot_loads: Option<[f64; 2]>,
     /// The model-error observer ([`ControllerConfig::model_observer`]).
     observer: core::cell::RefCell<ModelObserver>,
+    /// The mass estimate ([`ControllerConfig::mass_estimate`]).
+    mass: core::cell::Cell<MassEstimate>,
+    /// Whether the tick corrects the model's terms: the mass estimate or the observer on.
+    corrects: bool,
     /// The stance ankle's torque T₁ of the last tick, N m ([`ControllerConfig::push_off_handover`]).
     last_ankle: core::cell::Cell<f64>,
     /// The push-off −T₁ the swing ankle keeps while the trailing foot is loaded (N m) and the
@@ -269,6 +285,8 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
             gait: GaitMemory::default(),
             foot_loads: None,
             observer: core::cell::RefCell::new(ModelObserver::default()),
+            mass: core::cell::Cell::new(MassEstimate::default()),
+            corrects: config.mass_estimate > 0.0 || config.model_observer > 0.0,
             last_ankle: core::cell::Cell::new(0.0),
             push_off: core::cell::Cell::new(None),
         };
@@ -310,6 +328,12 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
         self.foot_loads = loads;
     }
 
+    /// The robot's masses over the model's, as the mass estimate reads them
+    /// ([`ControllerConfig::mass_estimate`]; 1 when it is off or before a foot load).
+    pub fn mass_scale(&self) -> f64 {
+        self.mass.get().scale()
+    }
+
     /// What the model misses, as the model-error observer estimates it (0 when it is off).
     pub fn model_error(&self) -> ModelError {
         self.observer
@@ -332,6 +356,7 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
         // the legs were relabelled: the last tick's accelerations mean other joints now
         self.last_zmp.set(None);
         self.observer.get_mut().relabel();
+        self.mass.get_mut().relabel();
         let stopped = self.plan.task.step_size == 0.0;
         let whole = self.plan.capture.is_none();
         self.plan_step(t, self.plan.index + 1, stopped);
@@ -706,15 +731,17 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
         terms: &TickTerms,
         w: &[f64; DOF],
     ) -> Tick {
-        if self.config.model_observer > 0.0 {
-            // the observer corrects the terms: a copy, left to the caller as given
+        if self.corrects {
+            // the mass estimate and the observer correct the terms: a copy, left to the caller
+            // as given
             return self.tick_with_terms_mut(t, q, trig, &mut terms.clone(), w);
         }
         self.plan_tick(t, q, trig, terms, w)
     }
 
-    /// [`Self::tick_with_terms`] without a copy of the terms: with the model-error observer on
-    /// ([`ControllerConfig::model_observer`]) they are corrected in place for the tick and
+    /// [`Self::tick_with_terms`] without a copy of the terms: with the mass estimate or the
+    /// model-error observer on ([`ControllerConfig::mass_estimate`],
+    /// [`ControllerConfig::model_observer`]) they are corrected in place for the tick and
     /// restored, bit for bit, before it returns.
     pub fn tick_with_terms_mut(
         &self,
@@ -724,10 +751,69 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
         terms: &mut TickTerms,
         w: &[f64; DOF],
     ) -> Tick {
-        if self.config.model_observer > 0.0 {
-            return self.observed(t, terms, w, |c| self.plan_tick(t, q, trig, c, w));
+        if self.corrects {
+            return self.corrected(t, terms, w, |c| self.plan_tick(t, q, trig, c, w));
         }
         self.plan_tick(t, q, trig, terms, w)
+    }
+
+    /// `tick` on the model's terms corrected in place, and restored after it, by the mass
+    /// estimate and then the model-error observer, each where it is on, at `t` (s) and the
+    /// measured rates `w`.
+    #[inline(always)]
+    fn corrected(
+        &self,
+        t: f64,
+        terms: &mut TickTerms,
+        w: &[f64; DOF],
+        tick: impl FnOnce(&TickTerms) -> Tick,
+    ) -> Tick {
+        let observed = |terms: &mut TickTerms| {
+            if self.config.model_observer > 0.0 {
+                self.observed(t, terms, w, tick)
+            } else {
+                tick(terms)
+            }
+        };
+        if self.config.mass_estimate > 0.0 {
+            return self.mass_scaled(t, terms, w, observed);
+        }
+        observed(terms)
+    }
+
+    /// `tick` on the model's terms scaled by the mass estimate: its estimate updated at `t`
+    /// (s) from the foot loads and the centre of mass's vertical velocity at the measured rates
+    /// `w` (ẏ_cm = ∂F_y/∂ω̇ · ω / m: the vertical reaction's coefficients are m times the centre
+    /// of mass's Jacobian row), M, f and the ground reaction's coefficients corrected by
+    /// [`MassEstimate::correction`] for `tick` (the model's own within the dead band) and
+    /// restored (the numbers saved, not divided back) after it.
+    #[inline(never)]
+    fn mass_scaled(
+        &self,
+        t: f64,
+        terms: &mut TickTerms,
+        w: &[f64; DOF],
+        tick: impl FnOnce(&mut TickTerms) -> Tick,
+    ) -> Tick {
+        let p = self.model.parameters();
+        let mut estimate = self.mass.get();
+        estimate.observe(
+            t,
+            self.foot_loads.map(|[stance, other]| stance + other),
+            dot(&terms.zmp.vertical, w) / p.total_mass,
+            (p.total_mass, p.gravity),
+            self.config.mass_estimate,
+        );
+        self.mass.set(estimate);
+        let scale = estimate.correction();
+        if scale == 1.0 {
+            return tick(terms);
+        }
+        let saved = (terms.mass, terms.forces, terms.zmp);
+        self.config.mass_distribution.apply(terms, w, scale, p);
+        let out = tick(terms);
+        (terms.mass, terms.forces, terms.zmp) = saved;
+        out
     }
 
     /// `tick` on the model's terms corrected by the model-error observer: its estimate updated
@@ -835,8 +921,8 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
                 core::array::from_fn(|i| task_acceleration[i] - terms.task_bias[i]);
             self.command_tick((q, w, trig), terms, &task, task_acceleration, &rhs)
         };
-        if self.config.model_observer > 0.0 {
-            return self.observed(t, &mut terms.clone(), w, along);
+        if self.corrects {
+            return self.corrected(t, &mut terms.clone(), w, along);
         }
         along(terms)
     }

@@ -72,6 +72,9 @@ pub use blocks::inverse_kinematics::{
     EPSILON, JointAccelerations, TaskJacobianInverse, joint_accelerations, sigma_min,
 };
 pub use blocks::leg_reach::{ankle_reach_height, leg_reach_height};
+pub use blocks::mass_estimate::{
+    MASS_DEADBAND, MASS_ESTIMATE_SHARE, MASS_SCALE_RANGE, MassDistribution, MassEstimate,
+};
 pub use blocks::model_observer::{ModelError, ModelObserver};
 pub use blocks::nonlinear_ctrl::{Projection, ZmpControl, nonlinear_ctrl};
 pub use blocks::push_off::{HANDOVER_END, HANDOVER_TICKS, push_off_torque};

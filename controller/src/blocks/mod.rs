@@ -24,6 +24,7 @@ pub(crate) mod geometric_parameters;
 pub(crate) mod inverse_dynamics;
 pub(crate) mod inverse_kinematics;
 pub(crate) mod leg_reach;
+pub(crate) mod mass_estimate;
 pub(crate) mod model_observer;
 pub(crate) mod nonlinear_ctrl;
 pub(crate) mod push_off;

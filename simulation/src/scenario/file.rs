@@ -22,6 +22,8 @@ pub(crate) struct ScenarioFile {
     pub dwell: Option<bool>,
     pub posture_horizon: Option<f64>,
     pub model_observer: Option<f64>,
+    pub mass_estimate: Option<f64>,
+    pub mass_distribution: Option<String>,
     pub landing_speed: Option<f64>,
     pub push_off_handover: Option<bool>,
     pub dt_min_ticks: Option<f64>,

@@ -271,6 +271,15 @@ impl Scenario {
                     .into(),
             ));
         }
+        if controller.mass_estimate > 0.0 && !sensor.foot_force {
+            return Err(check.invalid(
+                "mass_estimate",
+                controller.mass_estimate.to_string(),
+                "needs the feet's measured normal forces ([sensor] foot_force = true): the \
+                 estimate reads the robot's mass from the vertical force its feet carry"
+                    .into(),
+            ));
+        }
         let pushes = check.pushes(&raw.push, duration)?;
         if raw.phase.is_empty() {
             return Err(check.invalid(

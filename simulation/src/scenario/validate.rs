@@ -4,8 +4,8 @@
 use std::path::Path;
 
 use controller::{
-    BipedModel, CaptureStep, ConstraintConfig, ControllerConfig, DOF, Projection, TaskChange,
-    TaskParameters, TrunkRule, Weighting, models, standing_pose,
+    BipedModel, CaptureStep, ConstraintConfig, ControllerConfig, DOF, MassDistribution, Projection,
+    TaskChange, TaskParameters, TrunkRule, Weighting, models, standing_pose,
 };
 
 use super::file::{
@@ -191,6 +191,14 @@ impl Check<'_> {
                 "must be a time constant in s between 0 (off: the paper's inverse dynamics on the \
                  model alone) and 10",
             )?,
+            mass_estimate: self.number(
+                "mass_estimate",
+                raw.mass_estimate.unwrap_or(defaults.mass_estimate),
+                0.0,
+                60.0,
+                "must be a time constant in s between 0 (off: the model's masses) and 60",
+            )?,
+            mass_distribution: self.mass_distribution(raw.mass_distribution.as_deref())?,
             landing_speed: self.number(
                 "landing_speed",
                 raw.landing_speed.unwrap_or(defaults.landing_speed),
@@ -244,6 +252,21 @@ impl Check<'_> {
             ));
         }
         Ok(config)
+    }
+
+    /// `mass_distribution`: where the mass estimate puts the mass it finds beyond the model's.
+    fn mass_distribution(&self, name: Option<&str>) -> Result<MassDistribution, ScenarioError> {
+        match name {
+            None | Some("uniform") => Ok(MassDistribution::Uniform),
+            Some("trunk") => Ok(MassDistribution::Trunk),
+            Some(name) => Err(self.invalid(
+                "mass_distribution",
+                format!("{name:?}"),
+                "must be \"uniform\" (every body by one factor) or \"trunk\" (a payload at the \
+                 trunk's centre of mass)"
+                    .into(),
+            )),
+        }
     }
 
     fn projection(&self, name: Option<&str>) -> Result<Projection, ScenarioError> {

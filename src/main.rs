@@ -52,7 +52,7 @@ enum Command {
     Eval(eval::EvalArgs),
     /// Simulate a grid on all cores — step size × speed (one walking phase from the base
     /// scenario's standing start, then a stop), or any two of step, speed, rate, push,
-    /// trunk_mass, task_ramp, angle_noise, rate_noise, delay (--x, --y), or random standing
+    /// trunk_mass, mass, task_ramp, angle_noise, rate_noise, delay (--x, --y), or random standing
     /// starts (--starts) — and write
     /// sweep.csv and the stability map (stability_map.svg, .png).
     Sweep(sweep::SweepArgs),

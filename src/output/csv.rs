@@ -75,7 +75,7 @@ pub fn header(tracking: bool) -> String {
             .map(|c| c.to_string()),
     );
     h.extend(
-        ["zmp_requested", "deviation", "capture_step"]
+        ["zmp_requested", "deviation", "capture_step", "mass_scale"]
             .into_iter()
             .map(String::from),
     );
@@ -166,7 +166,7 @@ fn row(out: &mut impl Write, r: &Record) -> std::io::Result<()> {
     {
         write!(out, ",{v:.9}")?;
     }
-    write!(out, ",{}", r.capture_step as u8)?;
+    write!(out, ",{},{:.9}", r.capture_step as u8, r.mass_scale)?;
     if let Some(reference) = &r.reference {
         for v in reference.position.iter().chain(&reference.velocity) {
             write!(out, ",{v:.9}")?;

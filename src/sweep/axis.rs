@@ -17,6 +17,8 @@ pub enum Axis {
     Push,
     /// The plant's trunk mass (and inertia) factor against the model file.
     TrunkMass,
+    /// The plant's factor on every body's mass (and inertia) against the model file.
+    Mass,
     /// The task ramp, m/s per step.
     TaskRamp,
     /// The sensors' angle noise (`[sensor] angle_noise`), rad.
@@ -28,12 +30,13 @@ pub enum Axis {
 }
 
 /// Every axis, in the order of [`Axis::name`]s listed in messages.
-pub const AXES: [Axis; 9] = [
+pub const AXES: [Axis; 10] = [
     Axis::Step,
     Axis::Speed,
     Axis::Rate,
     Axis::Push,
     Axis::TrunkMass,
+    Axis::Mass,
     Axis::TaskRamp,
     Axis::AngleNoise,
     Axis::RateNoise,
@@ -49,6 +52,7 @@ impl Axis {
             Axis::Rate => "rate",
             Axis::Push => "push",
             Axis::TrunkMass => "trunk_mass",
+            Axis::Mass => "mass",
             Axis::TaskRamp => "task_ramp",
             Axis::AngleNoise => "angle_noise",
             Axis::RateNoise => "rate_noise",
@@ -64,6 +68,7 @@ impl Axis {
             Axis::Rate => "rate_hz",
             Axis::Push => "push_ns",
             Axis::TrunkMass => "trunk_mass_factor",
+            Axis::Mass => "mass_factor",
             Axis::TaskRamp => "task_ramp_mps",
             Axis::AngleNoise => "angle_noise_rad",
             Axis::RateNoise => "rate_noise_radps",
@@ -79,6 +84,7 @@ impl Axis {
             Axis::Rate => "controller rate (Hz)",
             Axis::Push => "push at the trunk, 0.1 s (N s, + forwards)",
             Axis::TrunkMass => "plant's trunk mass / model's",
+            Axis::Mass => "plant's masses / model's (every body)",
             Axis::TaskRamp => "task ramp (m/s per step)",
             Axis::AngleNoise => "sensors' angle noise σ (rad)",
             Axis::RateNoise => "sensors' rate noise σ (rad/s)",
@@ -132,12 +138,19 @@ impl Axis {
                 ]);
                 doc.insert("push".into(), toml::Value::Array(vec![push]));
             }
-            Axis::TrunkMass => {
+            Axis::TrunkMass | Axis::Mass => {
                 let error = doc
                     .entry("plant_error")
                     .or_insert_with(|| toml::Value::Table(toml::Table::new()));
                 if let Some(t) = error.as_table_mut() {
-                    t.insert("trunk_mass".into(), value.into());
+                    let bodies: &[&str] = if self == Axis::TrunkMass {
+                        &["trunk"]
+                    } else {
+                        &["foot", "shank", "thigh", "trunk"]
+                    };
+                    for body in bodies {
+                        t.insert(format!("{body}_mass"), value.into());
+                    }
                 }
             }
             Axis::TaskRamp => {

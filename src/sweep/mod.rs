@@ -51,7 +51,7 @@ pub struct SweepArgs {
     speed: String,
     /// The map's x axis instead of the speeds: NAME=LO:HI:STEP with NAME one of step, speed,
     /// rate (Hz), push (N s at the trunk for 0.1 s from --push-at, + forwards), trunk_mass
-    /// (the plant's factor), task_ramp (m/s per step), the sensors' angle_noise (rad),
+    /// (the plant's factor), mass (the plant's factor on every body), task_ramp (m/s per step), the sensors' angle_noise (rad),
     /// rate_noise (rad/s) and delay (s, whole ticks). Without step or speed on an axis the
     /// runs are the base scenario's experiment.
     #[arg(long)]

@@ -389,6 +389,7 @@ impl<'s> ContactSimulation<'s> {
             phase: self.phase,
             planned_speed: self.controller.plan().task.speed,
             capture_step: self.controller.plan().capture.is_some(),
+            mass_scale: self.controller.mass_scale(),
             stance: self.stance,
             stance_x: s.x[0],
             stance_since: self.run.touch_downs.last().map_or(0.0, |d| d.t),

@@ -426,6 +426,7 @@ impl<'s> Simulation<'s> {
             phase: self.phase,
             planned_speed: self.controller.plan().task.speed,
             capture_step: self.controller.plan().capture.is_some(),
+            mass_scale: self.controller.mass_scale(),
             stance: self.stance,
             stance_x: self.stance_x,
             stance_since: self.run.touch_downs.last().map_or(0.0, |d| d.t),

@@ -18,6 +18,9 @@ pub struct Record {
     /// Whether this step is a capture step ([`controller::CaptureStep`]): its foot aimed at
     /// the measured capture point, not the paper's rule.
     pub capture_step: bool,
+    /// The robot's masses over the model's as the controller's mass estimate reads them
+    /// ([`controller::Controller::mass_scale`]; 1 when it is off).
+    pub mass_scale: f64,
     /// Which foot stands: 0 the foot that stood first, 1 the other.
     pub stance: u8,
     /// Absolute floor x of the stance ankle, m.

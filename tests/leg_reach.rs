@@ -6,10 +6,15 @@ use simulation::{Outcome, Record, Scenario};
 mod common;
 use common::run;
 
-/// paper.toml with `leg_reach` and the plant's trunk mass factor set.
+/// paper.toml with `leg_reach` and the plant's trunk mass factor set, the mass estimate off
+/// (it takes up much of a trunk's error).
 fn experiment(reach: f64, trunk: f64) -> Scenario {
     common::paper_with(
-        &[("leg_reach", reach), ("trunk_mass", trunk)],
+        &[
+            ("leg_reach", reach),
+            ("trunk_mass", trunk),
+            ("mass_estimate", 0.0),
+        ],
         "leg_reach.toml",
     )
 }

@@ -10,10 +10,15 @@ use simulation::{Ldlt, Outcome, Scenario};
 mod common;
 use common::run;
 
-/// paper.toml with the plant's trunk mass factor and the observer's time constant set.
+/// paper.toml with the plant's trunk mass factor and the observer's time constant set, the
+/// mass estimate off (it takes up much of a trunk's error before the observer sees it).
 fn experiment(trunk: f64, observer: f64) -> Scenario {
     common::paper_with(
-        &[("trunk_mass", trunk), ("model_observer", observer)],
+        &[
+            ("trunk_mass", trunk),
+            ("model_observer", observer),
+            ("mass_estimate", 0.0),
+        ],
         "observer.toml",
     )
 }

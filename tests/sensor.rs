@@ -154,17 +154,20 @@ fn rate_noise_of_20_mrad_per_s_tips_the_walk_over_unless_the_rates_are_filtered(
 /// measurement as it arrives (`delay_prediction = 0`), and with the controller's delay
 /// predictor (the default: over the sensor's delay) completes at 0.8 m/s ±5 % — also where the
 /// plant is not the controller's model, a trunk 20 % lighter or heavier than the model file,
-/// where the commanded accelerations the prediction uses are not the robot's; and with 20 ms
-/// on the nominal robot.
+/// where the commanded accelerations the prediction uses are not the robot's (the mass
+/// estimate off, which would take up most of that error); and with 20 ms on the nominal robot.
 #[test]
 fn a_sensor_delay_of_5_ms_tips_the_walk_over_unless_the_state_is_predicted() {
     let (text, path) = paper();
     for (trunk, delay) in [(1.0, 0.005), (0.8, 0.005), (1.2, 0.005), (1.0, 0.02)] {
-        let text = text.replacen(
-            "\ntrunk_mass = 1.0 ",
-            &format!("\ntrunk_mass = {trunk} "),
-            1,
-        );
+        let text = text
+            .replacen(
+                "\ntrunk_mass = 1.0 ",
+                &format!("\ntrunk_mass = {trunk} "),
+                1,
+            )
+            .replacen("\nmass_estimate = 0.5 ", "\nmass_estimate = 0.0 ", 1);
+        assert!(text.contains("\nmass_estimate = 0.0 "));
         assert!(text.contains(&format!("\ntrunk_mass = {trunk} ")));
         let off = (delay == 0.005).then_some("delay_prediction = 0.0");
         let what = format!("trunk ×{trunk}, {delay} s");

@@ -23,6 +23,7 @@ fn short_fast_stop(horizon: f64, sensed: bool) -> (Outcome, Vec<Record>) {
         text
     } else {
         text.replacen("model_observer = 0.2 ", "model_observer = 0.0 ", 1)
+            .replacen("mass_estimate = 0.5 ", "mass_estimate = 0.0 ", 1)
             .replacen("foot_force = true ", "foot_force = false ", 1)
     };
     let s = Scenario::from_toml(&text, Path::new("short_fast_stop.toml")).unwrap();

@@ -180,6 +180,15 @@ fn estimate_holds(rec: &[Record], s: &Scenario, (mean, worst): (f64, f64), what:
     );
 }
 
+/// The run of `s`, the robot ×`factor`, falls.
+fn falls(s: &Scenario, factor: f64) {
+    let (outcome, _) = run(s);
+    assert!(
+        matches!(outcome, Outcome::Fell { .. }),
+        "×{factor}: {outcome:?}"
+    );
+}
+
 /// The paper's experiment on a robot 40 % lighter and 80 % heavier than its model as a whole:
 /// without the estimate it tips over, with it it walks sec. 6's experiment — mean speeds within
 /// 3 % of 0.4 and 0.8 m/s, every tick physical on the plant, at rest at the end — and the
@@ -188,14 +197,9 @@ fn estimate_holds(rec: &[Record], s: &Scenario, (mean, worst): (f64, f64), what:
 fn a_robot_lighter_or_heavier_as_a_whole_walks_the_experiment_with_the_mass_estimate() {
     for factor in [0.6, 1.8] {
         let error = whole(factor);
-        let (outcome, _) = run(&scenario(
-            "scenarios/paper.toml",
-            "mass_estimate = 0.0",
-            &error,
-        ));
-        assert!(
-            matches!(outcome, Outcome::Fell { .. }),
-            "×{factor} without the estimate: {outcome:?}"
+        falls(
+            &scenario("scenarios/paper.toml", "mass_estimate = 0.0", &error),
+            factor,
         );
         let s = scenario("scenarios/paper.toml", "", &error);
         let (mut rec, mut stats) = (Recorded::all(), Statistics::new(&s));
@@ -224,14 +228,9 @@ fn a_robot_lighter_or_heavier_as_a_whole_walks_the_experiment_with_the_mass_esti
 fn on_the_contact_plant_a_robot_lighter_or_heavier_as_a_whole_completes_with_the_estimate() {
     for factor in [0.8, 1.2] {
         let error = whole(factor);
-        let (outcome, _) = run(&scenario(
-            "scenarios/contact.toml",
-            "mass_estimate = 0.0",
-            &error,
-        ));
-        assert!(
-            matches!(outcome, Outcome::Fell { .. }),
-            "×{factor} without the estimate: {outcome:?}"
+        falls(
+            &scenario("scenarios/contact.toml", "mass_estimate = 0.0", &error),
+            factor,
         );
         let s = scenario("scenarios/contact.toml", "mass_estimate = 0.5", &error);
         let (outcome, rec) = run(&s);

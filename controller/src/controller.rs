@@ -99,8 +99,8 @@ pub struct ControllerConfig {
     /// the paper's inverse dynamics on the model alone. Without foot loads only the
     /// generalised force is estimated.
     pub model_observer: f64,
-    /// The mass estimate's time constant τ, s ([`MassEstimate`]: the robot's masses over the
-    /// model's, all bodies by one factor π̂, read from the feet's measured vertical force,
+    /// The mass estimate's time constant τ, s ([`MassEstimate`]: the robot's total mass over the
+    /// model's, π̂, read from the feet's measured vertical force,
     /// [`Controller::set_foot_loads`], against the model's weight and centre-of-mass motion;
     /// M, f and the ground reaction's coefficients corrected by it, less a dead band
     /// ([`MassEstimate::correction`]), in [`Controller::tick`] and [`Controller::track`], before
@@ -328,8 +328,9 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
         self.foot_loads = loads;
     }
 
-    /// The robot's masses over the model's, as the mass estimate reads them
-    /// ([`ControllerConfig::mass_estimate`]; 1 when it is off or before a foot load).
+    /// The robot's total mass over the model's, π̂, as the mass estimate reads it
+    /// ([`ControllerConfig::mass_estimate`]; 1 when it is off, and until its samples carry
+    /// [`crate::MASS_ESTIMATE_SHARE`] of its filter's weight).
     pub fn mass_scale(&self) -> f64 {
         self.mass.get().scale()
     }

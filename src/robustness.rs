@@ -84,12 +84,20 @@ pub struct Robustness {
     pub trunk_mass: Vec<(f64, bool)>,
     /// The widest range of trunk mass factors around 1 in which every one tried walks.
     pub trunk_mass_range: [f64; 2],
+    /// The plant's factors on every body's mass (and inertia) tried against the controller's
+    /// model (`[plant_error]`, all four body kinds), and whether each walked.
+    pub mass: Vec<(f64, bool)>,
+    /// The widest range of those factors around 1 in which every one tried walks.
+    pub mass_range: [f64; 2],
 }
 
 /// The trunk mass factors `biped robustness` tries.
 const TRUNK_MASS: [f64; 14] = [
     0.5, 0.6, 0.7, 0.8, 0.85, 0.9, 0.95, 1.05, 1.1, 1.15, 1.2, 1.3, 1.5, 2.0,
 ];
+
+/// The factors on every body's mass `biped robustness` tries.
+const MASS: [f64; 12] = [0.5, 0.6, 0.7, 0.8, 0.9, 0.95, 1.05, 1.1, 1.2, 1.4, 1.6, 1.8];
 
 /// The base scenario's text with `edit` applied to its TOML table, validated.
 fn derived(
@@ -200,15 +208,22 @@ pub fn run(args: &RobustnessArgs) -> Result<(), CliError> {
         .par_iter()
         .map(|&d| sensed("delay", (d as f64 / base.rate).into()))
         .collect();
-    let trunk_mass: Vec<(f64, bool)> = TRUNK_MASS
-        .par_iter()
-        .map(|&f| {
-            let s = derived(&text, &file, |doc| {
-                set(doc, "plant_error", "trunk_mass", f.into());
-            });
-            (f, s.is_some_and(|s| walks(&s)))
-        })
-        .collect();
+    // each factor of `factors` on the plant's `bodies` (their `[plant_error]` mass keys)
+    let massive = |factors: &[f64], bodies: &[&str]| -> Vec<(f64, bool)> {
+        factors
+            .par_iter()
+            .map(|&f| {
+                let s = derived(&text, &file, |doc| {
+                    for body in bodies {
+                        set(doc, "plant_error", &format!("{body}_mass"), f.into());
+                    }
+                });
+                (f, s.is_some_and(|s| walks(&s)))
+            })
+            .collect()
+    };
+    let trunk_mass = massive(&TRUNK_MASS, &["trunk"]);
+    let mass = massive(&MASS, &["foot", "shank", "thigh", "trunk"]);
     let largest = |key: &str, levels: &[f64]| {
         let runs: Vec<(f64, u64)> = levels
             .iter()
@@ -250,6 +265,8 @@ pub fn run(args: &RobustnessArgs) -> Result<(), CliError> {
         rate_noise: largest("rate_noise", &RATE_NOISES),
         trunk_mass_range: contiguous(&trunk_mass),
         trunk_mass,
+        mass_range: contiguous(&mass),
+        mass,
     };
     let path = args.out.join("robustness.json");
     let json = serde_json::to_string_pretty(&r).expect("serialisable");
@@ -353,6 +370,15 @@ pub(crate) fn random_starts(base: &Scenario, samples: usize, seed: u64) -> Vec<[
         .collect()
 }
 
+/// "0.5 yes, 0.6 no, …" of factors tried.
+fn factors(tried: &[(f64, bool)]) -> String {
+    tried
+        .iter()
+        .map(|(f, ok)| format!("{f} {}", if *ok { "yes" } else { "no" }))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
 fn text_of(r: &Robustness) -> String {
     let n = |v: Option<f64>, unit: &str| v.map_or("none".into(), |v| format!("{v:.1} {unit}"));
     let lowest = r
@@ -367,7 +393,8 @@ fn text_of(r: &Robustness) -> String {
          random standing starts with the CM inside the footprint: {} of {} drawn, {} complete\n\
          largest sensor delay survived: {} ticks; largest noise survived: angles {} rad, \
          rates {} rad/s\n\
-         plant trunk mass × {}: every factor from {} to {} walks\n",
+         plant trunk mass × {}: every factor from {} to {} walks\n\
+         plant mass (every body) × {}: every factor from {} to {} walks\n",
         r.scenario,
         n(r.push_forwards, "N s"),
         n(r.push_backwards, "N s"),
@@ -383,13 +410,12 @@ fn text_of(r: &Robustness) -> String {
         r.delay_ticks.map_or("none".into(), |d| d.to_string()),
         r.angle_noise.map_or("none".into(), |v| format!("{v}")),
         r.rate_noise.map_or("none".into(), |v| format!("{v}")),
-        r.trunk_mass
-            .iter()
-            .map(|(f, ok)| format!("{f} {}", if *ok { "yes" } else { "no" }))
-            .collect::<Vec<_>>()
-            .join(", "),
+        factors(&r.trunk_mass),
         r.trunk_mass_range[0],
         r.trunk_mass_range[1],
+        factors(&r.mass),
+        r.mass_range[0],
+        r.mass_range[1],
     )
 }
 

@@ -625,8 +625,8 @@ fn record_every_decimates_the_trajectory_only() {
 /// `biped robustness` measures the table on the default scenario and writes it as JSON: the
 /// pushes survived both ways (at least 10 N s — measured 14.8 and 33.5), 1000 Hz walks, the
 /// random starts counted (all inside the footprint, some completing), the sensor limits (noise
-/// through the angle and rate filters, delay through the delay predictor); a bad flag is
-/// refused with its name and value.
+/// through the angle and rate filters, delay through the delay predictor), the whole-body mass
+/// factors (through the mass estimate); a bad flag is refused with its name and value.
 #[test]
 fn robustness_measures_the_table() {
     let scratch = Scratch::new("robustness");
@@ -673,6 +673,13 @@ fn robustness_measures_the_table() {
         json["delay_ticks"].as_u64().is_some_and(|d| d >= 10),
         "{}",
         json["delay_ticks"]
+    );
+    // through the mass estimate a robot 40 % lighter to 80 % heavier as a whole walks
+    let range = &json["mass_range"];
+    assert!(
+        range[0].as_f64().is_some_and(|lo| lo <= 0.6)
+            && range[1].as_f64().is_some_and(|hi| hi >= 1.8),
+        "{range}"
     );
     let (ok, _, err) = biped(&[
         "robustness",

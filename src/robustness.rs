@@ -209,7 +209,7 @@ pub fn run(args: &RobustnessArgs) -> Result<(), CliError> {
         .map(|&d| sensed("delay", (d as f64 / base.rate).into()))
         .collect();
     // each factor of `factors` on the plant's `bodies` (their `[plant_error]` mass keys)
-    let massive = |factors: &[f64], bodies: &[&str]| -> Vec<(f64, bool)> {
+    let mass_runs = |factors: &[f64], bodies: &[&str]| -> Vec<(f64, bool)> {
         factors
             .par_iter()
             .map(|&f| {
@@ -222,8 +222,8 @@ pub fn run(args: &RobustnessArgs) -> Result<(), CliError> {
             })
             .collect()
     };
-    let trunk_mass = massive(&TRUNK_MASS, &["trunk"]);
-    let mass = massive(&MASS, &["foot", "shank", "thigh", "trunk"]);
+    let trunk_mass = mass_runs(&TRUNK_MASS, &["trunk"]);
+    let mass = mass_runs(&MASS, &crate::sweep::BODY_KINDS);
     let largest = |key: &str, levels: &[f64]| {
         let runs: Vec<(f64, u64)> = levels
             .iter()

@@ -29,6 +29,10 @@ pub enum Axis {
     Delay,
 }
 
+/// The body kinds of `[plant_error]` (`{kind}_mass`), in file order: what [`Axis::Mass`] and
+/// `biped robustness`'s whole-body factors scale.
+pub const BODY_KINDS: [&str; 4] = ["foot", "shank", "thigh", "trunk"];
+
 /// Every axis, in the order of [`Axis::name`]s listed in messages.
 pub const AXES: [Axis; 10] = [
     Axis::Step,
@@ -146,7 +150,7 @@ impl Axis {
                     let bodies: &[&str] = if self == Axis::TrunkMass {
                         &["trunk"]
                     } else {
-                        &["foot", "shank", "thigh", "trunk"]
+                        &BODY_KINDS
                     };
                     for body in bodies {
                         t.insert(format!("{body}_mass"), value.into());

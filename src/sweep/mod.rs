@@ -6,7 +6,7 @@
 
 mod axis;
 
-pub use axis::{Axis, AxisValues};
+pub use axis::{Axis, AxisValues, BODY_KINDS};
 
 use std::path::{Path, PathBuf};
 

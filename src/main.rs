@@ -52,9 +52,9 @@ enum Command {
     Eval(eval::EvalArgs),
     /// Simulate a grid on all cores — step size × speed (one walking phase from the base
     /// scenario's standing start, then a stop), or any two of step, speed, rate, push,
-    /// trunk_mass, mass, task_ramp, angle_noise, rate_noise, delay (--x, --y), or random standing
-    /// starts (--starts) — and write
-    /// sweep.csv and the stability map (stability_map.svg, .png).
+    /// trunk_mass, mass, task_ramp, angle_noise, rate_noise, delay, floor_step, floor_at (--x,
+    /// --y), or random standing starts (--starts) — and write sweep.csv and the stability map
+    /// (stability_map.svg, .png).
     Sweep(sweep::SweepArgs),
     /// Measure a scenario's robustness: the largest push at the trunk survived forwards and
     /// backwards, the controller rates that walk, the share of random standing starts that

@@ -258,6 +258,53 @@ fn sweep_over_the_sensors_writes_their_map() {
     }
 }
 
+/// The floor on the map's axes (the contact plant): a step of floor_step beyond floor_at, the
+/// base experiment each. On contact.toml a floor 1 cm lower beyond 1.45 m completes (the late
+/// landing) and the level floor walks; the axes are refused on the rigid foot, naming the file.
+#[test]
+fn sweep_over_the_floor_writes_its_map_and_needs_the_contact_plant() {
+    let scratch = Scratch::new("sweep-floor");
+    let dir = scratch.join("out");
+    let contact = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/contact.toml");
+    let (ok, out, err) = biped(&[
+        "sweep",
+        "--scenario",
+        contact,
+        "--x",
+        "floor_step=-0.01:0:0.01",
+        "--y",
+        "floor_at=1.45:1.45:0.1",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(ok, "{err}");
+    assert!(out.contains("2 runs"), "{out}");
+    let csv = std::fs::read_to_string(dir.join("sweep.csv")).unwrap();
+    assert!(csv.starts_with("floor_at_m,floor_step_m,outcome,"), "{csv}");
+    for h in ["-0.01", "0"] {
+        let row = csv
+            .lines()
+            .find(|r| r.starts_with(&format!("1.45,{h},")))
+            .unwrap_or_else(|| panic!("no row {h}: {csv}"));
+        assert!(row.contains(",walks,"), "{row}");
+    }
+    let svg = std::fs::read_to_string(dir.join("stability_map.svg")).unwrap();
+    assert!(svg.contains("floor step"), "the axis label");
+    let (ok, _, err) = biped(&[
+        "sweep",
+        "--x",
+        "floor_step=0:0.01:0.01",
+        "--y",
+        "speed=0.4:0.4:0.1",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(
+        !ok && err.contains("floor_step") && err.contains("rigid-foot"),
+        "{err}"
+    );
+}
+
 /// `biped sweep --starts N --seed S`: the base experiment from random standing starts, one row
 /// each with its four values, the same rows for the same seed, the scatter map written.
 #[test]

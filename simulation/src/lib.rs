@@ -32,6 +32,7 @@ pub use reference::{
 };
 pub use robot::contact::{ContactModel, ForceSlopes, FrictionLaw};
 pub use robot::floating::{CONTACT_POINTS, Contact, FloatingPlant, FloatingState};
+pub use robot::floor::{Floor, FloorError, MAX_FLOOR_POINTS, MAX_FLOOR_SLOPE};
 pub use robot::ldlt::Ldlt;
 pub use robot::perturbed::{BodyFactors, MAX_PERTURBED_MODELS, MassError, PerturbedModel};
 pub use robot::plant::{

@@ -144,7 +144,9 @@ fn row(out: &mut impl Write, r: &Record) -> std::io::Result<()> {
         write!(
             out,
             ",{:.3},{:.3},{:.9}",
-            f.force[p][0], f.force[p][1], f.position[p][1]
+            f.force[p][0],
+            f.force[p][1],
+            f.height(p)
         )?;
     }
     let lowest = f.lowest();

@@ -27,14 +27,27 @@ pub enum Axis {
     RateNoise,
     /// The sensors' delay (`[sensor] delay`), s: a whole number of controller ticks.
     Delay,
+    /// The height of the contact plant's floor beyond a step's edge, m (+: a step up), the
+    /// edge at [`FLOOR_EDGE`] unless [`Axis::FloorAt`] moves it (`[contact] floor`).
+    FloorStep,
+    /// Where that step's edge begins, m from the standing start (floor x).
+    FloorAt,
 }
+
+/// The floor step's edge of [`Axis::FloorStep`] when [`Axis::FloorAt`] is not swept, m: mid-way
+/// between the third and fourth footholds of the bundled contact scenarios' 0.4 m steps.
+pub const FLOOR_EDGE: f64 = 1.45;
+
+/// The floor step's ramp, m: the height is reached over this (or |h| / [`simulation::MAX_FLOOR_SLOPE`],
+/// if longer).
+pub const FLOOR_RAMP: f64 = 0.02;
 
 /// The body kinds of `[plant_error]` (`{kind}_mass`), in file order: what [`Axis::Mass`] and
 /// `biped robustness`'s whole-body factors scale.
 pub const BODY_KINDS: [&str; 4] = ["foot", "shank", "thigh", "trunk"];
 
 /// Every axis, in the order of [`Axis::name`]s listed in messages.
-pub const AXES: [Axis; 10] = [
+pub const AXES: [Axis; 12] = [
     Axis::Step,
     Axis::Speed,
     Axis::Rate,
@@ -45,6 +58,8 @@ pub const AXES: [Axis; 10] = [
     Axis::AngleNoise,
     Axis::RateNoise,
     Axis::Delay,
+    Axis::FloorStep,
+    Axis::FloorAt,
 ];
 
 impl Axis {
@@ -61,6 +76,8 @@ impl Axis {
             Axis::AngleNoise => "angle_noise",
             Axis::RateNoise => "rate_noise",
             Axis::Delay => "delay",
+            Axis::FloorStep => "floor_step",
+            Axis::FloorAt => "floor_at",
         }
     }
 
@@ -77,6 +94,8 @@ impl Axis {
             Axis::AngleNoise => "angle_noise_rad",
             Axis::RateNoise => "rate_noise_radps",
             Axis::Delay => "delay_s",
+            Axis::FloorStep => "floor_step_m",
+            Axis::FloorAt => "floor_at_m",
         }
     }
 
@@ -93,6 +112,8 @@ impl Axis {
             Axis::AngleNoise => "sensors' angle noise σ (rad)",
             Axis::RateNoise => "sensors' rate noise σ (rad/s)",
             Axis::Delay => "sensors' delay (s)",
+            Axis::FloorStep => "floor step beyond the edge (m, + up)",
+            Axis::FloorAt => "floor step's edge (m from the start)",
         }
     }
 
@@ -168,7 +189,42 @@ impl Axis {
                     t.insert(self.name().into(), value.into());
                 }
             }
+            Axis::FloorStep | Axis::FloorAt => {
+                let contact = doc
+                    .entry("contact")
+                    .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+                if let Some(t) = contact.as_table_mut() {
+                    // the other floor axis's value, if it was written first
+                    let (mut at, mut height) =
+                        floor_step(t.get("floor")).unwrap_or((FLOOR_EDGE, 0.0));
+                    if self == Axis::FloorStep {
+                        height = value;
+                    } else {
+                        at = value;
+                    }
+                    let ramp = FLOOR_RAMP.max(height.abs() / simulation::MAX_FLOOR_SLOPE);
+                    let vertex = |x: f64, h: f64| toml::Value::Array(vec![x.into(), h.into()]);
+                    let floor = vec![vertex(at, 0.0), vertex(at + ramp, height)];
+                    t.insert("floor".into(), toml::Value::Array(floor));
+                }
+            }
         }
+    }
+
+    /// Whether the axis needs the contact plant (the rigid-foot plant has no floor profile).
+    pub fn needs_contact(self) -> bool {
+        matches!(self, Axis::FloorStep | Axis::FloorAt)
+    }
+}
+
+/// The edge and height (m) of a floor profile of one step, [[x, 0], [x + ramp, h]], as the
+/// floor axes write it.
+fn floor_step(floor: Option<&toml::Value>) -> Option<(f64, f64)> {
+    let vertices = floor?.as_array()?;
+    let number = |v: &toml::Value, i: usize| v.as_array()?.get(i)?.as_float();
+    match vertices.as_slice() {
+        [a, b] => Some((number(a, 0)?, number(b, 1)?)),
+        _ => None,
     }
 }
 

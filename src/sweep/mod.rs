@@ -51,9 +51,11 @@ pub struct SweepArgs {
     speed: String,
     /// The map's x axis instead of the speeds: NAME=LO:HI:STEP with NAME one of step, speed,
     /// rate (Hz), push (N s at the trunk for 0.1 s from --push-at, + forwards), trunk_mass
-    /// (the plant's factor), mass (the plant's factor on every body), task_ramp (m/s per step), the sensors' angle_noise (rad),
-    /// rate_noise (rad/s) and delay (s, whole ticks). Without step or speed on an axis the
-    /// runs are the base scenario's experiment.
+    /// (the plant's factor), mass (the plant's factor on every body), task_ramp (m/s per step),
+    /// the sensors' angle_noise (rad), rate_noise (rad/s) and delay (s, whole ticks), and on
+    /// the contact plant floor_step (m, + up: the floor beyond an edge, over a 2 cm ramp) and
+    /// floor_at (m: that edge, 1.45 unless swept). Without step or speed on an axis the runs
+    /// are the base scenario's experiment.
     #[arg(long)]
     x: Option<String>,
     /// The map's y axis instead of the step sizes (as --x).
@@ -353,7 +355,22 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
         .iter()
         .flat_map(|&b| x.values.iter().map(move |&a| (a, b)))
         .collect();
-    let base_speed = Scenario::from_toml(&text, &file)?.phases[0].task.speed;
+    let base = Scenario::from_toml(&text, &file)?;
+    let base_speed = base.phases[0].task.speed;
+    let rigid = !matches!(base.plant_type, simulation::PlantType::Contact(_));
+    if let Some(a) = [x.axis, y.axis]
+        .into_iter()
+        .find(|a| a.needs_contact() && rigid)
+    {
+        return Err(CliError::Flag {
+            flag: "--x/--y",
+            value: a.name().into(),
+            reason: format!(
+                "the floor's profile is the contact plant's; {} has plant_type = \"rigid-foot\"",
+                file.display()
+            ),
+        });
+    }
     let bar = crate::walk::progress_bar_of(grid.len() as u64);
     let timing = (args.walk, args.stop, args.push_at);
     let runs: Vec<SweepRun> = grid

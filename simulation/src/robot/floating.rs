@@ -14,6 +14,7 @@
 use controller::{BipedModel, DOF, FLOATING_DOF, Trig, sin_cos, sin_cos_n};
 
 use super::contact::ContactModel;
+use super::floor::{Floor, LEVEL};
 use super::ldlt::Ldlt;
 
 const N: usize = FLOATING_DOF;
@@ -43,9 +44,16 @@ pub struct Contact {
     pub velocity: [[f64; 2]; CONTACT_POINTS],
     /// Per point: the floor's force [F_x, F_y] on the foot, N.
     pub force: [[f64; 2]; CONTACT_POINTS],
+    /// Per point: the floor's height h(x) under it, m ([`Floor`]; 0 on the level floor).
+    pub floor: [f64; CONTACT_POINTS],
 }
 
 impl Contact {
+    /// Per point: its height above the floor under it, m (negative: sunk into it).
+    pub fn height(&self, p: usize) -> f64 {
+        self.position[p][1] - self.floor[p]
+    }
+
     /// The total force of the floor on the root foot and on the other foot, [F_x, F_y], N.
     pub fn foot_forces(&self) -> [[f64; 2]; 2] {
         let sum = |a: usize| {
@@ -144,6 +152,8 @@ fn trig_of(x: &[f64; N]) -> (Trig, [f64; 2]) {
 pub struct FloatingPlant<'m> {
     model: &'m dyn BipedModel,
     contact: ContactModel,
+    /// The floor's profile.
+    floor: &'m Floor,
     /// A generalized external force held constant, on x_O, y_O, θ0..θ6 (N, N m).
     external: [f64; N],
 }
@@ -154,8 +164,19 @@ impl<'m> FloatingPlant<'m> {
         FloatingPlant {
             model,
             contact,
+            floor: &LEVEL,
             external: [0.0; N],
         }
+    }
+
+    /// The same plant on the floor profile `floor` (level at 0 by default).
+    pub fn on_floor(self, floor: &'m Floor) -> FloatingPlant<'m> {
+        FloatingPlant { floor, ..self }
+    }
+
+    /// The floor's profile.
+    pub fn floor(&self) -> &'m Floor {
+        self.floor
     }
 
     /// The same plant with a constant external force `force` ([F_x, F_y], N, floor frame) at
@@ -194,7 +215,7 @@ impl<'m> FloatingPlant<'m> {
     ) -> (Contact, [Option<f64>; CONTACT_POINTS]) {
         let (trig, foot) = trig_of(&s.x);
         let points = self.model.floating_contact_points(&trig, &foot);
-        contact_at(&self.contact, s, &points)
+        contact_at(&self.contact, self.floor, s, &points)
     }
 
     /// u̇ at `s` for joint torques `torques` (q1..q6, N m) and the contact there; `None` if M
@@ -223,7 +244,7 @@ impl<'m> FloatingPlant<'m> {
             *f += e;
         }
         let points = self.model.floating_contact_points(&trig, &foot);
-        let (contact, anchor) = contact_at(&self.contact, s, &points);
+        let (contact, anchor) = contact_at(&self.contact, self.floor, s, &points);
         for p in 0..CONTACT_POINTS {
             for axis in 0..2 {
                 let j = point_row(&points, p, axis);
@@ -306,7 +327,7 @@ impl FloatingPlant<'_> {
             // the normal force is the contact's (contact_at computed it with this law)
             let slopes = self.contact.slopes_under(
                 contact.force[p][1],
-                contact.position[p][1],
+                contact.height(p),
                 contact.velocity[p],
                 stretch,
             );
@@ -368,6 +389,7 @@ fn stretch(c: &Contact, anchor: &[Option<f64>; CONTACT_POINTS], p: usize) -> f64
 /// the stick points `s`'s became there.
 fn contact_at(
     law: &ContactModel,
+    floor: &Floor,
     s: &FloatingState,
     points: &[[[f64; 8]; 2]; 4],
 ) -> (Contact, [Option<f64>; CONTACT_POINTS]) {
@@ -379,7 +401,8 @@ fn contact_at(
             c.position[p][axis] = s.x[axis] + d[0];
             c.velocity[p][axis] = s.u[axis] + (0..7).map(|j| d[1 + j] * s.u[2 + j]).sum::<f64>();
         }
-        let normal = law.normal(c.position[p][1], c.velocity[p][1]);
+        c.floor[p] = floor.height(c.position[p][0]);
+        let normal = law.normal(c.height(p), c.velocity[p][1]);
         anchor[p] = law.stick_point(c.position[p][0], normal, s.anchor[p]);
         let tangential = law.tangential(normal, c.velocity[p][0], stretch(&c, &anchor, p));
         c.force[p] = [tangential, normal];

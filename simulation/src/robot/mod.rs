@@ -3,6 +3,7 @@
 
 pub(crate) mod contact;
 pub(crate) mod floating;
+pub(crate) mod floor;
 pub(crate) mod ldlt;
 pub(crate) mod perturbed;
 pub(crate) mod plant;

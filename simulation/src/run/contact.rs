@@ -24,9 +24,9 @@ use crate::scenario::{ContactPlant, Scenario};
 const IMPACT_WINDOW: f64 = 0.1;
 
 /// Simulates `scenario` on the contact plant `settings`, streaming one [`Record`] per tick.
-pub(super) fn simulate_contact(
-    scenario: &Scenario,
-    settings: &ContactPlant,
+pub(super) fn simulate_contact<'s>(
+    scenario: &'s Scenario,
+    settings: &'s ContactPlant,
     observer: &mut impl Observer,
 ) -> Run {
     super::drive(
@@ -66,7 +66,12 @@ pub fn measured(s: &FloatingState) -> ([f64; DOF], [f64; DOF]) {
 pub fn initial_state(scenario: &Scenario, settings: &ContactPlant) -> FloatingState {
     let p = scenario.plant.parameters();
     let depth = settings.law.static_depth(0.25 * p.total_mass * p.gravity);
-    FloatingState::from_joints(&scenario.initial, &scenario.initial_rates, [0.0, -depth])
+    let floor = settings.floor.height(0.0);
+    FloatingState::from_joints(
+        &scenario.initial,
+        &scenario.initial_rates,
+        [0.0, floor - depth],
+    )
 }
 
 /// The contact from one tick to the next, every integrator step: what the fall checks and
@@ -110,7 +115,7 @@ impl Window {
 struct ContactSimulation<'s> {
     scenario: &'s Scenario,
     settings: ContactPlant,
-    plant: FloatingPlant<'static>,
+    plant: FloatingPlant<'s>,
     controller: Controller<'static, dyn BipedModel>,
     state: FloatingState,
     stance: u8,
@@ -132,8 +137,8 @@ struct ContactSimulation<'s> {
 }
 
 impl<'s> ContactSimulation<'s> {
-    fn new(scenario: &'s Scenario, settings: &ContactPlant) -> ContactSimulation<'s> {
-        let plant = FloatingPlant::new(scenario.plant, settings.law);
+    fn new(scenario: &'s Scenario, settings: &'s ContactPlant) -> ContactSimulation<'s> {
+        let plant = FloatingPlant::new(scenario.plant, settings.law).on_floor(&settings.floor);
         let state = initial_state(scenario, settings);
         let c = plant.contact(&state);
         ContactSimulation {
@@ -327,7 +332,7 @@ impl<'s> ContactSimulation<'s> {
         self.run.touch_downs.push(TouchDownEvent {
             t,
             step: self.controller.plan().index,
-            sole_height: c.position[2][1].min(c.position[3][1]),
+            sole_height: c.height(2).min(c.height(3)),
             touch_down: TouchDown {
                 state: JointState { q, w },
                 ankle: [s.x[0] - old.x[0], s.x[1] - old.x[1]],
@@ -366,6 +371,7 @@ impl<'s> ContactSimulation<'s> {
         FeetRecord {
             force: c.force,
             position: c.position,
+            floor: c.floor,
             ankle_height: self.state.x[1],
             foot_angle: self.state.x[2],
             slip,
@@ -475,7 +481,8 @@ impl<'s> ContactSimulation<'s> {
         }
         let points = self.scenario.plant.body_points(trig);
         for (body, point) in BodyPoint::ALL.into_iter().zip([0, 1, 2, 3]) {
-            let height = points[point][1] + self.state.x[1];
+            let [x, y] = points[point];
+            let height = y + self.state.x[1] - self.plant.floor().height(x + self.state.x[0]);
             if !(height > 0.0) {
                 return Err(Fall::BodyOnFloor { body, height });
             }

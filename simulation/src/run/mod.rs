@@ -617,6 +617,7 @@ fn rigid_feet(
             [ankle + points[5][0], points[5][1]],
             [ankle + points[6][0], points[6][1]],
         ],
+        floor: [0.0; 4],
         ankle_height: 0.0,
         foot_angle: 0.0,
         slip: 0.0,

@@ -128,10 +128,13 @@ pub(crate) fn task_sample(
 pub struct FeetRecord {
     /// Per point: the floor's force [F_x (tangential), F_y (normal)] on the foot, N.
     pub force: [[f64; 2]; 4],
-    /// Per point: position [x, y] in the floor frame, m (y < 0: pressed into the compliant
-    /// floor).
+    /// Per point: position [x, y] in the floor frame, m (y below the floor's height: pressed
+    /// into the compliant floor).
     pub position: [[f64; 2]; 4],
-    /// The stance ankle's height above the floor, m (0 on the rigid-foot plant; the
+    /// Per point: the floor's height under it, m (floor frame; 0 on a level floor,
+    /// [`crate::Floor`]).
+    pub floor: [f64; 4],
+    /// The stance ankle's y in the floor frame, m (0 on the rigid-foot plant; the
     /// fixed-stance positions of [`Record`] are relative to the stance ankle).
     pub ankle_height: f64,
     /// The stance foot's angle to the floor θ0, rad (counter-clockwise: toes up; 0 on the
@@ -144,11 +147,16 @@ pub struct FeetRecord {
 }
 
 impl FeetRecord {
+    /// Point `p`'s height above the floor under it, m (negative: pressed into it).
+    pub fn height(&self, p: usize) -> f64 {
+        self.position[p][1] - self.floor[p]
+    }
+
     /// The lowest point of the stance and of the swing foot above the floor, m.
     pub fn lowest(&self) -> [f64; 2] {
         [
-            self.position[0][1].min(self.position[1][1]),
-            self.position[2][1].min(self.position[3][1]),
+            self.height(0).min(self.height(1)),
+            self.height(2).min(self.height(3)),
         ]
     }
 }

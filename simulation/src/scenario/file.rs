@@ -25,6 +25,8 @@ pub(crate) struct ScenarioFile {
     pub mass_estimate: Option<f64>,
     pub mass_distribution: Option<String>,
     pub landing_speed: Option<f64>,
+    pub reach_speed: Option<f64>,
+    pub reach_depth: Option<f64>,
     pub push_off_handover: Option<bool>,
     pub dt_min_ticks: Option<f64>,
     pub capture_step: Option<toml::Value>,
@@ -100,6 +102,7 @@ pub(crate) struct ContactFile {
     pub tip_angle: Option<f64>,
     pub slip: Option<f64>,
     pub flight: Option<f64>,
+    pub floor: Option<Vec<[f64; 2]>>,
 }
 
 /// The constraint block's settings (`projection = "constrained"`).

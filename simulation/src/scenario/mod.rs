@@ -10,6 +10,7 @@ use controller::{BipedModel, ControllerConfig, DOF, TaskParameters};
 
 use crate::error::ScenarioError;
 use crate::robot::contact::ContactModel;
+use crate::robot::floor::Floor;
 use file::ScenarioFile;
 use validate::Check;
 pub use validate::MAX_INTEGRATOR_STEPS;
@@ -101,6 +102,9 @@ pub const AIRBORNE_WAIT: f64 = 0.1;
 
 /// The simulated robot's body–floor interface.
 #[derive(Debug, Clone, Copy, PartialEq)]
+// one per scenario, copied with it: the floor profile's fixed capacity (no allocation in a
+// run) outweighs the rigid foot's nothing
+#[allow(clippy::large_enum_variant)]
 pub enum PlantType {
     /// The paper's assumption: the stance foot welded flat to the floor (the fixed-stance
     /// model, [`crate::rkn_step`]), the legs exchanged by an impact map at touch-down.
@@ -127,6 +131,8 @@ pub struct ContactPlant {
     /// No point of either foot on the floor for longer than this is a fall (the robot
     /// jumped), s.
     pub flight: f64,
+    /// The floor's profile (level at 0 by default; `contact.floor`).
+    pub floor: Floor,
 }
 
 impl ContactPlant {

@@ -15,6 +15,7 @@ use super::file::{
 use super::{ContactPlant, PlantType, TouchDownRule};
 use crate::error::ScenarioError;
 use crate::robot::contact::{ContactModel, FrictionLaw};
+use crate::robot::floor::{Floor, FloorError};
 use crate::robot::perturbed::{BodyFactors, MAX_PERTURBED_MODELS, MassError, PerturbedModel};
 use crate::run::{ANGLE_FILTER, MAX_DELAY, Push, PushPoint, RATE_FILTER, SensorSettings};
 
@@ -206,6 +207,21 @@ impl Check<'_> {
                 0.5,
                 "must be a speed in m/s between 0 (the paper's rule: the swing ankle at rest at \
                  the step's end) and 0.5",
+            )?,
+            reach_speed: self.number(
+                "reach_speed",
+                raw.reach_speed.unwrap_or(defaults.reach_speed),
+                0.0,
+                0.5,
+                "must be a speed in m/s between 0 (off: the paper's end state held past a step's \
+                 planned end) and 0.5",
+            )?,
+            reach_depth: self.number(
+                "reach_depth",
+                raw.reach_depth.unwrap_or(defaults.reach_depth),
+                0.0,
+                0.2,
+                "must be a depth in m below the stance sole between 0 and 0.2",
             )?,
             push_off_handover: raw.push_off_handover.unwrap_or(defaults.push_off_handover),
             leg_reach: match raw.leg_reach {
@@ -644,6 +660,24 @@ impl Check<'_> {
                 10.0,
                 "must be a time in s between 0 and 10",
             )?,
+            floor: self.floor(c.floor.as_deref().unwrap_or(&[]))?,
+        })
+    }
+
+    /// `contact.floor`: the floor profile's vertices [[x, h], …] (m), at most
+    /// [`crate::MAX_FLOOR_POINTS`], x increasing, |h| ≤ 1 m, ramps no steeper than
+    /// [`crate::MAX_FLOOR_SLOPE`].
+    fn floor(&self, vertices: &[[f64; 2]]) -> Result<Floor, ScenarioError> {
+        Floor::new(vertices).map_err(|e| {
+            let value = match e {
+                FloorError::TooMany { count } => format!("{count} vertices"),
+                _ => format!("{vertices:?}"),
+            };
+            self.invalid(
+                "contact.floor",
+                value,
+                format!("must be a floor profile [[x, h], …] in m: {e}"),
+            )
         })
     }
 

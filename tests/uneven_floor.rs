@@ -159,3 +159,57 @@ fn a_bad_floor_profile_is_refused_with_its_field() {
     }
     assert!(Floor::new(&[[0.0, 0.0]; 33]).is_err());
 }
+
+/// One tick past a step's planned end with the foot not landed, the swing ankle level with the
+/// stance sole and at rest. With the late landing the swing ankle is asked down and the
+/// constraint block lets it go (the floor-clearance rows keep the sole above the lowered
+/// floor): ÿ_a of the block's ω̇*, from the model's J, is far below 0; without the rule the
+/// end state is held (ÿ_a ≈ 0). Either way the tick reports the bodies' own task
+/// state, not the one relative to the lowered floor the block was given. (Regression: the
+/// block given the actual height holds the sole at the model's floor, ÿ_a ≥ 0.)
+#[test]
+fn a_late_tick_asks_the_swing_foot_down_and_reports_the_actual_task_state() {
+    use controller::models::paper::Paper;
+    use controller::{
+        BipedModel, Controller, ControllerConfig, DOF, Projection, TaskParameters, Trig,
+        standing_pose,
+    };
+    let task = TaskParameters {
+        step_size: 0.4,
+        speed: 0.4,
+        pelvis_height: 0.9,
+        swing_height: 0.02,
+    };
+    let controller = |reach_speed| {
+        let config = ControllerConfig {
+            projection: Projection::Constrained,
+            reach_speed,
+            ..ControllerConfig::default()
+        };
+        Controller::new(&Paper, config, task, 0.0)
+    };
+    let (on, off) = (controller(0.25), controller(0.0));
+    let q = standing_pose(&Paper, [0.2, 0.88], 0.05, 0.4).expect("reachable");
+    let w = [0.0; DOF];
+    let t = on.plan().end + 0.04;
+    let (late, held) = (on.tick(t, &q, &w), off.tick(t, &q, &w));
+    let j = Paper.task_jacobian(&Trig::new(&q));
+    let ankle = |dw: &[f64; DOF]| (0..DOF).map(|k| j[4][k] * dw[k]).sum::<f64>();
+    // the law after the target 0.25 m/s × 0.04 s = 1 cm down, moving down at 0.25 m/s
+    assert!(
+        late.task_acceleration[4] < -100.0,
+        "{}",
+        late.task_acceleration[4]
+    );
+    // ω̇* goes down too (the ZMP's rows take part of so steep a command at rest; the sole's
+    // rows at the model's floor would allow ÿ_a ≥ 0 only)
+    let achieved = ankle(&late.zmp.dw);
+    assert!(achieved < -100.0, "ÿ_a of ω̇* {achieved}");
+    assert!(ankle(&held.zmp.dw).abs() < 1.0, "{}", ankle(&held.zmp.dw));
+    assert_eq!(format!("{:?}", late.task), format!("{:?}", held.task));
+    assert!(
+        late.task.position[4].abs() < 1e-12,
+        "{}",
+        late.task.position[4]
+    );
+}

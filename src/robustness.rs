@@ -1,8 +1,9 @@
 //! `biped robustness`: the robustness table of a scenario, measured — the largest push at the
 //! trunk survived forwards and backwards (bisection to 0.1 N s), the lowest controller rate
 //! that walks, the share of random standing starts (CM inside the footprint) that complete the
-//! experiment, and the largest sensor delay, angle noise and rate noise survived. Every run is the
-//! scenario file with one field changed, validated as any scenario; the numbers go to
+//! experiment, the largest sensor delay, angle noise and rate noise survived, the plant's mass
+//! factors that walk, and on the contact plant the floor steps down and up that walk. Every run
+//! is the scenario file with one field changed, validated as any scenario; the numbers go to
 //! robustness.json.
 
 use std::path::PathBuf;
@@ -10,7 +11,7 @@ use std::path::PathBuf;
 use clap::Args;
 use rayon::prelude::*;
 use serde::Serialize;
-use simulation::{Outcome, Scenario, simulate};
+use simulation::{Outcome, PlantType, Scenario, simulate};
 
 use crate::error::CliError;
 
@@ -89,7 +90,22 @@ pub struct Robustness {
     pub mass: Vec<(f64, bool)>,
     /// The widest range of those factors around 1 in which every one tried walks.
     pub mass_range: [f64; 2],
+    /// The floor steps tried (m, + up: the floor beyond an edge, `biped sweep`'s floor_step)
+    /// and whether each walked at every edge of [`FLOOR_EDGES`]; `None` on the rigid foot,
+    /// whose floor is the model's.
+    pub floor_step: Option<Vec<(f64, bool)>>,
+    /// The widest [down, up] range around the level floor in which every step tried walks.
+    pub floor_step_range: Option<[f64; 2]>,
 }
+
+/// The floor steps `biped robustness` tries on the contact plant, m (+: up).
+pub const FLOOR_STEPS: [f64; 9] = [
+    -0.03, -0.02, -0.015, -0.01, -0.005, 0.005, 0.01, 0.015, 0.02,
+];
+
+/// Where those steps' edges are tried, m from the standing start: between two footholds of the
+/// bundled contact scenarios' 0.4 m steps and of their 0.8 m steps.
+pub const FLOOR_EDGES: [f64; 2] = [1.45, 3.25];
 
 /// The trunk mass factors `biped robustness` tries.
 const TRUNK_MASS: [f64; 14] = [
@@ -224,6 +240,26 @@ pub fn run(args: &RobustnessArgs) -> Result<(), CliError> {
     };
     let trunk_mass = mass_runs(&TRUNK_MASS, &["trunk"]);
     let mass = mass_runs(&MASS, &crate::sweep::BODY_KINDS);
+    let floor_step = matches!(base.plant_type, PlantType::Contact(_)).then(|| {
+        let runs: Vec<(f64, f64)> = FLOOR_STEPS
+            .iter()
+            .flat_map(|&h| FLOOR_EDGES.iter().map(move |&x| (h, x)))
+            .collect();
+        let ok: Vec<bool> = runs
+            .par_iter()
+            .map(|&(h, x)| {
+                derived(&text, &file, |doc| {
+                    crate::sweep::Axis::FloorAt.apply(doc, x, args.push_at);
+                    crate::sweep::Axis::FloorStep.apply(doc, h, args.push_at);
+                })
+                .is_some_and(|s| walks(&s))
+            })
+            .collect();
+        let steps = FLOOR_STEPS.iter().zip(ok.chunks(FLOOR_EDGES.len()));
+        steps
+            .map(|(&h, at)| (h, at.iter().all(|&w| w)))
+            .collect::<Vec<_>>()
+    });
     let largest = |key: &str, levels: &[f64]| {
         let runs: Vec<(f64, u64)> = levels
             .iter()
@@ -263,10 +299,12 @@ pub fn run(args: &RobustnessArgs) -> Result<(), CliError> {
         delay_ticks: survived(&DELAYS, &delays, 1),
         angle_noise: largest("angle_noise", &ANGLE_NOISES),
         rate_noise: largest("rate_noise", &RATE_NOISES),
-        trunk_mass_range: contiguous(&trunk_mass),
+        trunk_mass_range: contiguous(&trunk_mass, 1.0),
         trunk_mass,
-        mass_range: contiguous(&mass),
+        mass_range: contiguous(&mass, 1.0),
         mass,
+        floor_step_range: floor_step.as_deref().map(|tried| contiguous(tried, 0.0)),
+        floor_step,
     };
     let path = args.out.join("robustness.json");
     let json = serde_json::to_string_pretty(&r).expect("serialisable");
@@ -290,18 +328,18 @@ fn survived<T: Copy>(levels: &[T], walked: &[bool], runs: usize) -> Option<T> {
         .map(|(n, _)| *n)
 }
 
-/// The widest [lo, hi] around 1 such that every factor of `tried` inside it walked (1 itself
-/// is the scenario, taken to walk).
-fn contiguous(tried: &[(f64, bool)]) -> [f64; 2] {
-    let mut lo = 1.0;
-    for &(f, ok) in tried.iter().filter(|(f, _)| *f < 1.0).rev() {
+/// The widest [lo, hi] around `centre` (the scenario itself, taken to walk: a factor of 1, a
+/// level floor) such that every value of `tried` (increasing) inside it walked.
+fn contiguous(tried: &[(f64, bool)], centre: f64) -> [f64; 2] {
+    let mut lo = centre;
+    for &(f, ok) in tried.iter().filter(|(f, _)| *f < centre).rev() {
         if !ok {
             break;
         }
         lo = f;
     }
-    let mut hi = 1.0;
-    for &(f, ok) in tried.iter().filter(|(f, _)| *f > 1.0) {
+    let mut hi = centre;
+    for &(f, ok) in tried.iter().filter(|(f, _)| *f > centre) {
         if !ok {
             break;
         }
@@ -394,7 +432,7 @@ fn text_of(r: &Robustness) -> String {
          largest sensor delay survived: {} ticks; largest noise survived: angles {} rad, \
          rates {} rad/s\n\
          plant trunk mass × {}: every factor from {} to {} walks\n\
-         plant mass (every body) × {}: every factor from {} to {} walks\n",
+         plant mass (every body) × {}: every factor from {} to {} walks\n{}",
         r.scenario,
         n(r.push_forwards, "N s"),
         n(r.push_backwards, "N s"),
@@ -416,6 +454,14 @@ fn text_of(r: &Robustness) -> String {
         factors(&r.mass),
         r.mass_range[0],
         r.mass_range[1],
+        match (&r.floor_step, r.floor_step_range) {
+            (Some(tried), Some([down, up])) => format!(
+                "floor step (m, + up, edges at {FLOOR_EDGES:?} m) {}: every step from {down} to \
+                 {up} walks\n",
+                factors(tried)
+            ),
+            _ => "floor steps: not tried (the rigid foot stands on the model's floor)\n".into(),
+        },
     )
 }
 

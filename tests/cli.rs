@@ -669,6 +669,41 @@ fn record_every_decimates_the_trajectory_only() {
     assert_eq!(summary["fell"]["fell"], false);
 }
 
+/// `biped robustness` on the contact plant also tries steps in the floor: with the late
+/// landing (contact_landing.toml) a floor at least 1 cm lower beyond either edge walks
+/// (measured: −2 cm … +5 mm).
+#[test]
+fn robustness_tries_floor_steps_on_the_contact_plant() {
+    let scratch = Scratch::new("robustness-floor");
+    let dir = scratch.join("out");
+    let scenario = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/scenarios/contact_landing.toml"
+    );
+    let (ok, out, err) = biped(&[
+        "robustness",
+        "--scenario",
+        scenario,
+        "--samples",
+        "2",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(ok, "{err}");
+    assert!(out.contains("floor step"), "{out}");
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("robustness.json")).unwrap())
+            .unwrap();
+    let tried = json["floor_step"].as_array().expect("floor steps tried");
+    assert_eq!(tried.len(), 9, "{tried:?}");
+    let range = &json["floor_step_range"];
+    assert!(
+        range[0].as_f64().is_some_and(|down| down <= -0.01),
+        "{range}"
+    );
+    assert!(range[1].as_f64().is_some_and(|up| up >= 0.0), "{range}");
+}
+
 /// `biped robustness` measures the table on the default scenario and writes it as JSON: the
 /// pushes survived both ways (at least 10 N s — measured 14.8 and 33.5), 1000 Hz walks, the
 /// random starts counted (all inside the footprint, some completing), the sensor limits (noise
@@ -728,6 +763,8 @@ fn robustness_measures_the_table() {
             && range[1].as_f64().is_some_and(|hi| hi >= 1.8),
         "{range}"
     );
+    // the rigid foot stands on the model's floor: no floor steps tried
+    assert!(json["floor_step"].is_null(), "{}", json["floor_step"]);
     let (ok, _, err) = biped(&[
         "robustness",
         "--push-duration",

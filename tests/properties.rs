@@ -42,6 +42,30 @@ proptest! {
         prop_assert!(tick.zmp.dw.iter().all(|x| x.is_finite()));
     }
 
+    /// The late landing (`reach_speed`) past a step's planned end, however late, at any speed
+    /// and depth a scenario accepts: finite torques and ω̇* on meaningful states.
+    #[test]
+    fn the_late_landing_tick_is_finite_however_late(
+        q in prop::array::uniform6(-3.2f64..3.2),
+        w in prop::array::uniform6(-30.0f64..30.0),
+        late in prop_oneof![0.0f64..0.5, 0.5f64..1e6],
+        reach_speed in 0.0f64..0.5,
+        reach_depth in 0.0f64..0.2,
+        op in prop_oneof![projection(), Just(Projection::Constrained)],
+    ) {
+        let config = ControllerConfig {
+            projection: op,
+            reach_speed,
+            reach_depth,
+            ..ControllerConfig::default()
+        };
+        let task = TaskParameters { step_size: 0.4, speed: 0.4, pelvis_height: 0.9, swing_height: 0.02 };
+        let c = Controller::new(models::ALL[0], config, task, 0.0);
+        let tick = c.tick(c.plan().end + late, &q, &w);
+        prop_assert!(tick.torques.iter().all(|x| x.is_finite()), "{:?}", tick.torques);
+        prop_assert!(tick.zmp.dw.iter().all(|x| x.is_finite()));
+    }
+
     /// The model-error observer on: two ticks (the second differences the first's rates) on
     /// meaningful states with measured foot loads, finite torques and a finite estimate.
     #[test]

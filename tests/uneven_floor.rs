@@ -74,8 +74,9 @@ fn a_floor_raised_everywhere_changes_nothing_but_the_height() {
 /// over it; with the late landing (reach_speed, contact.toml's 0.25 m/s) the foot goes on
 /// down, lands on the lower floor and the experiment completes. Judged on the plant: every
 /// foothold after the edge is on the lower floor (its ankle 1 cm lower, less the sink), no
-/// point of a swinging foot is below the floor under it by more than the static sink, and
-/// the floor never pulls.
+/// point of the swing foot, from its lift-off to its landing, is below the floor under it by
+/// more than the static sink (a foot pressed through the lower floor would be), and the floor
+/// never pulls.
 #[test]
 fn a_floor_one_centimetre_lower_is_reached_by_the_late_landing() {
     let floor = step(-0.01);
@@ -96,6 +97,7 @@ fn a_floor_one_centimetre_lower_is_reached_by_the_late_landing() {
     };
     let beyond = run.stance_positions.iter().filter(|&&x| x > 1.5).count();
     assert!(beyond >= 5, "{beyond} footholds beyond the edge");
+    let (mut step, mut lifted) = (usize::MAX, false);
     for r in &rec {
         // the stance ankle on the floor under it (3 mm: its sink, and its rise as the foot
         // rolls on the toe; the step is 10 mm)
@@ -106,8 +108,13 @@ fn a_floor_one_centimetre_lower_is_reached_by_the_late_landing() {
             r.t,
             r.feet.ankle_height
         );
-        let swinging = r.feet.force[2][1] == 0.0 && r.feet.force[3][1] == 0.0;
-        if swinging {
+        // the swing foot from its lift-off to its landing (the reach pressing it down
+        // included), over the floor under it
+        if r.step != step {
+            (step, lifted) = (r.step, false);
+        }
+        lifted |= r.feet.force[2][1] == 0.0 && r.feet.force[3][1] == 0.0;
+        if lifted && on.phases[r.phase].task.step_size > 0.0 {
             let lowest = r.feet.lowest()[1];
             assert!(
                 lowest >= -depth,

@@ -123,11 +123,11 @@ pub struct ControllerConfig {
     pub push_off_handover: bool,
     /// The late landing's speed, m/s: past the planned end of a step that has not landed (the
     /// legs not yet exchanged, [`Controller::begin_step`]), the swing ankle's height target
-    /// keeps going down at this speed below the floor level of the model (the stance ankle's
-    /// sole), to at most [`Self::reach_depth`], and the swing sole's floor-clearance rows go
-    /// down with it (their swing sole's height taken from the lowered floor), so that a floor lower than the
-    /// model's is reached; 0: off, the paper's end state held (on a floor lower than the
-    /// stance foot's the swing foot then hovers above it until the robot falls).
+    /// keeps going down at this speed below the model's floor level (the stance sole's), to at
+    /// most [`Self::reach_depth`], and the floor-clearance rows keep the swing sole above that
+    /// lowered floor, so that a floor lower than the model's is reached; 0: off, the paper's
+    /// end state held (on a floor lower than the stance foot's the swing foot then hovers
+    /// above it until the robot falls).
     pub reach_speed: f64,
     /// The deepest the late landing reaches below the stance sole's level, m.
     pub reach_depth: f64,
@@ -1030,12 +1030,12 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
 
     /// The late landing ([`ControllerConfig::reach_speed`]) at `t` (s), past the planned end
     /// of a step that has not landed: the floor lowered to f = −min(v (t − t_end), depth),
-    /// going down at ḟ = −v (0 at the depth), eq. (5) at its floor Δt_min after (f, ḟ) for the
-    /// swing ankle's height (`task_acceleration` and `rhs`, less the task bias of `terms`,
-    /// rewritten there), and the blocks after it with the floor-clearance rows keeping the
-    /// swing sole above f: they see the swing ankle's height and rate y − f, ẏ − ḟ (f̈ = 0).
-    /// The tick returns the actual `task`. Out of line: a tick with the rule off pays one
-    /// branch.
+    /// going down at ḟ = −v (0 at the depth); eq. (5) at its floor Δt_min after (f, ḟ) for the
+    /// swing ankle's height in `task_acceleration` (the right-hand side of the acceleration
+    /// solve, less the task bias of `terms`, made from it); the blocks after it with the
+    /// floor-clearance rows keeping the swing sole above f: they see the swing ankle's height
+    /// and rate y − f, ẏ − ḟ (f̈ = 0). The tick returns the actual `task`. Out of line: a tick
+    /// with the rule off pays one branch.
     #[inline(never)]
     fn reach_down(
         &self,
@@ -1045,8 +1045,6 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
         task: &TaskState,
         task_acceleration: &[f64; DOF],
     ) -> Tick {
-        let mut task_acceleration = *task_acceleration;
-        let rhs: [f64; DOF] = core::array::from_fn(|i| task_acceleration[i] - terms.task_bias[i]);
         let (speed, deepest) = (self.config.reach_speed, self.config.reach_depth);
         let depth = speed * (t - self.plan.end);
         let (floor, rate) = if depth < deepest {
@@ -1055,9 +1053,9 @@ impl<'m, M: BipedModel + ?Sized> Controller<'m, M> {
             (-deepest, 0.0)
         };
         let law = Horizon::new(0.0, self.config.dt_min);
+        let mut task_acceleration = *task_acceleration;
         task_acceleration[4] = law.law(task.position[4], task.velocity[4], floor, rate);
-        let mut rhs = rhs;
-        rhs[4] = task_acceleration[4] - terms.task_bias[4];
+        let rhs: [f64; DOF] = core::array::from_fn(|i| task_acceleration[i] - terms.task_bias[i]);
         let mut lowered = *task;
         lowered.position[4] -= floor;
         lowered.velocity[4] -= rate;

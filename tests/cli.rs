@@ -669,6 +669,37 @@ fn record_every_decimates_the_trajectory_only() {
     assert_eq!(summary["fell"]["fell"], false);
 }
 
+/// `biped walk` on a floor that is not level draws it: walk.html carries the floor's outline
+/// (its vertices between the run's ends) and the stance foot's floor height per frame.
+#[test]
+fn walk_draws_the_floors_profile() {
+    let scratch = Scratch::new("walk-floor");
+    let contact = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/contact.toml");
+    let text = std::fs::read_to_string(contact).unwrap();
+    let text = text.replacen(
+        "\n[contact]",
+        "\n[contact]\nfloor = [[1.45, 0.0], [1.47, -0.01]]\n#",
+        1,
+    );
+    let file = scratch.join("uneven.toml");
+    std::fs::write(&file, text).unwrap();
+    let dir = scratch.join("out");
+    let (ok, _, err) = biped(&[
+        "walk",
+        "--scenario",
+        file.to_str().unwrap(),
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(ok, "{err}");
+    let html = std::fs::read_to_string(dir.join("walk.html")).unwrap();
+    assert!(
+        html.contains("[1.4500,0.0000],[1.4700,-0.0100]"),
+        "the floor's vertices in walk.html"
+    );
+    assert!(html.contains("\"g\":-0.0100"), "a frame on the lower floor");
+}
+
 /// `biped robustness` on the contact plant also tries steps in the floor: with the late
 /// landing (contact_landing.toml) a floor at least 1 cm lower beyond either edge walks
 /// (measured: −2 cm … +5 mm).

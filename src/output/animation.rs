@@ -25,6 +25,7 @@ pub fn write(
     let dt = recs.get(1).map_or(1e-3, |r| r.t - recs[0].t).max(1e-6);
     let every = ((frame_dt / dt).round() as usize).max(1);
     let p = scenario.plant.parameters();
+    let floor = scenario.floor();
     let mut frames = String::from("[");
     for (i, r) in recs.iter().step_by(every).enumerate() {
         if i > 0 {
@@ -53,9 +54,10 @@ pub fn write(
             })
             .collect();
         frames.push_str(&format!(
-            "{{\"t\":{:.3},\"s\":{:.4},\"z\":{},\"c\":{:.4},\"p\":{},\"l\":[{}],\"k\":[{}]}}",
+            "{{\"t\":{:.3},\"s\":{:.4},\"g\":{:.4},\"z\":{},\"c\":{:.4},\"p\":{},\"l\":[{}],\"k\":[{}]}}",
             r.t,
             r.stance_x,
+            floor.height(r.stance_x),
             zmp,
             r.stance_x + r.cm[0],
             r.projection,
@@ -64,10 +66,20 @@ pub fn write(
         ));
     }
     frames.push(']');
+    // the floor under the whole run, 3 m either side of its footholds
+    let (lo, hi) = recs.iter().fold((0.0f64, 0.0f64), |(lo, hi), r| {
+        (lo.min(r.stance_x), hi.max(r.stance_x))
+    });
+    let outline: Vec<String> = floor
+        .outline(lo - 3.0, hi + 3.0)
+        .iter()
+        .map(|[x, h]| format!("[{x:.4},{h:.4}]"))
+        .collect();
     let meta = format!(
-        "{{\"footprint\":[{},{}],\"scenario\":{:?},\"model\":{:?}}}",
+        "{{\"footprint\":[{},{}],\"floor\":[{}],\"scenario\":{:?},\"model\":{:?}}}",
         p.footprint_min,
         p.footprint_max,
+        outline.join(","),
         scenario.source.display().to_string(),
         p.name
     );

@@ -253,8 +253,9 @@ fn draw_walk<DB: DrawingBackend>(
         .light_line_style(RGBColor(240, 240, 240))
         .draw()
         .map_err(err)?;
+    let floor = scenario.floor().outline(x_min, x_max);
     c.draw_series(std::iter::once(PathElement::new(
-        vec![(x_min, 0.0), (x_max, 0.0)],
+        floor.into_iter().map(|[x, h]| (x, h)).collect::<Vec<_>>(),
         RGBColor(120, 90, 60).stroke_width(2),
     )))
     .map_err(err)?;

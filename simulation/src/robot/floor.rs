@@ -108,6 +108,15 @@ impl Floor {
         &self.points[..self.len]
     }
 
+    /// The profile over [`lo`, `hi`] (m) as a polyline: its ends and the vertices between them.
+    pub fn outline(&self, lo: f64, hi: f64) -> Vec<[f64; 2]> {
+        let inside = self.vertices().iter().filter(|p| p[0] > lo && p[0] < hi);
+        let mut line = vec![[lo, self.height(lo)]];
+        line.extend(inside.copied());
+        line.push([hi, self.height(hi)]);
+        line
+    }
+
     /// h(x), m (floor frame).
     #[inline]
     pub fn height(&self, x: f64) -> f64 {
@@ -146,6 +155,11 @@ mod tests {
         assert_eq!(Floor::default().height(3.0), 0.0);
         assert!(Floor::default().is_level());
         assert_eq!(f.height(f64::NAN), 0.0);
+        assert_eq!(
+            f.outline(0.0, 2.0),
+            vec![[0.0, 0.0], [1.0, 0.0], [1.02, -0.01], [2.0, -0.01]]
+        );
+        assert_eq!(f.outline(1.5, 3.0), vec![[1.5, -0.01], [3.0, -0.01]]);
     }
 
     /// Bad vertices are refused, each with what is wrong.

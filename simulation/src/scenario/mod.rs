@@ -329,6 +329,15 @@ impl Scenario {
         (self.duration * self.rate).round() as usize
     }
 
+    /// The floor the plant stands on: the contact plant's profile, or the level floor of the
+    /// rigid foot (the model's).
+    pub fn floor(&self) -> &Floor {
+        match &self.plant_type {
+            PlantType::Contact(c) => &c.floor,
+            PlantType::RigidFoot => &crate::robot::floor::LEVEL,
+        }
+    }
+
     /// The task parameters commanded at time `t`.
     pub fn task_at(&self, t: f64) -> TaskParameters {
         self.phases

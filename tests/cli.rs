@@ -7,6 +7,12 @@ mod scratch;
 use common::biped;
 use scratch::Scratch;
 
+/// The JSON file at `path`, parsed.
+fn json_file(path: &std::path::Path) -> serde_json::Value {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    serde_json::from_str(&text).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
 /// The longest run of decimal digits in `s`: a number in a message is at most the 17
 /// significant digits of an f64 and a few zeros, never the hundreds of 1e300 spelt out.
 fn digit_run(s: &str) -> usize {
@@ -519,8 +525,7 @@ fn walk_writes_trajectory_summary_figures_and_page() {
         13_002,
         "a header and one row per tick of 13 s at 1 kHz"
     );
-    let summary: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    let summary = json_file(&dir.join("summary.json"));
     assert_eq!(summary["fell"]["fell"], false);
 }
 
@@ -663,8 +668,7 @@ fn record_every_decimates_the_trajectory_only() {
         1 + 1301,
         "header + ticks 0, 10, …, 13000"
     );
-    let summary: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    let summary = json_file(&dir.join("summary.json"));
     assert_eq!(summary["touch_downs"], 11);
     assert_eq!(summary["fell"]["fell"], false);
 }
@@ -722,9 +726,7 @@ fn robustness_tries_floor_steps_on_the_contact_plant() {
     ]);
     assert!(ok, "{err}");
     assert!(out.contains("floor step"), "{out}");
-    let json: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("robustness.json")).unwrap())
-            .unwrap();
+    let json = json_file(&dir.join("robustness.json"));
     let tried = json["floor_step"].as_array().expect("floor steps tried");
     assert_eq!(tried.len(), 9, "{tried:?}");
     let range = &json["floor_step_range"];
@@ -753,9 +755,7 @@ fn robustness_measures_the_table() {
     ]);
     assert!(ok, "{err}");
     assert!(out.contains("largest push"), "{out}");
-    let json: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("robustness.json")).unwrap())
-            .unwrap();
+    let json = json_file(&dir.join("robustness.json"));
     for way in ["push_forwards", "push_backwards"] {
         assert!(
             json[way].as_f64().is_some_and(|v| v >= 10.0),

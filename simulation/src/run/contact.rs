@@ -489,14 +489,16 @@ impl<'s> ContactSimulation<'s> {
         }
         let fp = self.scenario.plant.parameters();
         let com = self.scenario.plant.centre_of_mass(trig, w);
-        let height = com.position[1] + self.state.x[1];
+        // the centre of mass and the pelvis above the floor under the stance ankle
+        let under = self.plant.floor().height(self.state.x[0]);
+        let height = com.position[1] + self.state.x[1] - under;
         let capture = self.state.x[0]
             + com.position[0]
             + (com.velocity[0] + self.state.u[0]) / (fp.gravity / height.max(1e-3)).sqrt();
         if let Some(overhang) = overhang(contact, capture, fp.leg_length()) {
             return Err(Fall::Toppled { overhang });
         }
-        let pelvis_height = terms.task[1] + self.state.x[1];
+        let pelvis_height = terms.task[1] + self.state.x[1] - under;
         if pelvis_height < 0.4 * fp.leg_length() {
             return Err(Fall::Collapse { pelvis_height });
         }

@@ -98,11 +98,6 @@ impl Floor {
         Ok(floor)
     }
 
-    /// Whether the floor is level at 0 everywhere.
-    pub fn is_level(&self) -> bool {
-        self.points[..self.len].iter().all(|p| p[1] == 0.0)
-    }
-
     /// The vertices, (x, h), m.
     pub fn vertices(&self) -> &[[f64; 2]] {
         &self.points[..self.len]
@@ -151,9 +146,7 @@ mod tests {
         assert!((f.height(1.01) + 0.005).abs() < 1e-15);
         assert_eq!(f.height(1.02), -0.01);
         assert_eq!(f.height(9.0), -0.01);
-        assert!(!f.is_level());
         assert_eq!(Floor::default().height(3.0), 0.0);
-        assert!(Floor::default().is_level());
         assert_eq!(f.height(f64::NAN), 0.0);
         assert_eq!(
             f.outline(0.0, 2.0),

@@ -191,10 +191,12 @@ pub struct Settings {
 }
 
 impl Default for Settings {
+    /// 10 Horner iterations, the real-time path 2000 (the paper model's `tick_terms`: 536
+    /// operations at 100, 456 at 1000, 445 at 2000 and 5000; benches/README.md).
     fn default() -> Self {
         Settings {
             horner_iterations: 10,
-            hot_horner_iterations: 100,
+            hot_horner_iterations: 2000,
             cpe_iterations: None,
         }
     }

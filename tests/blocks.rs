@@ -105,11 +105,12 @@ fn inverse_then_forward_dynamics_is_the_identity() {
     }
 }
 
-/// The zero structure of J that the forward- and inverse-kinematics blocks rely on holds
-/// exactly for every generated model, and the block's ṗ equals the full product J ω.
+/// The structure of J that the forward- and inverse-kinematics blocks rely on holds exactly
+/// for every generated model — zeros right of each row's columns, the absolute angles' rows
+/// ones — and the block's ṗ equals the full product J ω.
 #[test]
 fn task_jacobian_has_the_block_structure() {
-    use controller::{TASK_COLUMNS, forward_kinematics};
+    use controller::{TASK_COLUMNS, forward_kinematics, is_absolute_angle};
     let mut rng = Rng(37);
     for model in models() {
         for _ in 0..200 {
@@ -119,6 +120,9 @@ fn task_jacobian_has_the_block_structure() {
             for r in 0..DOF {
                 for c in TASK_COLUMNS[r]..DOF {
                     assert_eq!(j[r][c], 0.0, "{}: J[{r}][{c}]", model.parameters().name);
+                }
+                for c in (0..TASK_COLUMNS[r]).filter(|_| is_absolute_angle(r)) {
+                    assert_eq!(j[r][c], 1.0, "{}: J[{r}][{c}]", model.parameters().name);
                 }
             }
             let terms = model.tick_terms(&trig, &w);

@@ -62,7 +62,9 @@ pub use blocks::ctrl::{DT_MIN, Horizon, time_law};
 pub use blocks::delay_predictor::{DelayPredictor, MAX_PREDICTED_TICKS};
 pub use blocks::dwell::{dwell_go, dwell_horizon, dwell_point, dwells};
 pub use blocks::exchange_speed::exchange_speed;
-pub use blocks::forward_kinematics::{TASK_COLUMNS, TaskState, forward_kinematics};
+pub use blocks::forward_kinematics::{
+    TASK_COLUMNS, TaskState, forward_kinematics, is_absolute_angle,
+};
 pub use blocks::geometric_parameters::{
     GaitTargets, TaskParameters, TrunkRule, equilibrium_trunk_angle, geometric_parameters,
     leg_angles, standing_pose, task_pose,

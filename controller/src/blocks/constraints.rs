@@ -40,7 +40,7 @@
 //! the paper's perpendicular projection would leave it and `infeasible` is set. Never NaN.
 
 use crate::blocks::barrier::BarrierGains;
-use crate::blocks::forward_kinematics::TASK_COLUMNS;
+use crate::blocks::forward_kinematics::{TASK_COLUMNS, leading_sum};
 use crate::blocks::inverse_kinematics::TaskJacobianInverse;
 use crate::model::{DOF, JointLimits, ModelParameters, TickTerms, dot};
 use crate::qp::{
@@ -686,9 +686,10 @@ impl<'i, 'a> TickRows<'i, 'a> {
 #[inline(always)]
 fn swing_acceleration(inputs: &ConstraintInputs, dw: &[f64; DOF]) -> [f64; 2] {
     let (j, bias) = (&inputs.terms.jacobian, &inputs.terms.task_bias);
+    // θ6 is an absolute angle: J₅'s ones (`is_absolute_angle`)
     [
         swing_ankle_row(&j[4], dw) + bias[4],
-        dot(&j[5], dw) + bias[5],
+        leading_sum(dw, DOF) + bias[5],
     ]
 }
 

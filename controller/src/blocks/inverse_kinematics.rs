@@ -47,7 +47,9 @@ fn sigma_min2(det: f64, frob: f64) -> f64 {
     ((frob - disc) * 0.5).max(0.0)
 }
 
-/// Solves J ω̇ = `rhs` (rhs = p̈* - J̇ω) for the block structure described above.
+/// Solves J ω̇ = `rhs` (rhs = p̈* - J̇ω) for the block structure described above, the rows of
+/// the absolute angles (trunk, swing foot) being ones
+/// ([`crate::blocks::forward_kinematics::is_absolute_angle`]).
 ///
 /// Never divides by zero; on finite input the output is finite.
 #[inline]
@@ -62,18 +64,15 @@ pub fn joint_accelerations(
         [rhs[0], rhs[1]],
         epsilon,
     );
-    // reciprocals of J alone, computed while the leg solves run: no division waits for them
-    let (inv22, inv55) = (1.0 / j[2][2], 1.0 / j[5][5]);
-    // trunk row 2: j20 w0 + j21 w1 + j22 w2 = rhs2 (j22 = 1)
-    let w2 = (rhs[2] - j[2][0] * x01[0] - j[2][1] * x01[1]) * inv22;
+    // trunk row 2, an absolute angle (J's row: ones, `is_absolute_angle`): w0 + w1 + w2 = rhs2
+    let w2 = rhs[2] - x01[0] - x01[1];
     // swing ankle rows 3, 4 over joints 3, 4
     let known = [x01[0], x01[1], w2];
     let r3 = rhs[3] - (j[3][0] * known[0] + j[3][1] * known[1] + j[3][2] * known[2]);
     let r4 = rhs[4] - (j[4][0] * known[0] + j[4][1] * known[1] + j[4][2] * known[2]);
     let (x34, s1, d1) = solve2([[j[3][3], j[3][4]], [j[4][3], j[4][4]]], [r3, r4], epsilon);
-    let partial =
-        j[5][0] * x01[0] + j[5][1] * x01[1] + j[5][2] * w2 + j[5][3] * x34[0] + j[5][4] * x34[1];
-    let w5 = (rhs[5] - partial) * inv55;
+    // swing foot row 5, an absolute angle: w0 + … + w5 = rhs5
+    let w5 = rhs[5] - (x01[0] + x01[1] + w2 + x34[0] + x34[1]);
     JointAccelerations {
         dw: [x01[0], x01[1], w2, x34[0], x34[1], w5],
         blocks: [s0, s1],
